@@ -1,0 +1,1 @@
+# Real-device drivers behind the HAL interfaces: Kobuki base (serial), Xtion via OpenNI2.

@@ -1,0 +1,58 @@
+// The hardware abstraction layer's only virtual interfaces. A backend (simulation, OpenNI2 camera,
+// Kobuki base, log replay) implements them; everything above (scan conversion, odometry, the RBPF)
+// sees only these and the plain data of hal/sensor_data.hpp.
+//
+// Reading model (the same for every backend): the mapping loop blocks on DepthCamera::Read for the next
+// frame, then drains the base's and the gyro's samples up to that frame's stamp. Reads never block
+// longer than a frame period on a live device; a simulation advances its clock inside Read.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hal/sensor_data.hpp"
+
+namespace testbed::hal {
+
+/// Result of a device read: ok, end of stream (a recording finished), or a device error.
+enum class ReadStatus { kOk, kEndOfStream, kError };
+
+/// The robot's clock (nanoseconds). Simulated time in the simulation, steady time on the robot.
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  virtual std::int64_t NowNs() const = 0;
+};
+
+/// A depth camera with an optional registered color stream.
+class DepthCamera {
+ public:
+  virtual ~DepthCamera() = default;
+  virtual CameraIntrinsics Intrinsics() const = 0;
+  /// Waits for the next frame. `color` may be null (color not wanted this frame).
+  virtual ReadStatus Read(DepthFrame* depth, ColorFrame* color) = 0;
+  /// Human-readable description of the last error (empty if none).
+  virtual std::string LastError() const = 0;
+};
+
+/// A differential-drive base: wheel encoders in, velocity commands out.
+class Base {
+ public:
+  virtual ~Base() = default;
+  /// Appends every encoder sample received since the last call and stamped at or before `until_ns`.
+  virtual ReadStatus ReadEncoders(std::int64_t until_ns, std::vector<WheelEncoderSample>* out) = 0;
+  virtual void SetVelocity(const VelocityCommand& command) = 0;
+  virtual std::string LastError() const = 0;
+};
+
+/// A yaw gyro.
+class Gyro {
+ public:
+  virtual ~Gyro() = default;
+  /// Appends every sample received since the last call and stamped at or before `until_ns`.
+  virtual ReadStatus Read(std::int64_t until_ns, std::vector<GyroSample>* out) = 0;
+  virtual std::string LastError() const = 0;
+};
+
+}  // namespace testbed::hal

@@ -1,0 +1,1 @@
+# testbed::sim — MuJoCo scene, off-screen OSMesa rendering, simulated sensors; implements the HAL.

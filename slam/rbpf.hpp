@@ -1,0 +1,71 @@
+// Rao-Blackwellized particle filter SLAM (METHOD.md, eq. (10)-(26), Algorithm 1): the library's entry
+// point. Feed it one scan with the odometry reading taken at the scan's time; read the estimate, the best
+// particle's path and its map.
+//
+// CONTRACT (shared with tools/ and hal/; the implementation may add members, not change these):
+//   RbpfSlam slam(options, seed, threads);
+//   bool updated = slam.AddScan(scan, odom);   // false when the scan was skipped (update distances)
+//   slam.Estimate();        // eq. (20) weighted mean of the particles' current poses
+//   slam.BestTrajectory();  // best particle's path, one pose per processed scan (stamp = scan stamp)
+//   slam.BestMap();         // best particle's map as a probability grid
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "slam/pose2.hpp"
+#include "slam/rbpf_options.hpp"
+#include "slam/sensor_data.hpp"
+
+namespace testbed::slam {
+
+/// A map rendered for output: occupancy probabilities, row-major, row 0 at the lowest y.
+struct ProbabilityGrid {
+  double resolution = 0.05;  ///< metres per cell
+  double origin_x = 0.0;     ///< metres: world x of the lower-left corner of cell (0, 0)
+  double origin_y = 0.0;     ///< metres
+  int width = 0;             ///< cells along x
+  int height = 0;            ///< cells along y
+  /// p(occupied) in [0, 1] per cell (eq. (23)); a negative value marks a cell never observed.
+  std::vector<float> probability;
+};
+
+class RbpfSlam {
+ public:
+  /// `seed` derives one random stream per particle; `threads` >= 1 is the size of the worker pool.
+  /// Results are bit-identical for the same seed whatever `threads` is.
+  RbpfSlam(const RbpfOptions& options, std::uint64_t seed, int threads);
+  ~RbpfSlam();
+  RbpfSlam(const RbpfSlam&) = delete;
+  RbpfSlam& operator=(const RbpfSlam&) = delete;
+
+  /// Processes one scan with the odometry at the scan's time. The first call initialises the filter.
+  /// Returns true if the filter was updated, false if the scan was skipped because the robot has not
+  /// moved linear_update / angular_update since the last update (unless options.update_every_scan).
+  bool AddScan(const LaserScan& scan, const OdometryReading& odom);
+
+  /// Eq. (20): the weighted mean of the particles' current poses (map frame).
+  Pose2 Estimate() const;
+
+  /// The best (highest-weight) particle's whole path, one pose per processed scan, oldest first.
+  std::vector<StampedPose> BestTrajectory() const;
+
+  /// The best particle's map, cropped to the observed area.
+  ProbabilityGrid BestMap() const;
+
+  /// Effective sample size after the last update (eq. (19)).
+  double EffectiveSampleSize() const;
+
+  /// Number of scans that updated the filter so far.
+  int ProcessedScans() const;
+
+  /// Number of resampling steps so far.
+  int Resamplings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace testbed::slam
