@@ -13,10 +13,10 @@ struct RbpfOptions {
   double angular_update = 0.5;         ///< radians turned before the next update (GMapping default)
   bool update_every_scan = false;      ///< ignore the two distances above and process every scan
   // --- odometry motion model, eq. (1)-(4); GMapping names in brackets ---
-  double alpha_rot_from_rot = 0.1;     ///< [srr] rad/rad
-  double alpha_rot_from_trans = 0.2;   ///< [srt] rad/m
-  double alpha_trans_from_trans = 0.1; ///< [stt] m/m
-  double alpha_trans_from_rot = 0.2;   ///< [str] m/rad
+  double alpha_rot_from_rot = 0.1;     ///< [stt] rad/rad
+  double alpha_rot_from_trans = 0.2;   ///< [str] rad/m
+  double alpha_trans_from_trans = 0.1; ///< [srr] m/m
+  double alpha_trans_from_rot = 0.2;   ///< [srt] m/rad
   // --- map, eq. (21)-(26) ---
   double resolution = 0.05;            ///< metres per cell
   double max_range = 80.0;             ///< metres: beams beyond are ignored

@@ -1,0 +1,44 @@
+// Names of the RbpfOptions fields, for config readers outside slam/ (`--set key=value`, YAML).
+// No parsing here: a reader calls VisitRbpfOptions with a visitor that handles int, double and bool.
+#pragma once
+
+#include "slam/rbpf_options.hpp"
+
+namespace testbed::slam {
+
+/// Calls `visit(name, field)` for every option, with field an `int&`, `double&` or `bool&`.
+/// Each option appears once under its own name; GMapping aliases (srr, srt, str, stt, minimumScore,
+/// linearUpdate, angularUpdate, maxUrange, particles) are visited as well, pointing at the same field.
+template <class Options, class Visitor>
+void VisitRbpfOptions(Options& o, Visitor&& visit) {
+  visit("particles", o.particles);
+  visit("resample_threshold", o.resample_threshold);
+  visit("linear_update", o.linear_update);
+  visit("angular_update", o.angular_update);
+  visit("update_every_scan", o.update_every_scan);
+  visit("alpha_rot_from_rot", o.alpha_rot_from_rot);
+  visit("alpha_rot_from_trans", o.alpha_rot_from_trans);
+  visit("alpha_trans_from_trans", o.alpha_trans_from_trans);
+  visit("alpha_trans_from_rot", o.alpha_trans_from_rot);
+  visit("resolution", o.resolution);
+  visit("max_range", o.max_range);
+  visit("max_usable_range", o.max_usable_range);
+  visit("log_odds_occupied", o.log_odds_occupied);
+  visit("log_odds_free", o.log_odds_free);
+  visit("log_odds_clamp", o.log_odds_clamp);
+  visit("min_score", o.min_score);
+  visit("proposal_samples", o.proposal_samples);
+  // GMapping aliases.
+  // As the ROS gmapping wiki defines them: srr translation from translation, srt translation from
+  // rotation, str rotation from translation, stt rotation from rotation.
+  visit("srr", o.alpha_trans_from_trans);
+  visit("srt", o.alpha_trans_from_rot);
+  visit("str", o.alpha_rot_from_trans);
+  visit("stt", o.alpha_rot_from_rot);
+  visit("minimumScore", o.min_score);
+  visit("linearUpdate", o.linear_update);
+  visit("angularUpdate", o.angular_update);
+  visit("maxUrange", o.max_usable_range);
+}
+
+}  // namespace testbed::slam
