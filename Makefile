@@ -3,6 +3,10 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# CI (CI=true) builds with warnings as errors.
+ifneq ($(CI),)
+  CMAKE_FLAGS += -DTESTBED_WERROR=ON
+endif
 
 .PHONY: all deps configure build run test clean
 
