@@ -1,11 +1,40 @@
 # testbed::slam — the RBPF library. Links Eigen (and threads) only: no MuJoCo, OpenCV, OpenNI2, YAML.
 add_library(testbed_slam
   pose2.cpp
+  grid_render.cpp
+  map_update.cpp
+  motion_model.cpp
+  prepared_scan.cpp
+  proposal.cpp
+  rbpf.cpp
+  rbpf_options.cpp
+  resampling.cpp
+  scan_matcher.cpp
+  thread_pool.cpp
+  tiled_grid.cpp
 )
 add_library(testbed::slam ALIAS testbed_slam)
 target_include_directories(testbed_slam PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(testbed_slam PUBLIC Eigen3::Eigen Threads::Threads PRIVATE testbed::flags)
 
+# Synthetic room and runs for the tests and benchmarks: not part of the library.
+add_library(testbed_slam_synthetic STATIC synthetic_room.cpp)
+target_link_libraries(testbed_slam_synthetic PUBLIC testbed::slam PRIVATE testbed::flags)
+
 testbed_add_test(slam_tests
   SOURCES pose2_test.cpp
+          map_update_test.cpp
+          motion_model_test.cpp
+          proposal_test.cpp
+          rbpf_test.cpp
+          resampling_test.cpp
+          scan_matcher_test.cpp
+          thread_pool_test.cpp
+          tiled_grid_test.cpp
+  LIBS testbed::slam testbed_slam_synthetic)
+
+# slam-tools: trajectory evaluation (association, SE(2) alignment, ATE, relative errors).
+target_sources(testbed_slam PRIVATE trajectory_eval.cpp)
+testbed_add_test(trajectory_eval_tests
+  SOURCES trajectory_eval_test.cpp
   LIBS testbed::slam)

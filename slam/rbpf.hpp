@@ -63,6 +63,19 @@ class RbpfSlam {
   /// Number of resampling steps so far.
   int Resamplings() const;
 
+  /// Particle updates so far whose scan match scored below min_score (the motion model was the
+  /// proposal instead of eq. (12)-(16)).
+  long long MotionModelFallbacks() const;
+
+  /// Memory held by the particles' maps: tiles referenced (summed over particles, what copying every
+  /// map would cost) and distinct tiles (what copy-on-write stores), with the bytes of one tile.
+  struct MapMemory {
+    long long tile_references = 0;
+    long long distinct_tiles = 0;
+    long long tile_bytes = 0;
+  };
+  MapMemory MapMemoryUse() const;
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

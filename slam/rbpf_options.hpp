@@ -1,32 +1,65 @@
 // Options of the RBPF SLAM filter: one struct, documented defaults and units. Parsing from text
-// (`--set key=value`, YAML) lives outside slam/; see slam/rbpf_options_table.hpp for the key table.
+// (`--set key=value`, YAML) lives outside slam/; see slam/rbpf_options_fields.hpp for the key
+// table.
 #pragma once
+
+#include <string>
 
 namespace testbed::slam {
 
 struct RbpfOptions {
   // --- filter ---
-  int particles = 30;                  ///< N
-  double resample_threshold = 0.5;     ///< resample when N_eff < threshold * N (eq. (19))
+  int particles = 30;               ///< N, >= 1
+  double resample_threshold = 0.5;  ///< resample when N_eff < threshold * N (eq. (19)), in [0, 1]
   // --- update policy ---
-  double linear_update = 1.0;          ///< metres travelled before the next update (GMapping default)
-  double angular_update = 0.5;         ///< radians turned before the next update (GMapping default)
-  bool update_every_scan = false;      ///< ignore the two distances above and process every scan
-  // --- odometry motion model, eq. (1)-(4); GMapping names in brackets ---
-  double alpha_rot_from_rot = 0.1;     ///< [stt] rad/rad
-  double alpha_rot_from_trans = 0.2;   ///< [str] rad/m
-  double alpha_trans_from_trans = 0.1; ///< [srr] m/m
-  double alpha_trans_from_rot = 0.2;   ///< [srt] m/rad
+  double linear_update = 1.0;      ///< metres travelled before the next update (GMapping default)
+  double angular_update = 0.5;     ///< radians turned before the next update (GMapping default)
+  bool update_every_scan = false;  ///< ignore the two distances above and process every scan
+  // --- odometry motion model, eq. (1)-(4); GMapping names in brackets. Standard deviations:
+  //     sigma_rot = rot_from_rot |rot| + rot_from_trans |trans|,
+  //     sigma_trans = trans_from_trans |trans| + trans_from_rot (|rot1| + |rot2|).
+  //     The defaults match the noise of the real-log benchmark (../shared/datasets/README.md). ---
+  double alpha_rot_from_rot = 0.05;       ///< [stt] rad/rad
+  double alpha_rot_from_trans = 0.02;     ///< [str] rad/m
+  double alpha_trans_from_trans = 0.05;   ///< [srr] m/m
+  double alpha_trans_from_rot = 0.01;     ///< [srt] m/rad
+  double motion_min_sigma_rot = 0.002;    ///< radians: floor of each rotation sigma
+  double motion_min_sigma_trans = 0.005;  ///< metres: floor of the translation sigma
   // --- map, eq. (21)-(26) ---
-  double resolution = 0.05;            ///< metres per cell
-  double max_range = 80.0;             ///< metres: beams beyond are ignored
-  double max_usable_range = 30.0;      ///< metres: longer beams and no-returns clear free space to here
-  double log_odds_occupied = 0.85;     ///< delta_l of the end cell (eq. (24))
-  double log_odds_free = -0.4;         ///< delta_l of the cells before it (eq. (24))
-  double log_odds_clamp = 5.0;         ///< |l| is clamped to this (keeps the map adaptable)
-  // --- scan matching, eq. (11), and proposal, eq. (12)-(16) ---
-  double min_score = 0.0;              ///< [minimumScore] below this match score use the motion model
-  int proposal_samples = 9;            ///< K samples around the matched pose (eq. (13)-(15))
+  double resolution = 0.05;        ///< metres per cell
+  double max_range = 80.0;         ///< metres: finite returns beyond are ignored
+  double max_usable_range = 30.0;  ///< metres: longer beams and no-returns clear free space to here
+  double log_odds_occupied = 0.85;  ///< delta_l of the end cell (eq. (24)), > 0
+  double log_odds_free = -0.4;      ///< delta_l of the cells before it (eq. (24)), < 0
+  double log_odds_clamp = 5.0;      ///< |l| is clamped to this (keeps the map adaptable)
+  double occupied_log_odds = 0.0;   ///< matching treats a cell with l above this as an obstacle
+  // --- scan matching, eq. (11) ---
+  double min_score = 0.0;           ///< [minimumScore] below this match score use the motion model;
+                                    ///< the score sums exp(-d^2/(2 match_sigma^2)) over match_beams
+  int match_beams = 90;             ///< returns used for matching, evenly spread (0 = all)
+  double match_sigma = 0.05;        ///< metres: width of the per-return score
+  double match_step_linear = 0.05;  ///< metres: first hill-climbing step
+  double match_step_angular = 0.05;  ///< radians: first hill-climbing step
+  int match_refinements = 5;         ///< times the hill-climbing steps are halved
+  double match_prior_weight = 0.0;   ///< weight of log p(x | x_(k-1), u) in the climb (0 = off)
+  double match_sweep_below_trans = 0.05;  ///< metres: below, sweep headings as if rot1 were +-pi
+  double match_sweep_max = 0.6;           ///< radians: widest heading sweep before the climb
+  // --- likelihood p(z | m, x), eq. (13)-(15), (17) ---
+  int likelihood_beams = 180;       ///< returns used for the likelihood, evenly spread (0 = all)
+  double likelihood_sigma = 0.075;  ///< metres: per-return Gaussian of the obstacle distance
+  double likelihood_temperature = 10.0;  ///< the weight update uses eta^(1 / this) (>= 1): the
+                                         ///< returns of a scan are not independent
+  // --- proposal, eq. (12)-(16) ---
+  int proposal_samples = 7;                  ///< K poses around the matched pose: odd, in [1, 27]
+  double proposal_step_linear = 0.02;        ///< metres: offset of the K poses in x and y
+  double proposal_step_angular = 0.01;       ///< radians: offset of the K poses in theta
+  double proposal_min_sigma_linear = 0.005;  ///< metres: added to the fitted Gaussian's x, y sigma
+  double proposal_min_sigma_angular =
+      0.002;  ///< radians: added to the fitted Gaussian's theta sigma
 };
+
+/// Empty when `options` is usable; otherwise a message naming the first impossible value
+/// ("particles must be >= 1, got 0"). RbpfSlam's constructor throws std::invalid_argument with it.
+std::string RbpfOptionsError(const RbpfOptions& options);
 
 }  // namespace testbed::slam

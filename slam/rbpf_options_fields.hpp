@@ -1,5 +1,6 @@
 // Names of the RbpfOptions fields, for config readers outside slam/ (`--set key=value`, YAML).
-// No parsing here: a reader calls VisitRbpfOptions with a visitor that handles int, double and bool.
+// No parsing here: a reader calls VisitRbpfOptions with a visitor that handles int, double and
+// bool.
 #pragma once
 
 #include "slam/rbpf_options.hpp"
@@ -8,7 +9,8 @@ namespace testbed::slam {
 
 /// Calls `visit(name, field)` for every option, with field an `int&`, `double&` or `bool&`.
 /// Each option appears once under its own name; GMapping aliases (srr, srt, str, stt, minimumScore,
-/// linearUpdate, angularUpdate, maxUrange, particles) are visited as well, pointing at the same field.
+/// linearUpdate, angularUpdate, maxUrange, particles) are visited as well, pointing at the same
+/// field.
 template <class Options, class Visitor>
 void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("particles", o.particles);
@@ -20,14 +22,32 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("alpha_rot_from_trans", o.alpha_rot_from_trans);
   visit("alpha_trans_from_trans", o.alpha_trans_from_trans);
   visit("alpha_trans_from_rot", o.alpha_trans_from_rot);
+  visit("motion_min_sigma_rot", o.motion_min_sigma_rot);
+  visit("motion_min_sigma_trans", o.motion_min_sigma_trans);
   visit("resolution", o.resolution);
   visit("max_range", o.max_range);
   visit("max_usable_range", o.max_usable_range);
   visit("log_odds_occupied", o.log_odds_occupied);
   visit("log_odds_free", o.log_odds_free);
   visit("log_odds_clamp", o.log_odds_clamp);
+  visit("occupied_log_odds", o.occupied_log_odds);
   visit("min_score", o.min_score);
+  visit("match_beams", o.match_beams);
+  visit("match_sigma", o.match_sigma);
+  visit("match_step_linear", o.match_step_linear);
+  visit("match_step_angular", o.match_step_angular);
+  visit("match_refinements", o.match_refinements);
+  visit("match_prior_weight", o.match_prior_weight);
+  visit("match_sweep_below_trans", o.match_sweep_below_trans);
+  visit("match_sweep_max", o.match_sweep_max);
+  visit("likelihood_beams", o.likelihood_beams);
+  visit("likelihood_sigma", o.likelihood_sigma);
+  visit("likelihood_temperature", o.likelihood_temperature);
   visit("proposal_samples", o.proposal_samples);
+  visit("proposal_step_linear", o.proposal_step_linear);
+  visit("proposal_step_angular", o.proposal_step_angular);
+  visit("proposal_min_sigma_linear", o.proposal_min_sigma_linear);
+  visit("proposal_min_sigma_angular", o.proposal_min_sigma_angular);
   // GMapping aliases.
   // As the ROS gmapping wiki defines them: srr translation from translation, srt translation from
   // rotation, str rotation from translation, stt rotation from rotation.

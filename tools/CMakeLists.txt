@@ -10,12 +10,27 @@ add_executable(testbed
   testbed/cmd_eval.cpp
   testbed/cmd_map.cpp
   testbed/cmd_record.cpp
+  testbed/robot_factory.cpp
   testbed/cmd_kobuki_emulator.cpp
+  testbed/corrupt_log.cpp
 )
 target_link_libraries(testbed PRIVATE testbed_cli_args testbed::slam testbed::hal testbed::flags)
+# drivers: the Kobuki base and its emulator (`testbed kobuki-emulator`), the OpenNI2 camera.
+target_link_libraries(testbed PRIVATE testbed::kobuki)
+if(TESTBED_HAVE_OPENNI2)  # the Xtion through OpenNI2, for the robot factory
+  target_link_libraries(testbed PRIVATE testbed::openni2)
+  target_compile_definitions(testbed PRIVATE TESTBED_HAVE_OPENNI2)
+endif()
 
 if(TESTBED_BUILD_SIM)
   target_sources(testbed PRIVATE testbed/cmd_render.cpp testbed/cmd_simulate.cpp)
+  target_sources(testbed PRIVATE testbed/sim_kobuki_loop.cpp)  # hal-core: robots/sim-kobuki.yaml
   target_compile_definitions(testbed PRIVATE TESTBED_HAVE_SIM)
-  # target_link_libraries(testbed PRIVATE testbed::sim)  -- enabled by the simulation issue
+  target_link_libraries(testbed PRIVATE testbed::sim)
 endif()
+
+# slam-tools: the benchmark-case builder behind `testbed corrupt`.
+testbed_add_test(corrupt_log_tests
+  SOURCES testbed/corrupt_log_test.cpp testbed/corrupt_log.cpp
+  LIBS testbed::slam)
+target_include_directories(corrupt_log_tests PRIVATE ${PROJECT_SOURCE_DIR})

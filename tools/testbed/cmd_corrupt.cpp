@@ -1,9 +1,101 @@
-// PLACEHOLDER: replaced by the issue that implements `testbed corrupt`.
+// `testbed corrupt`: a benchmark case from a corrected CARMEN log (see corrupt_log.hpp).
+#include <cmath>
 #include <cstdio>
 
+#include "hal/atomic_file.hpp"
+#include "hal/carmen_log.hpp"
+#include "hal/trajectory_io.hpp"
+#include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
+#include "tools/testbed/corrupt_log.hpp"
 
-int testbed::cli::RunCorrupt(int, char**) {
-  std::fputs("testbed corrupt: not implemented yet\n", stderr);
-  return 1;
+namespace testbed::cli {
+
+int RunCorrupt(int argc, char** argv) {
+  Args args(
+      "corrupt", "testbed corrupt --log X-corrected.log --out DIR [--seed S] [--crop] [...]",
+      "Builds a benchmark case from a corrected CARMEN log as /work/shared/datasets/README.md "
+      "describes:\nthe corrected laser poses are the ground truth; the relative motion between "
+      "consecutive scans\n(rot1, trans, rot2) gets seeded Gaussian noise and a systematic error "
+      "and is integrated into\nodometry. Writes DIR/log (CARMEN, laser poses = corrupted "
+      "odometry), DIR/groundtruth.txt and\nDIR/odometry.txt (`t x y theta` lines).");
+  const CorruptOptions d;
+  args.AddOption("log", "corrected CARMEN log (FLASER/ROBOTLASER1 poses = ground truth)", "", true);
+  args.AddOption("out", "output folder (created if missing)", "", true);
+  args.AddOption("seed", "seed of the odometry noise", "1");
+  args.AddOption("a1", "rad/rad: rotation noise from rotation", "0.05");
+  args.AddOption("a2", "rad/m: rotation noise from translation", "0.02");
+  args.AddOption("a3", "m/m: translation noise from translation", "0.05");
+  args.AddOption("a4", "m/rad: translation noise from rotation", "0.01");
+  args.AddOption("trans-scale", "systematic translation factor", "1.01");
+  args.AddOption("rot-scale", "systematic rotation factor", "0.99");
+  args.AddFlag("crop", "crop scans to the central --crop-fov degrees and --crop-range metres");
+  args.AddOption("crop-fov", "degrees kept by --crop (a depth camera's field of view)", "58");
+  args.AddOption("crop-range", "metres kept by --crop; longer ranges become no return", "4");
+  args.AddOption("max-scans", "keep only the first N scans (0: all)", "0");
+  if (!args.Parse(argc, argv)) return args.exit_code();
+
+  CorruptOptions options;
+  unsigned long long seed = 0;
+  double fov_deg = 0, crop_range = 0;
+  int max_scans = 0;
+  if (!args.GetUint64("seed", &seed) || !args.GetDouble("a1", &options.a1) ||
+      !args.GetDouble("a2", &options.a2) || !args.GetDouble("a3", &options.a3) ||
+      !args.GetDouble("a4", &options.a4) || !args.GetDouble("trans-scale", &options.trans_scale) ||
+      !args.GetDouble("rot-scale", &options.rot_scale) || !args.GetDouble("crop-fov", &fov_deg) ||
+      !args.GetDouble("crop-range", &crop_range) || !args.GetInt("max-scans", &max_scans))
+    return 2;
+  if (options.a1 < 0 || options.a2 < 0 || options.a3 < 0 || options.a4 < 0 || max_scans < 0 ||
+      !(fov_deg > 0 && fov_deg <= 360) || !(crop_range > 0)) {
+    args.PrintError(
+        "noise coefficients and --max-scans must be >= 0, --crop-fov in (0, 360], "
+        "--crop-range > 0");
+    return 2;
+  }
+
+  const std::string log_path = args.Get("log"), out = args.Get("out");
+  hal::CarmenLog log;
+  std::string error;
+  if (!hal::ReadCarmenLog(log_path, &log, &error)) {
+    args.PrintError(error);
+    return 1;
+  }
+  for (const std::string& w : log.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  if (max_scans > 0 && log.scans.size() > static_cast<std::size_t>(max_scans)) {
+    log.scans.resize(static_cast<std::size_t>(max_scans));
+    log.scan_poses.resize(log.scans.size());
+    log.scan_odometry.resize(log.scans.size());
+  }
+  if (log.scans.size() < 2) {
+    args.PrintError(log_path + ": expected at least 2 laser scans (FLASER or ROBOTLASER1), found " +
+                    std::to_string(log.scans.size()));
+    return 1;
+  }
+
+  const std::vector<slam::Pose2> odometry = CorruptOdometry(log.scan_poses, options, seed);
+  hal::CarmenLog corrupted;
+  std::vector<slam::StampedPose> truth, odom;
+  for (std::size_t i = 0; i < log.scans.size(); ++i) {
+    slam::LaserScan scan = log.scans[i];
+    if (args.Flag("crop")) scan = CropScan(scan, fov_deg * M_PI / 180.0, crop_range);
+    corrupted.scans.push_back(scan);
+    corrupted.scan_odometry.push_back({scan.stamp_ns, odometry[i]});
+    corrupted.scan_poses.push_back(odometry[i]);
+    truth.push_back({scan.stamp_ns, log.scan_poses[i]});
+    odom.push_back({scan.stamp_ns, odometry[i]});
+  }
+  if (!hal::MakeDirectories(out, &error) || !hal::WriteCarmenLog(out + "/log", corrupted, &error) ||
+      !hal::WriteTrajectory(out + "/groundtruth.txt", truth, &error) ||
+      !hal::WriteTrajectory(out + "/odometry.txt", odom, &error)) {
+    args.PrintError(error);
+    return 1;
+  }
+  std::fprintf(stderr,
+               "testbed corrupt: %zu scans (%zu beams each%s), seed %llu -> %s/{log,"
+               "groundtruth.txt,odometry.txt}\n",
+               corrupted.scans.size(), corrupted.scans[0].ranges.size(),
+               args.Flag("crop") ? ", cropped" : "", seed, out.c_str());
+  return 0;
 }
+
+}  // namespace testbed::cli

@@ -1,9 +1,191 @@
-// PLACEHOLDER: replaced by the issue that implements `testbed render`.
+// `testbed render`: renders what the robot's depth camera sees in a scene, off-screen, and writes
+// DIR/depth.png (16-bit, mm), DIR/depth_color.png (colorised), DIR/color.png (RGB, registered to
+// depth) and optionally the scene's ground-truth occupancy grid (DIR/ground_truth.pgm + .yaml).
+// Every file is written atomically.
+#include <chrono>
 #include <cstdio>
+#include <random>
+#include <sstream>
 
+#include "hal/atomic_file.hpp"
+#include "hal/grid_map_io.hpp"
+#include "sim/render/depth_images.hpp"
+#include "sim/render/depth_noise.hpp"
+#include "sim/render/ground_truth_grid.hpp"
+#include "sim/render/offscreen_renderer.hpp"
+#include "sim/simulation.hpp"
+#include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
 
-int testbed::cli::RunRender(int, char**) {
-  std::fputs("testbed render: not implemented yet\n", stderr);
-  return 1;
+namespace testbed::cli {
+namespace {
+
+// "x,y,yaw" (metres, metres, radians).
+bool ParsePose(const std::string& text, double pose[3]) {
+  std::istringstream in(text);
+  char c1 = 0, c2 = 0;
+  in >> pose[0] >> c1 >> pose[1] >> c2 >> pose[2];
+  return in && c1 == ',' && c2 == ',' && (in >> std::ws).eof();
 }
+
+bool WriteOutput(const Args& args, const std::string& path, const std::string& bytes) {
+  std::string error;
+  if (!hal::WriteFileAtomically(path, bytes, &error)) {
+    args.PrintError(error);
+    return false;
+  }
+  std::printf("wrote %s\n", path.c_str());
+  return true;
+}
+
+}  // namespace
+
+int RunRender(int argc, char** argv) {
+  Args args(
+      "render",
+      "testbed render --scene FILE --out DIR [--camera NAME] [--width W --height H] [--seed S] "
+      "[--noise on|off] [--pose X,Y,YAW] [--grid]",
+      "Renders the robot camera's view of a scene off-screen (OSMesa, no display) and writes\n"
+      "DIR/depth.png (16-bit depth in mm, 0 = no return), DIR/depth_color.png (colorised depth,\n"
+      "black = no return), DIR/color.png (RGB registered to depth); prints the intrinsics. With\n"
+      "--grid also DIR/ground_truth.pgm + .yaml, the scene's occupancy in the scan's height band.");
+  args.AddOption("scene", "MJCF scene that includes the robot (e.g. scenes/restaurant.xml)", "",
+                 true);
+  args.AddOption("out", "output folder (created if missing)", "", true);
+  args.AddOption("camera", "MJCF camera to render", "xtion");
+  args.AddOption("width", "image width, pixels (Xtion: 640 or 320)", "640");
+  args.AddOption("height", "image height, pixels (Xtion: 480 or 240)", "480");
+  args.AddOption("seed", "seed of the depth noise", "1");
+  args.AddOption("noise", "structured-light depth noise: on or off", "on");
+  args.AddOption("max-range", "metres: farthest depth returned with noise on (Xtion spec 3.5)",
+                 "3.5");
+  args.AddOption("pose", "robot pose x,y,yaw (m, m, rad); default: the scene's robot_start");
+  args.AddFlag("grid", "also write the ground-truth occupancy grid");
+  args.AddOption("band-min", "metres: lowest height in the ground-truth grid", "0.05");
+  args.AddOption("band-max", "metres: highest height in the ground-truth grid", "1.2");
+  args.AddOption("resolution", "metres per cell of the ground-truth grid", "0.05");
+  if (!args.Parse(argc, argv)) return args.exit_code();
+
+  sim::OffscreenRenderer::Options render_options;
+  unsigned long long seed = 0;
+  sim::DepthNoiseOptions noise;
+  sim::GroundTruthGridOptions grid_options;
+  if (!args.GetInt("width", &render_options.width) ||
+      !args.GetInt("height", &render_options.height) || !args.GetUint64("seed", &seed) ||
+      !args.GetDouble("max-range", &noise.max_range_m) ||
+      !args.GetDouble("band-min", &grid_options.band_min_z) ||
+      !args.GetDouble("band-max", &grid_options.band_max_z) ||
+      !args.GetDouble("resolution", &grid_options.resolution)) {
+    return 2;
+  }
+  const std::string noise_mode = args.Get("noise");
+  if (noise_mode != "on" && noise_mode != "off") {
+    args.PrintError("--noise expects on or off, got '" + noise_mode + "'");
+    return 2;
+  }
+  if (const std::string why = sim::ValidateDepthNoiseOptions(noise); !why.empty()) {
+    args.PrintError("--max-range: " + why);
+    return 2;
+  }
+  double pose[3] = {0.0, 0.0, 0.0};
+  if (args.Has("pose") && !ParsePose(args.Get("pose"), pose)) {
+    args.PrintError("--pose expects x,y,yaw (e.g. 1.5,-2,0.3), got '" + args.Get("pose") + "'");
+    return 2;
+  }
+
+  sim::SimulationOptions sim_options;
+  sim_options.scene_file = args.Get("scene");
+  sim_options.camera_name = args.Get("camera");
+  std::string error;
+  std::unique_ptr<sim::Simulation> simulation = sim::Simulation::Load(sim_options, &error);
+  if (!simulation) {
+    args.PrintError(error);
+    return 1;
+  }
+  if (args.Has("pose")) simulation->SetBasePose(pose[0], pose[1], pose[2]);
+  simulation->UpdateKinematics();
+
+  auto renderer = sim::OffscreenRenderer::Create(simulation->model(), args.Get("camera"),
+                                                 render_options, &error);
+  if (!renderer) {
+    args.PrintError(sim_options.scene_file + ": " + error);
+    return 1;
+  }
+  hal::DepthFrame depth;
+  hal::ColorFrame color;
+  const auto start = std::chrono::steady_clock::now();
+  if (!renderer->Render(simulation->data(), &depth, &color, &error)) {
+    args.PrintError(error);
+    return 1;
+  }
+  const double render_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  if (noise_mode == "on") {
+    std::mt19937_64 rng(seed);
+    sim::ApplyDepthNoise(noise, &rng, &depth);
+  }
+
+  const hal::CameraIntrinsics k = renderer->Intrinsics();
+  const slam::Pose2 robot = simulation->TruePose();
+  std::printf("scene %s, camera '%s', robot at x %.3f m, y %.3f m, yaw %.4f rad\n",
+              sim_options.scene_file.c_str(), args.Get("camera").c_str(), robot.x, robot.y,
+              robot.theta);
+  std::printf("intrinsics: %dx%d fx %.3f fy %.3f cx %.2f cy %.2f (px); clip planes %.3f..%.1f m\n",
+              k.width, k.height, k.fx, k.fy, k.cx, k.cy, renderer->near_m(), renderer->far_m());
+  std::size_t valid = 0;
+  for (float z : depth.depth_m) valid += z > 0.0f;
+  std::printf(
+      "rendered in %.1f ms (first frame, includes warm-up); %zu of %zu pixels with depth "
+      "(noise %s)\n",
+      render_ms, valid, depth.depth_m.size(), noise_mode.c_str());
+
+  const std::string out = args.Get("out");
+  if (!hal::MakeDirectories(out, &error)) {
+    args.PrintError(error);
+    return 1;
+  }
+  std::string png;
+  // Encoding fails only on an inconsistent frame; writing on a missing or read-only folder.
+  auto write = [&](bool encoded, const std::string& path) {
+    if (!encoded) {
+      args.PrintError(path + ": " + error);
+      return false;
+    }
+    return WriteOutput(args, path, png);
+  };
+  const double color_max = noise_mode == "on" ? noise.max_range_m : 8.0;
+  if (!write(sim::EncodeDepthPng16(depth, &png, &error), out + "/depth.png") ||
+      !write(sim::EncodeDepthColorizedPng(depth, color_max, &png, &error),
+             out + "/depth_color.png") ||
+      !write(sim::EncodeColorPng(color, &png, &error), out + "/color.png")) {
+    return 1;
+  }
+
+  if (args.Flag("grid")) {
+    sim::GroundTruthGrid truth;
+    if (!sim::RasterizeGroundTruthGrid(simulation->model(), simulation->data(), grid_options,
+                                       &truth, &error)) {
+      args.PrintError(sim_options.scene_file + ": " + error);
+      return 1;
+    }
+    for (const std::string& name : truth.skipped_geoms) {
+      std::fprintf(stderr,
+                   "testbed render: warning: geom '%s' (mesh or height field) is not in the "
+                   "ground-truth grid\n",
+                   name.c_str());
+    }
+    if (!hal::WriteGridMap(out + "/ground_truth.pgm", out + "/ground_truth.yaml", truth.grid,
+                           &error)) {
+      args.PrintError(error);
+      return 1;
+    }
+    std::printf(
+        "wrote %s/ground_truth.pgm + .yaml: %dx%d cells of %.3f m, %d geoms in the band "
+        "%.2f..%.2f m\n",
+        out.c_str(), truth.grid.width, truth.grid.height, truth.grid.resolution,
+        truth.rasterised_geoms, grid_options.band_min_z, grid_options.band_max_z);
+  }
+  return 0;
+}
+
+}  // namespace testbed::cli

@@ -1,9 +1,195 @@
-// PLACEHOLDER: replaced by the issue that implements `testbed replay`.
-#include <cstdio>
+// `testbed replay`: runs the RBPF SLAM over a CARMEN log and writes the best particle's trajectory,
+// its map (ROS map_server PGM + YAML) and run metrics, each file atomically.
+#include <sys/resource.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+
+#include "hal/atomic_file.hpp"
+#include "hal/carmen_log.hpp"
+#include "hal/grid_map_io.hpp"
+#include "hal/options_text.hpp"
+#include "hal/text_number.hpp"
+#include "hal/trajectory_io.hpp"
+#include "slam/rbpf.hpp"
+#include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
 
-int testbed::cli::RunReplay(int, char**) {
-  std::fputs("testbed replay: not implemented yet\n", stderr);
-  return 1;
+namespace testbed::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+double PeakResidentMegabytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: ru_maxrss in kilobytes
 }
+
+// Nearest-rank percentile of `values` (sorted in place), q in [0, 1].
+double Percentile(std::vector<double>* values, double q) {
+  if (values->empty()) return 0.0;
+  std::sort(values->begin(), values->end());
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values->size())));
+  return (*values)[std::min(values->size() - 1, rank == 0 ? 0 : rank - 1)];
+}
+
+// `text` as a JSON string literal (quotes, backslashes and control characters escaped).
+std::string JsonString(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+int RunReplay(int argc, char** argv) {
+  Args args(
+      "replay",
+      "testbed replay --log FILE [--out DIR] [--particles N] [--seed S] [--threads T] "
+      "[--every-scan] [--set key=value ...]",
+      "Runs the RBPF SLAM on a CARMEN log (FLASER, ROBOTLASER1; the laser messages' odometry "
+      "drives\nthe motion model) and writes DIR/trajectory.txt (the final best particle's path, "
+      "`t x y theta`\nper processed scan), DIR/map.pgm + DIR/map.yaml (ROS map_server) and "
+      "DIR/metrics.json.");
+  args.AddOption("log", "CARMEN log to replay", "", true);
+  args.AddOption("out", "output folder (created if missing)", "out/replay");
+  args.AddOption("particles", "number of particles (overrides --set particles=...)");
+  args.AddOption("seed", "seed of the filter's random streams", "1");
+  args.AddOption("threads", "worker threads (results do not depend on it)", "2");
+  args.AddFlag("every-scan", "process every scan (update_every_scan=true)");
+  args.AddRepeated("set", "SLAM option key=value (slam/rbpf_options.hpp; GMapping aliases too)");
+  args.AddOption("flaser-max-range", "metres: FLASER ranges at or above this are no return", "80");
+  if (!args.Parse(argc, argv)) return args.exit_code();
+
+  slam::RbpfOptions options;
+  std::string error;
+  unsigned long long seed = 0;
+  int threads = 0;
+  hal::CarmenReadOptions read_options;
+  if (!args.GetUint64("seed", &seed) || !args.GetInt("threads", &threads) ||
+      !args.GetDouble("flaser-max-range", &read_options.flaser_max_range))
+    return 2;
+  if (!hal::ApplyRbpfOptionAssignments(args.GetAll("set"), "--set", &options, &error)) {
+    args.PrintError(error);
+    return 2;
+  }
+  if (args.Has("particles") && !args.GetInt("particles", &options.particles)) return 2;
+  if (args.Flag("every-scan")) options.update_every_scan = true;
+  if (threads < 1 || !(read_options.flaser_max_range > 0)) {
+    args.PrintError("--threads must be >= 1 and --flaser-max-range > 0");
+    return 2;
+  }
+  if (!hal::ValidateRbpfOptions(options, &error)) {
+    args.PrintError(error);
+    return 2;
+  }
+
+  const std::string log_path = args.Get("log"), out = args.Get("out");
+  const Clock::time_point read_start = Clock::now();
+  hal::CarmenLog log;
+  if (!hal::ReadCarmenLog(log_path, &log, &error, read_options)) {
+    args.PrintError(error);
+    return 1;
+  }
+  const double read_s = Seconds(Clock::now() - read_start);
+  const std::size_t shown = std::min<std::size_t>(log.warnings.size(), 10);
+  for (std::size_t i = 0; i < shown; ++i)
+    std::fprintf(stderr, "warning: %s\n", log.warnings[i].c_str());
+  if (log.warnings.size() > shown)
+    std::fprintf(stderr, "warning: ... and %zu more malformed lines\n",
+                 log.warnings.size() - shown);
+  if (log.scans.empty()) {
+    args.PrintError(log_path + ": no laser scans (FLASER or ROBOTLASER1) in " +
+                    std::to_string(log.lines) + " lines");
+    return 1;
+  }
+  if (!hal::MakeDirectories(out, &error)) {
+    args.PrintError(error);
+    return 1;
+  }
+
+  // Peak RSS before the filter exists (program, shared libraries, the log in memory): what the
+  // filter adds is peak_rss_mb minus this.
+  const double baseline_mb = PeakResidentMegabytes();
+  std::vector<double> update_ms;
+  std::vector<slam::StampedPose> trajectory;
+  slam::ProbabilityGrid map;
+  double run_s = 0.0, n_eff = 0.0;
+  int processed = 0, resamplings = 0;
+  try {
+    slam::RbpfSlam slam(options, seed, threads);
+    const Clock::time_point run_start = Clock::now();
+    const std::size_t step = std::max<std::size_t>(1, log.scans.size() / 10);
+    for (std::size_t i = 0; i < log.scans.size(); ++i) {
+      const Clock::time_point t0 = Clock::now();
+      const bool updated = slam.AddScan(log.scans[i], log.scan_odometry[i]);
+      if (updated) update_ms.push_back(1e3 * Seconds(Clock::now() - t0));
+      if ((i + 1) % step == 0 || i + 1 == log.scans.size()) {
+        std::fprintf(stderr, "testbed replay: %zu / %zu scans, %d updates, N_eff %.1f\n", i + 1,
+                     log.scans.size(), slam.ProcessedScans(), slam.EffectiveSampleSize());
+      }
+    }
+    trajectory = slam.BestTrajectory();
+    map = slam.BestMap();
+    run_s = Seconds(Clock::now() - run_start);
+    processed = slam.ProcessedScans();
+    resamplings = slam.Resamplings();
+    n_eff = slam.EffectiveSampleSize();
+  } catch (const std::exception& e) {
+    args.PrintError(std::string("SLAM failed: ") + e.what());
+    return 1;
+  }
+
+  double mean_ms = 0.0;
+  for (const double ms : update_ms) mean_ms += ms;
+  if (!update_ms.empty()) mean_ms /= static_cast<double>(update_ms.size());
+  const double p95_ms = Percentile(&update_ms, 0.95);
+  const double peak_mb = PeakResidentMegabytes();
+  using hal::FormatDouble;
+  const std::string metrics =
+      "{\n  \"log\": " + JsonString(log_path) +
+      ",\n  \"particles\": " + std::to_string(options.particles) +
+      ",\n  \"threads\": " + std::to_string(threads) + ",\n  \"seed\": " + std::to_string(seed) +
+      ",\n  \"update_every_scan\": " + (options.update_every_scan ? "true" : "false") +
+      ",\n  \"scans_read\": " + std::to_string(log.scans.size()) +
+      ",\n  \"scans_processed\": " + std::to_string(processed) +
+      ",\n  \"malformed_lines\": " + std::to_string(log.warnings.size()) +
+      ",\n  \"read_seconds\": " + FormatDouble(read_s) +
+      ",\n  \"wall_seconds\": " + FormatDouble(run_s) +
+      ",\n  \"update_ms_mean\": " + FormatDouble(mean_ms) +
+      ",\n  \"update_ms_p95\": " + FormatDouble(p95_ms) +
+      ",\n  \"peak_rss_mb\": " + FormatDouble(peak_mb) +
+      ",\n  \"baseline_rss_mb\": " + FormatDouble(baseline_mb) +
+      ",\n  \"resamplings\": " + std::to_string(resamplings) +
+      ",\n  \"final_n_eff\": " + FormatDouble(n_eff) + "\n}\n";
+  if (!hal::WriteTrajectory(out + "/trajectory.txt", trajectory, &error) ||
+      !hal::WriteGridMap(out + "/map.pgm", out + "/map.yaml", map, &error) ||
+      !hal::WriteFileAtomically(out + "/metrics.json", metrics, &error)) {
+    args.PrintError(error);
+    return 1;
+  }
+  std::fprintf(stderr,
+               "testbed replay: %d of %zu scans processed in %.2f s (%.2f ms mean, %.2f ms p95 per "
+               "update), peak %.0f MB -> %s/{trajectory.txt,map.pgm,map.yaml,metrics.json}\n",
+               processed, log.scans.size(), run_s, mean_ms, p95_ms, peak_mb, out.c_str());
+  return 0;
+}
+
+}  // namespace testbed::cli

@@ -1,0 +1,149 @@
+#include "hal/mapping_loop.hpp"
+
+#include <chrono>
+#include <exception>
+
+namespace testbed::hal {
+namespace {
+
+using SteadyClock = std::chrono::steady_clock;
+
+double Seconds(SteadyClock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+}  // namespace
+
+DeviceScanSource::DeviceScanSource(DepthCamera* camera, Base* base, Gyro* gyro,
+                                   const RobotGeometry& geometry, const DepthToScanOptions& scan,
+                                   const OdometryOptions& odometry, GroundTruthFn ground_truth)
+    : camera_(camera),
+      base_(base),
+      gyro_(gyro),
+      scan_options_(scan),
+      mount_(geometry.camera),
+      odometry_(geometry.wheels, odometry),
+      ground_truth_(std::move(ground_truth)) {}
+
+bool DeviceScanSource::GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const {
+  return ground_truth_ && ground_truth_(stamp_ns, pose);
+}
+
+ReadStatus DeviceScanSource::Next(slam::LaserScan* scan, slam::OdometryReading* odometry) {
+  for (;;) {
+    const ReadStatus status = camera_->Read(&frame_, nullptr);
+    if (status == ReadStatus::kError) {
+      error_ = "camera: " + camera_->LastError();
+      return status;
+    }
+    if (status == ReadStatus::kEndOfStream) return status;
+    ++stats_.frames;
+    // Gyro first: the odometry interpolates the gyro heading at the encoder stamps.
+    if (gyro_) {
+      gyros_.clear();
+      if (gyro_->Read(frame_.stamp_ns, &gyros_) == ReadStatus::kError) {
+        error_ = "gyro: " + gyro_->LastError();
+        return ReadStatus::kError;
+      }
+      for (const GyroSample& g : gyros_) {
+        if (!odometry_.AddGyro(g)) {
+          error_ = "gyro: " + odometry_.LastError();
+          return ReadStatus::kError;
+        }
+      }
+      stats_.gyro_samples += static_cast<std::int64_t>(gyros_.size());
+    }
+    encoders_.clear();
+    if (base_->ReadEncoders(frame_.stamp_ns, &encoders_) == ReadStatus::kError) {
+      error_ = "base: " + base_->LastError();
+      return ReadStatus::kError;
+    }
+    for (const WheelEncoderSample& e : encoders_) {
+      if (!odometry_.AddEncoders(e)) {
+        error_ = "base: " + odometry_.LastError();
+        return ReadStatus::kError;
+      }
+    }
+    stats_.encoder_samples += static_cast<std::int64_t>(encoders_.size());
+    stats_.gyro_intervals = odometry_.gyro_intervals();
+    stats_.wheel_intervals = odometry_.wheel_intervals();
+    if (!odometry_.has_encoders()) {
+      ++stats_.frames_without_odometry;  // the motion model needs a first odometry reading
+      continue;
+    }
+    if (!converter_) {
+      const CameraIntrinsics k = camera_->Intrinsics();
+      if (k.width < 2 || k.height < 1 || !(k.fx > 0) || !(k.fy > 0)) {
+        error_ = "camera: impossible intrinsics " + std::to_string(k.width) + "x" +
+                 std::to_string(k.height);
+        return ReadStatus::kError;
+      }
+      converter_ = std::make_unique<DepthToScan>(scan_options_, mount_, k);
+    }
+    std::string why;
+    if (!converter_->Convert(frame_, scan, &why)) {
+      error_ = "camera: " + why;
+      return ReadStatus::kError;
+    }
+    *odometry = odometry_.Reading(frame_.stamp_ns);
+    return ReadStatus::kOk;
+  }
+}
+
+bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
+                const MappingOptions& options, const std::function<bool()>& should_stop,
+                MappingResult* result, std::string* error) {
+  *result = MappingResult{};
+  const SteadyClock::time_point start = SteadyClock::now();
+  bool ok = true;
+  try {
+    slam::RbpfSlam slam(slam_options, options.seed, options.threads);
+    slam::LaserScan scan;
+    slam::OdometryReading odometry;
+    std::int64_t first_stamp = 0, last_stamp = 0;
+    for (;;) {
+      if (should_stop && should_stop()) {
+        result->stopped = true;
+        break;
+      }
+      const ReadStatus status = source->Next(&scan, &odometry);
+      if (status == ReadStatus::kEndOfStream) break;
+      if (status == ReadStatus::kError) {
+        *error = source->LastError();
+        ok = false;
+        break;
+      }
+      if (result->scans_read == 0) first_stamp = scan.stamp_ns;
+      last_stamp = scan.stamp_ns;
+      const double sensor_s = (last_stamp - first_stamp) * 1e-9;
+      if (options.duration_s > 0.0 && sensor_s > options.duration_s) {
+        result->stopped = true;
+        break;
+      }
+      ++result->scans_read;
+      const SteadyClock::time_point t0 = SteadyClock::now();
+      if (slam.AddScan(scan, odometry)) {
+        result->update_ms.push_back(1e3 * Seconds(SteadyClock::now() - t0));
+        result->odometry.push_back({scan.stamp_ns, odometry.pose});
+        slam::Pose2 truth;
+        if (source->GroundTruthAt(scan.stamp_ns, &truth))
+          result->ground_truth.push_back({scan.stamp_ns, truth});
+      }
+      result->sensor_seconds = sensor_s;
+      if (options.progress) options.progress(result->scans_read, slam.ProcessedScans(), sensor_s);
+    }
+    result->trajectory = slam.BestTrajectory();
+    if (result->scans_read > 0) result->map = slam.BestMap();
+    result->scans_processed = slam.ProcessedScans();
+    result->resamplings = slam.Resamplings();
+    result->final_n_eff = slam.EffectiveSampleSize();
+  } catch (const std::exception& e) {
+    *error = std::string("SLAM failed: ") + e.what();
+    ok = false;
+  }
+  // Ground truth only counts when every processed scan has it (else it cannot be compared by
+  // index).
+  if (result->ground_truth.size() != result->trajectory.size()) result->ground_truth.clear();
+  result->wall_seconds = Seconds(SteadyClock::now() - start);
+  return ok;
+}
+
+}  // namespace testbed::hal

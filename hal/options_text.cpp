@@ -1,0 +1,89 @@
+#include "hal/options_text.hpp"
+
+#include <type_traits>
+
+#include "hal/text_number.hpp"
+#include "slam/rbpf_options_fields.hpp"
+
+namespace testbed::hal {
+namespace {
+
+bool ParseValue(const std::string& text, int* out) {
+  long long v = 0;
+  if (!ParseInt(text, &v) || v < -2147483647LL || v > 2147483647LL) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+bool ParseValue(const std::string& text, double* out) { return ParseFiniteDouble(text, out); }
+bool ParseValue(const std::string& text, bool* out) {
+  if (text == "true" || text == "1") {
+    *out = true;
+  } else if (text == "false" || text == "0") {
+    *out = false;
+  } else {
+    return false;
+  }
+  return true;
+}
+const char* TypeName(int*) { return "an integer"; }
+const char* TypeName(double*) { return "a number"; }
+const char* TypeName(bool*) { return "true or false"; }
+
+}  // namespace
+
+bool SetRbpfOption(const std::string& key, const std::string& value, slam::RbpfOptions* options,
+                   std::string* error) {
+  bool found = false, parsed = false;
+  const char* expected = "";
+  slam::VisitRbpfOptions(*options, [&](const char* name, auto& field) {
+    if (found || key != name) return;
+    found = true;
+    std::remove_reference_t<decltype(field)> v{};
+    expected = TypeName(&v);
+    parsed = ParseValue(value, &v);
+    if (parsed) field = v;
+  });
+  if (!found) {
+    *error = "unknown SLAM option '" + key + "'";
+    return false;
+  }
+  if (!parsed) {
+    *error = "SLAM option '" + key + "' expects " + expected + ", got '" + value + "'";
+    return false;
+  }
+  return true;
+}
+
+bool ApplyRbpfOptionAssignments(const std::vector<std::string>& assignments,
+                                const std::string& origin, slam::RbpfOptions* options,
+                                std::string* error) {
+  for (const std::string& a : assignments) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      *error = origin + " '" + a + "': expected key=value";
+      return false;
+    }
+    if (!SetRbpfOption(a.substr(0, eq), a.substr(eq + 1), options, error)) {
+      *error = origin + " '" + a + "': " + *error;
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ValidateRbpfOptions(const slam::RbpfOptions& options, std::string* error) {
+  // The filter owns the rules (slam/rbpf_options.hpp); this only turns them into an error message.
+  const std::string problem = slam::RbpfOptionsError(options);
+  if (problem.empty()) return true;
+  *error = "SLAM option " + problem;
+  return false;
+}
+
+std::vector<std::string> RbpfOptionKeys() {
+  std::vector<std::string> keys;
+  slam::RbpfOptions o;
+  slam::VisitRbpfOptions(o, [&](const char* name, auto&) { keys.emplace_back(name); });
+  return keys;
+}
+
+}  // namespace testbed::hal

@@ -1,0 +1,31 @@
+// RbpfOptions from text: `key=value` assignments (`testbed replay --set`, robot files), through the
+// field table in slam/rbpf_options_fields.hpp, so every option (and its GMapping alias) is
+// settable.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "slam/rbpf_options.hpp"
+
+namespace testbed::hal {
+
+/// Sets option `key` to `value` (int: decimal integer; double: decimal number; bool:
+/// true/false/1/0). Returns false with `*error` naming the key when the key is unknown or the value
+/// cannot be read as the option's type; `options` is unchanged then.
+bool SetRbpfOption(const std::string& key, const std::string& value, slam::RbpfOptions* options,
+                   std::string* error);
+
+/// Applies "key=value" strings in order. `origin` (e.g. "--set") prefixes error messages.
+bool ApplyRbpfOptionAssignments(const std::vector<std::string>& assignments,
+                                const std::string& origin, slam::RbpfOptions* options,
+                                std::string* error);
+
+/// Checks values no filter can run with (slam::RbpfOptionsError: particles < 1, resolution <= 0,
+/// ...). Returns false with `*error` naming the first offending key.
+bool ValidateRbpfOptions(const slam::RbpfOptions& options, std::string* error);
+
+/// Every key SetRbpfOption accepts, in table order (for help texts and error messages).
+std::vector<std::string> RbpfOptionKeys();
+
+}  // namespace testbed::hal

@@ -1,0 +1,410 @@
+#include "hal/robot_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "hal/options_text.hpp"
+#include "hal/text_number.hpp"
+
+namespace testbed::hal {
+namespace {
+
+std::string DirectoryOf(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
+}
+
+bool Fail(const ConfigEntry& e, const std::string& what, std::string* error) {
+  *error = e.Where() + ": " + what;
+  return false;
+}
+
+bool ReadDouble(const ConfigEntry& e, double* out, std::string* error) {
+  if (!ParseFiniteDouble(e.value, out))
+    return Fail(e, "expected a number, got '" + e.value + "'", error);
+  return true;
+}
+
+bool ReadInt(const ConfigEntry& e, int* out, std::string* error) {
+  long long v = 0;
+  if (!ParseInt(e.value, &v) || v < -2147483647LL || v > 2147483647LL)
+    return Fail(e, "expected an integer, got '" + e.value + "'", error);
+  *out = static_cast<int>(v);
+  return true;
+}
+
+bool ReadBool(const ConfigEntry& e, bool* out, std::string* error) {
+  if (e.value == "true" || e.value == "1") {
+    *out = true;
+  } else if (e.value == "false" || e.value == "0") {
+    *out = false;
+  } else {
+    return Fail(e, "expected true or false, got '" + e.value + "'", error);
+  }
+  return true;
+}
+
+// Flattens nested maps into dotted keys. Every leaf must be a scalar.
+bool Flatten(const YAML::Node& node, const std::string& prefix, const std::string& path,
+             const std::string& base_dir, std::vector<ConfigEntry>* entries,
+             std::set<std::string>* seen, std::string* error) {
+  for (const auto& item : node) {
+    const int line = item.first.Mark().line + 1;
+    if (!item.first.IsScalar()) {
+      *error = path + ":" + std::to_string(line) + ": expected a key (a plain word)";
+      return false;
+    }
+    const std::string key = prefix + item.first.Scalar();
+    ConfigEntry e{key, "", path, line, base_dir};
+    if (!seen->insert(key).second) return Fail(e, "given twice", error);
+    const YAML::Node& value = item.second;
+    if (key == "sim") {
+      if (!value.IsMap()) return Fail(e, "expected a section (the simulation's settings)", error);
+      e.value = "<section>";
+      entries->push_back(e);  // kept as a node, see ParseRobotConfig
+    } else if (value.IsMap()) {
+      if (!Flatten(value, key + ".", path, base_dir, entries, seen, error)) return false;
+    } else if (value.IsScalar()) {
+      e.value = value.Scalar();
+      entries->push_back(e);
+    } else if (value.IsSequence()) {
+      return Fail(e, "expected a single value or a section, got a list", error);
+    } else {
+      return Fail(e, "has no value", error);
+    }
+  }
+  return true;
+}
+
+bool ParseBackend(const ConfigEntry& e, const std::string& device, Backend* out,
+                  std::string* error) {
+  const std::map<std::string, std::set<std::string>> allowed = {
+      {"camera", {"sim", "openni2", "replay"}},
+      {"base", {"sim", "kobuki", "replay"}},
+      {"gyro", {"sim", "kobuki", "replay", "none"}}};
+  const auto& names = allowed.at(device);
+  if (!names.count(e.value)) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    return Fail(e, "unknown backend '" + e.value + "' (expected one of: " + list + ")", error);
+  }
+  *out = e.value == "sim"       ? Backend::kSim
+         : e.value == "openni2" ? Backend::kOpenNi2
+         : e.value == "kobuki"  ? Backend::kKobuki
+         : e.value == "replay"  ? Backend::kReplay
+                                : Backend::kNone;
+  return true;
+}
+
+// Setters of the typed sections, by key relative to the section.
+using Setter = std::function<bool(const ConfigEntry&, std::string*)>;
+
+std::map<std::string, Setter> TypedSetters(RobotConfig* c, std::set<std::string>* geometry_keys) {
+  std::map<std::string, Setter> s;
+  const auto number = [&s, geometry_keys](const std::string& key, double* field, bool geometry) {
+    s[key] = [field, geometry_keys, key, geometry](const ConfigEntry& e, std::string* error) {
+      if (geometry) geometry_keys->insert(key);
+      return ReadDouble(e, field, error);
+    };
+  };
+  const auto integer = [&s](const std::string& key, int* field) {
+    s[key] = [field](const ConfigEntry& e, std::string* error) { return ReadInt(e, field, error); };
+  };
+  number("geometry.wheel_radius", &c->geometry.wheels.wheel_radius, true);
+  number("geometry.track_width", &c->geometry.wheels.track_width, true);
+  number("geometry.ticks_per_revolution", &c->geometry.wheels.ticks_per_revolution, true);
+  number("geometry.camera.x", &c->geometry.camera.x, true);
+  number("geometry.camera.y", &c->geometry.camera.y, true);
+  number("geometry.camera.z", &c->geometry.camera.z, true);
+  number("geometry.camera.roll", &c->geometry.camera.roll, true);
+  number("geometry.camera.pitch", &c->geometry.camera.pitch, true);
+  number("geometry.camera.yaw", &c->geometry.camera.yaw, true);
+  s["scan.mode"] = [c](const ConfigEntry& e, std::string* error) {
+    return ParseScanMode(e.value, &c->scan.mode) ||
+           Fail(e, "expected 'band' or 'row', got '" + e.value + "'", error);
+  };
+  integer("scan.beams", &c->scan.beams);
+  number("scan.range_min", &c->scan.range_min, false);
+  number("scan.range_max", &c->scan.range_max, false);
+  integer("scan.scan_height", &c->scan.scan_height);
+  number("scan.band_min_z", &c->scan.band_min_z, false);
+  number("scan.band_max_z", &c->scan.band_max_z, false);
+  integer("scan.band_row_step", &c->scan.band_row_step);
+  s["odometry.use_gyro"] = [c](const ConfigEntry& e, std::string* error) {
+    return ReadBool(e, &c->odometry.use_gyro, error);
+  };
+  s["odometry.gyro_source"] = [c](const ConfigEntry& e, std::string* error) {
+    return ParseGyroSource(e.value, &c->odometry.gyro_source) ||
+           Fail(e, "expected auto, rate or angle, got '" + e.value + "'", error);
+  };
+  number("odometry.gyro_scale", &c->odometry.gyro_scale, false);
+  number("odometry.gyro_bias", &c->odometry.gyro_bias, false);
+  number("odometry.gyro_max_gap", &c->odometry.gyro_max_gap, false);
+  s["replay.format"] = [c](const ConfigEntry& e, std::string* error) {
+    if (e.value == "auto") {
+      c->replay.format = ReplayFormat::kAuto;
+    } else if (e.value == "recording") {
+      c->replay.format = ReplayFormat::kRecording;
+    } else if (e.value == "carmen") {
+      c->replay.format = ReplayFormat::kCarmen;
+    } else {
+      return Fail(e, "expected auto, recording or carmen, got '" + e.value + "'", error);
+    }
+    return true;
+  };
+  s["replay.file"] = [c](const ConfigEntry& e, std::string* error) {
+    if (e.value.empty()) return Fail(e, "expected a file name", error);
+    c->replay.file = e;
+    return true;
+  };
+  s["replay.ground_truth"] = [c](const ConfigEntry& e, std::string* error) {
+    if (e.value.empty()) return Fail(e, "expected a trajectory file name", error);
+    c->replay.ground_truth = e;
+    return true;
+  };
+  s["name"] = [c](const ConfigEntry& e, std::string*) {
+    c->name = e.value;
+    return true;
+  };
+  return s;
+}
+
+// The entry of `key` if the file or an override gave it (for the line of a validation error).
+const ConfigEntry* Find(const std::vector<ConfigEntry>& entries, const std::string& key) {
+  for (const ConfigEntry& e : entries)
+    if (e.key == key) return &e;
+  return nullptr;
+}
+
+// A validator's message starts with the offending field's name: point at its line when it was
+// given.
+bool ValidationError(const std::vector<ConfigEntry>& entries, const std::string& path,
+                     const std::string& section, const std::string& message, std::string* error) {
+  const std::string field = message.substr(0, message.find(' '));
+  if (const ConfigEntry* e = Find(entries, section + "." + field)) return Fail(*e, message, error);
+  *error = path + ": " + section + ": " + message;
+  return false;
+}
+
+}  // namespace
+
+const char* BackendName(Backend backend) {
+  switch (backend) {
+    case Backend::kNone:
+      return "none";
+    case Backend::kSim:
+      return "sim";
+    case Backend::kOpenNi2:
+      return "openni2";
+    case Backend::kKobuki:
+      return "kobuki";
+    case Backend::kReplay:
+      return "replay";
+  }
+  return "?";
+}
+
+std::string ConfigEntry::Where() const {
+  if (line == 0) return origin + " " + key;
+  return origin + ":" + std::to_string(line) + ": key '" + key + "'";
+}
+
+std::string ConfigEntry::Name() const {
+  const auto dot = key.find_last_of('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+std::string ConfigEntry::Path() const {
+  if (value.empty() || value[0] == '/' || base_dir.empty()) return value;
+  return base_dir + "/" + value;
+}
+
+bool ParseRobotConfig(const std::string& text, const std::string& path,
+                      const std::vector<std::string>& overrides, RobotConfig* config,
+                      std::string* error) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    *error = path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg;
+    return false;
+  }
+  if (!root.IsMap()) {
+    *error = path + ": expected a robot description (a YAML map of sections), see robots/README.md";
+    return false;
+  }
+  std::vector<ConfigEntry> entries;
+  std::set<std::string> seen;
+  if (!Flatten(root, "", path, DirectoryOf(path), &entries, &seen, error)) return false;
+  RobotConfig c;
+  c.path = path;
+  if (const YAML::Node& const_root = root; const_root["sim"]) {
+    c.sim = const_root["sim"];  // keeps the marks (lines) for the simulation's error messages
+    c.has_sim = true;
+    c.sim_base_dir = DirectoryOf(path);
+  }
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      *error = "--set " + o + ": expected KEY=VALUE";
+      return false;
+    }
+    std::string key = o.substr(0, eq);
+    if (key.find('.') == std::string::npos) key = "slam." + key;
+    ConfigEntry e{key, o.substr(eq + 1), "--set", 0, ""};
+    if (key.rfind("sim.", 0) == 0) {
+      // Into the simulation's node, creating sections on the way; relative paths are then relative
+      // to the robot file's folder (the node has one anchor).
+      if (!c.has_sim) {
+        c.has_sim = true;
+        c.sim = YAML::Node(YAML::NodeType::Map);
+        c.sim_base_dir = DirectoryOf(path);
+      }
+      std::vector<std::string> parts;
+      for (size_t start = 4, dot; start <= key.size(); start = dot + 1) {
+        dot = key.find('.', start);
+        if (dot == std::string::npos) dot = key.size();
+        parts.push_back(key.substr(start, dot - start));
+      }
+      YAML::Node node = c.sim;
+      for (size_t i = 0; i + 1 < parts.size(); ++i) {
+        if (!node[parts[i]] || !node[parts[i]].IsMap())
+          node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+        node.reset(node[parts[i]]);
+      }
+      node[parts.back()] = e.value;
+      e.value = "<section>";
+      e.key = "sim";
+    }
+    bool replaced = false;
+    for (ConfigEntry& old : entries) {
+      if (old.key == e.key) {
+        old = e;
+        replaced = true;
+      }
+    }
+    if (!replaced) entries.push_back(e);
+  }
+
+  std::set<std::string> geometry_keys;
+  const auto setters = TypedSetters(&c, &geometry_keys);
+  std::set<std::string> sections_used;
+  for (const ConfigEntry& e : entries) {
+    const std::string section = e.key.substr(0, e.key.find('.'));
+    const std::string rest = e.key.size() > section.size() ? e.key.substr(section.size() + 1) : "";
+    sections_used.insert(section);
+    if (const auto it = setters.find(e.key); it != setters.end()) {
+      if (!it->second(e, error)) return false;
+    } else if (section == "camera" || section == "base" || section == "gyro") {
+      DeviceConfig& d = section == "camera" ? c.camera : section == "base" ? c.base : c.gyro;
+      if (rest == "backend") {
+        if (!ParseBackend(e, section, &d.backend, error)) return false;
+        d.backend_entry = e;
+      } else if (!rest.empty()) {
+        d.entries.push_back(e);
+      } else {
+        return Fail(e, "expected a section with a 'backend' key", error);
+      }
+    } else if (e.key == "sim") {
+      // kept as c.sim
+    } else if (section == "slam" && !rest.empty()) {
+      std::string why;
+      if (!SetRbpfOption(rest, e.value, &c.slam, &why)) return Fail(e, why, error);
+    } else {
+      return Fail(e,
+                  "unknown key (sections: name, geometry, camera, base, gyro, sim, replay, scan, "
+                  "odometry, slam)",
+                  error);
+    }
+  }
+
+  // Devices: all three named; replay is all-or-nothing (one recording feeds every device).
+  for (const auto* d : {&c.camera, &c.base, &c.gyro}) {
+    if (d->backend == Backend::kNone && d->backend_entry.key.empty()) {
+      const char* device = d == &c.camera ? "camera" : d == &c.base ? "base" : "gyro";
+      *error = path + ": missing key '" + device + ".backend' (say which backend serves the " +
+               device + (d == &c.gyro ? "; 'none' when the robot has no gyro)" : ")");
+      return false;
+    }
+  }
+  const bool replay = c.camera.backend == Backend::kReplay || c.base.backend == Backend::kReplay ||
+                      c.gyro.backend == Backend::kReplay;
+  if (replay) {
+    for (const auto* d : {&c.camera, &c.base, &c.gyro}) {
+      if (d->backend != Backend::kReplay && d->backend != Backend::kNone)
+        return Fail(d->backend_entry,
+                    "a replayed robot replays every device (use 'replay', or 'none' for the gyro)",
+                    error);
+    }
+    if (c.replay.file.key.empty()) {
+      *error = path + ": missing key 'replay.file' (the recording or CARMEN log to replay)";
+      return false;
+    }
+  } else if (sections_used.count("replay")) {
+    for (const ConfigEntry& e : entries)
+      if (e.key.rfind("replay.", 0) == 0)
+        return Fail(e, "no device uses the replay backend", error);
+  }
+  const bool sim = c.camera.backend == Backend::kSim || c.base.backend == Backend::kSim ||
+                   c.gyro.backend == Backend::kSim;
+  if (!sim && c.has_sim) {
+    *error = path + ": a 'sim' section is given but no device uses the sim backend";
+    return false;
+  }
+
+  // Geometry: all or nothing (the backend factory checks that a backend knows it when it is
+  // absent).
+  c.has_geometry = !geometry_keys.empty();
+  if (c.has_geometry) {
+    for (const char* key : {"geometry.wheel_radius", "geometry.track_width",
+                            "geometry.ticks_per_revolution", "geometry.camera.z"}) {
+      if (!geometry_keys.count(key)) {
+        *error = path + ": missing key '" + key +
+                 "' (a geometry section states at least wheel_radius, "
+                 "track_width, ticks_per_revolution and camera.z)";
+        return false;
+      }
+    }
+  }
+  std::string why = ValidateOdometry(c.geometry.wheels, c.odometry);
+  if (!why.empty()) {
+    const bool geometric = why.rfind("wheel_radius", 0) == 0 || why.rfind("track_width", 0) == 0 ||
+                           why.rfind("ticks_per_revolution", 0) == 0;
+    return ValidationError(entries, path, geometric ? "geometry" : "odometry", why, error);
+  }
+  why = ValidateDepthToScanOptions(c.scan);
+  if (!why.empty()) return ValidationError(entries, path, "scan", why, error);
+  if (!ValidateRbpfOptions(c.slam, &why)) {
+    for (const ConfigEntry& e : entries) {
+      if (e.key.rfind("slam.", 0) == 0 && why.find(e.Name()) != std::string::npos)
+        return Fail(e, why, error);
+    }
+    *error = path + ": slam: " + why;
+    return false;
+  }
+  *config = std::move(c);
+  return true;
+}
+
+bool LoadRobotConfig(const std::string& path, const std::vector<std::string>& overrides,
+                     RobotConfig* config, std::string* error) {
+  std::ifstream in(path);
+  if (!in) {
+    *error = path + ": cannot open the robot file";
+    return false;
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  if (in.bad()) {
+    *error = path + ": cannot read the robot file";
+    return false;
+  }
+  return ParseRobotConfig(text.str(), path, overrides, config, error);
+}
+
+}  // namespace testbed::hal

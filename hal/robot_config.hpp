@@ -1,0 +1,113 @@
+// Robot files (`robots/*.yaml`): which backend serves each device, the robot's geometry, the scan
+// conversion, odometry and SLAM options. One file picks simulation, real hardware or a recording;
+// the mapping code is the same for all.
+//
+//   name: my-robot                     # free text
+//   geometry:                          # all of wheel_radius, track_width, ticks_per_revolution
+//     wheel_radius: 0.035              #   and camera.z, or none: then the backend must know it
+//     track_width: 0.23                #   (simulation, recording); given, it is what the odometry
+//     ticks_per_revolution: 2578.33    #   believes (a recording's is overridden); metres
+//     camera: {x: 0.1, y: 0.0, z: 0.45, roll: 0.0, pitch: 0.0, yaw: 0.0}   # m, rad; x y roll
+//                                      #   pitch yaw default to 0
+//   camera: {backend: sim | openni2 | replay, ...backend keys}
+//   base:   {backend: sim | kobuki | replay, ...backend keys}
+//   gyro:   {backend: sim | kobuki | replay | none, ...backend keys}
+//   sim:    {...}                      # the simulation backend's section (sim/sim_config.hpp)
+//   replay: {file: PATH, format: auto | recording | carmen, ground_truth: PATH}
+//   scan:   {mode: band | row, beams, range_min, range_max, scan_height, band_min_z, band_max_z,
+//            band_row_step}            # hal::DepthToScanOptions
+//   odometry: {use_gyro, gyro_source: auto | rate | angle, gyro_scale, gyro_bias, gyro_max_gap}
+//   slam:     {particles: 30, ...}     # any slam::RbpfOptions key (hal/options_text.hpp)
+//
+// Keys a backend understands are not known here (hal does not see the backends): they are kept as
+// entries with their file and line (the `sim` section as its YAML node), and the backend factory
+// (tools/testbed/robot_factory.cpp) rejects the ones it does not know. Everything else unknown,
+// duplicated, missing or impossible is an error "FILE:LINE: key 'section.key': what was expected".
+// Relative paths in a file are relative to the file's folder; in a `--set` override, to the working
+// directory (but `--set sim.*` values join the sim section, whose paths are relative to the robot
+// file's folder).
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "hal/depth_to_scan.hpp"
+#include "hal/odometry.hpp"
+#include "slam/rbpf_options.hpp"
+
+namespace testbed::hal {
+
+/// What the odometry and the scan conversion need to know about the robot's body.
+struct RobotGeometry {
+  WheelGeometry wheels;
+  CameraMount camera;
+};
+
+enum class Backend { kNone, kSim, kOpenNi2, kKobuki, kReplay };
+const char* BackendName(Backend backend);
+
+/// One `key: value` of a robot file (or a `--set section.key=value` override).
+struct ConfigEntry {
+  std::string key;       ///< full dotted key, e.g. "camera.uri"
+  std::string value;     ///< the scalar as written
+  std::string origin;    ///< the file's path, or "--set"
+  int line = 0;          ///< 1-based line in the file; 0 for --set
+  std::string base_dir;  ///< folder relative paths in this value are relative to
+  /// "FILE:LINE: key 'KEY'" (or "--set KEY") for error messages.
+  std::string Where() const;
+  /// The last component of the key ("uri" for "camera.uri").
+  std::string Name() const;
+  /// `value` as a path: unchanged when absolute or empty, else joined to base_dir.
+  std::string Path() const;
+};
+
+/// A device's backend and the keys only that backend understands.
+struct DeviceConfig {
+  Backend backend = Backend::kNone;
+  ConfigEntry backend_entry;         ///< where the backend was named
+  std::vector<ConfigEntry> entries;  ///< the section's other keys, in file order
+};
+
+enum class ReplayFormat { kAuto, kRecording, kCarmen };
+
+struct ReplayConfig {
+  ConfigEntry file;  ///< the recording or CARMEN log (file.Path())
+  ReplayFormat format =
+      ReplayFormat::kAuto;  ///< auto: a testbed recording by its magic, else CARMEN
+  /// Optional trajectory file (`t x y theta`, hal/trajectory_io.hpp) of the true poses of a CARMEN
+  /// log's scans (e.g. the groundtruth.txt of `testbed corrupt`): the run then reports the ATE.
+  ConfigEntry ground_truth;
+};
+
+struct RobotConfig {
+  std::string path;  ///< the robot file
+  std::string name;
+  bool has_geometry = false;  ///< the file gave a geometry section
+  RobotGeometry geometry;
+  DeviceConfig camera, base, gyro;
+  /// The `sim:` section as written (with `--set sim.a.b=v` applied), for the simulation backend's
+  /// own parser (has_sim false when absent). `sim_base_dir` anchors its relative paths.
+  bool has_sim = false;
+  YAML::Node sim;
+  std::string sim_base_dir;
+  ReplayConfig replay;
+  DepthToScanOptions scan;
+  OdometryOptions odometry;
+  slam::RbpfOptions slam;
+};
+
+/// Parses robot-file text. `path` names the file in messages and anchors relative paths.
+/// `overrides` are "section.key=value" strings applied on top of the file ("key=value" without a
+/// section is a `slam` key, as for `testbed replay --set`). Returns false with `*error` on any
+/// problem.
+bool ParseRobotConfig(const std::string& text, const std::string& path,
+                      const std::vector<std::string>& overrides, RobotConfig* config,
+                      std::string* error);
+
+/// Reads and parses the robot file at `path`.
+bool LoadRobotConfig(const std::string& path, const std::vector<std::string>& overrides,
+                     RobotConfig* config, std::string* error);
+
+}  // namespace testbed::hal

@@ -1,0 +1,29 @@
+# The simulated robot with a Kobuki-like base, whose wheels and gyro reach the mapping code through the
+# real Kobuki serial driver talking to the Kobuki emulator on a pseudo-terminal (hardware in the loop,
+# in one process). The simulation runs paced to the wall clock, as a real base would.
+#   testbed map --robot robots/sim-kobuki.yaml --out out/sim-kobuki --duration 60
+name: sim-kobuki
+camera: {backend: sim}
+base:
+  backend: kobuki
+  port: emulator     # "emulator": start the Kobuki emulator on a pty, fed by this simulation
+gyro:
+  backend: kobuki
+sim:
+  scenario: ../scenarios/restaurant_loop.yaml
+  profile: ../models/profiles/kobuki.yaml
+  seed: 1
+  realtime: true
+scan:
+  mode: band
+  beams: 160
+  range_min: 0.45
+  range_max: 4.0
+odometry:
+  use_gyro: true
+slam:
+  particles: 30
+  linear_update: 0.25
+  angular_update: 0.2
+  max_range: 4.0
+  max_usable_range: 3.5

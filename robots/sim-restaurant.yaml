@@ -1,0 +1,35 @@
+# The simulated restaurant service robot (models/service_robot.xml, default profile) on its loop around
+# the tables, headless: what `make run` maps. Geometry comes from the simulation's robot profile and
+# camera (no `geometry` section), so the odometry believes the nominal values.
+#   testbed map --robot robots/sim-restaurant.yaml --out out/default
+name: sim-restaurant
+camera: {backend: sim}
+base: {backend: sim}
+gyro: {backend: sim}
+sim:
+  # Paths are relative to this file's folder. The scenario names its scene (scenes/restaurant.xml),
+  # the route, the people walking and the faults; see sim/sim_config.hpp for every key.
+  scenario: ../scenarios/restaurant_loop.yaml
+  seed: 1
+  # Sensor errors of a real base (the simulated ones are exact by default): wheels 0.5 % off their
+  # nominal radius, an effective track 2 % wider than nominal, 1 % tick noise; a gyro with
+  # 0.1 deg/s/sqrt(Hz) noise, a 0.05 deg/s bias that wanders, and a 0.5 % scale error.
+  encoders: {left_radius_scale: 1.005, right_radius_scale: 0.995, track_scale: 1.02,
+             tick_noise_fraction: 0.01}
+  gyro: {noise_density: 0.0017, initial_bias: 0.0009, bias_walk: 0.0002, scale_error: 0.005}
+scan:
+  mode: band          # every pixel between 5 cm and 1.2 m above the floor: table tops, chair seats
+  beams: 160          # over the Xtion's 58 degrees: 0.37 degree a beam
+  range_min: 0.45     # m
+  range_max: 4.0      # m (the simulated Xtion returns up to 3.5 m; beyond is no return)
+  band_min_z: 0.05    # m
+  band_max_z: 1.2     # m
+odometry:
+  use_gyro: true      # delta_theta from the gyro (slip-free heading), eq. (3) replaced
+  gyro_source: auto   # the simulated gyro integrates its angle, as a Kobuki's does
+slam:
+  particles: 30
+  linear_update: 0.25   # m: a 58 degree, 4 m scan overlaps little after GMapping's 1 m
+  angular_update: 0.2   # rad
+  max_range: 4.0        # m
+  max_usable_range: 3.5 # m

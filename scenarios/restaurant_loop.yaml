@@ -1,0 +1,16 @@
+# One loop around the middle row of tables of the restaurant, then on to the first lane's middle so
+# the loop closes with overlap: about 32 m in about 100 s of simulated time. Static scene (no people,
+# no faults): the default headless mapping run.
+scene: ../scenes/restaurant.xml
+profile: ../models/profiles/default.yaml
+start: {x: -6.6, y: -1.65, yaw_deg: 0}
+route:
+  speed: 0.45          # m/s
+  max_turn_rate: 0.8   # rad/s
+  tolerance: 0.15      # m
+  waypoints:
+    - [5.9, -1.65]
+    - [5.9, 1.65]
+    - [-6.6, 1.65]
+    - [-6.6, -1.65]
+    - [0.0, -1.65]

@@ -1,0 +1,198 @@
+#include "sim/scenario.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "sim/yaml_fields.hpp"
+
+namespace testbed::sim {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+
+// Reads a sequence of numbers of length `n` ([x, y] or [x, y, yaw_deg]).
+bool ReadNumbers(const YAML::Node& node, const std::string& file, const std::string& what,
+                 std::size_t n, double* out, std::string* error) {
+  if (!node.IsSequence() || node.size() != n) {
+    *error =
+        YamlLocation(file, node) + what + ": expected a list of " + std::to_string(n) + " numbers";
+    return false;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string text = node[i].IsScalar() ? node[i].Scalar() : std::string();
+    char* end = nullptr;
+    out[i] = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !std::isfinite(out[i])) {
+      *error = YamlLocation(file, node[i]) + what + ": '" + text + "' is not a number";
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ReadPoints(const YAML::Node& node, const std::string& file, const std::string& what,
+                std::size_t min_points, std::vector<Point2>* out, std::string* error) {
+  if (!node.IsSequence() || node.size() < min_points) {
+    *error = YamlLocation(file, node) + what + ": expected a list of at least " +
+             std::to_string(min_points) + " [x, y] points";
+    return false;
+  }
+  for (const YAML::Node& p : node) {
+    double xy[2];
+    if (!ReadNumbers(p, file, what, 2, xy, error)) return false;
+    out->push_back({xy[0], xy[1]});
+  }
+  return true;
+}
+
+bool Fail(YamlFields& f, std::string* error) {
+  if (f.ok()) return true;
+  *error = f.error();
+  return false;
+}
+
+bool ParseRoute(const YAML::Node& node, const std::string& file, Route* route, std::string* error) {
+  YamlFields f(node, file, "route");
+  f.PositiveDouble("speed", &route->speed);
+  f.PositiveDouble("max_turn_rate", &route->max_turn_rate);
+  f.PositiveDouble("tolerance", &route->tolerance);
+  f.Int("laps", &route->laps);
+  if (f.ok() && route->laps < 1) f.Fail("laps", "must be at least 1");
+  const YAML::Node points = f.Node("waypoints", true);
+  if (!f.Finish()) return Fail(f, error);
+  return ReadPoints(points, file, "route: waypoints", 1, &route->waypoints, error);
+}
+
+bool ParsePerson(const YAML::Node& node, const std::string& file, PersonPath* person,
+                 std::string* error) {
+  YamlFields f(node, file, "people");
+  f.String("body", &person->body, true);
+  f.PositiveDouble("speed", &person->speed);
+  f.NonNegativeDouble("start_s", &person->start_s);
+  f.Bool("pingpong", &person->pingpong);
+  const YAML::Node path = f.Node("path", true);
+  if (!f.Finish()) return Fail(f, error);
+  return ReadPoints(path, file, "people: path", 2, &person->path, error);
+}
+
+bool ParseMove(const YAML::Node& node, const std::string& file, BodyMove* move,
+               std::string* error) {
+  YamlFields f(node, file, "moves");
+  f.String("body", &move->body, true);
+  f.NonNegativeDouble("at_s", &move->at_s, true);
+  const YAML::Node to = f.Node("to", true);
+  if (!f.Finish()) return Fail(f, error);
+  double v[3];
+  if (!ReadNumbers(to, file, "moves: to [x, y, yaw_deg]", 3, v, error)) return false;
+  move->x = v[0];
+  move->y = v[1];
+  move->yaw = v[2] * kDegToRad;
+  return true;
+}
+
+bool ParseFault(const YAML::Node& node, const std::string& file, SensorFault* fault,
+                std::string* error) {
+  YamlFields f(node, file, "faults");
+  std::string type;
+  f.String("type", &type, true);
+  f.NonNegativeDouble("from_s", &fault->from_s, true);
+  f.NonNegativeDouble("to_s", &fault->to_s, true);
+  if (f.ok() && !(fault->to_s > fault->from_s)) f.Fail("to_s", "must be after from_s");
+  if (f.ok()) {
+    if (type == "camera_drop") {
+      fault->kind = SensorFault::Kind::kCameraDrop;
+    } else if (type == "gyro_dropout") {
+      fault->kind = SensorFault::Kind::kGyroDropout;
+    } else if (type == "encoder_slip") {
+      fault->kind = SensorFault::Kind::kEncoderSlip;
+      f.String("wheel", &fault->wheel);
+      f.NonNegativeDouble("scale", &fault->scale, true);
+      if (f.ok() && fault->wheel != "left" && fault->wheel != "right" && fault->wheel != "both") {
+        f.Fail("wheel", "must be left, right or both, got '" + fault->wheel + "'");
+      }
+    } else {
+      f.Fail("type", "must be camera_drop, encoder_slip or gyro_dropout, got '" + type + "'");
+    }
+  }
+  f.Finish();
+  return Fail(f, error);
+}
+
+template <typename T, typename ParseOne>
+bool ParseList(const YAML::Node& node, const std::string& file, const std::string& what,
+               std::vector<T>* out, ParseOne parse_one, std::string* error) {
+  if (!node) return true;
+  if (!node.IsSequence()) {
+    *error = YamlLocation(file, node) + what + ": expected a list";
+    return false;
+  }
+  for (const YAML::Node& item : node) {
+    T value;
+    if (!parse_one(item, file, &value, error)) return false;
+    out->push_back(value);
+  }
+  return true;
+}
+
+}  // namespace
+
+bool ParseScenario(const std::string& text, const std::string& file, const std::string& base_dir,
+                   Scenario* out, std::string* error) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    *error = file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg;
+    return false;
+  }
+  Scenario s;
+  s.file = file;
+  YamlFields f(root, file, "scenario");
+  f.String("scene", &s.scene, true);
+  f.String("profile", &s.profile);
+  f.NonNegativeDouble("duration_s", &s.duration_s);
+  const YAML::Node start = f.Node("start");
+  const YAML::Node route = f.Node("route");
+  const YAML::Node people = f.Node("people");
+  const YAML::Node moves = f.Node("moves");
+  const YAML::Node faults = f.Node("faults");
+  if (!f.Finish()) return Fail(f, error);
+  s.scene = ResolvePath(base_dir, s.scene);
+  if (!s.profile.empty()) s.profile = ResolvePath(base_dir, s.profile);
+  if (start) {
+    YamlFields g(start, file, "start");
+    double yaw_deg = 0.0;
+    g.Double("x", &s.start_x, true);
+    g.Double("y", &s.start_y, true);
+    g.Double("yaw_deg", &yaw_deg);
+    if (!g.Finish()) return Fail(g, error);
+    s.has_start = true;
+    s.start_yaw = yaw_deg * kDegToRad;
+  }
+  if (route && !ParseRoute(route, file, &s.route, error)) return false;
+  if (!ParseList(people, file, "people", &s.people, ParsePerson, error) ||
+      !ParseList(moves, file, "moves", &s.moves, ParseMove, error) ||
+      !ParseList(faults, file, "faults", &s.faults, ParseFault, error)) {
+    return false;
+  }
+  *out = std::move(s);
+  return true;
+}
+
+bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) {
+    *error = "cannot open scenario '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  std::string text;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), f)) > 0;) text.append(buffer, n);
+  std::fclose(f);
+  return ParseScenario(text, path, DirName(path), out, error);
+}
+
+}  // namespace testbed::sim

@@ -1,0 +1,26 @@
+// Reading SimRobotOptions from YAML: the simulation section of a robot file (robots/*.yaml), so the
+// robot-file factory (hal-core) delegates it here and unknown keys are caught where they are known.
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+
+#include "sim/sim_devices.hpp"
+
+namespace testbed::sim {
+
+/// Reads a mapping into `*out` (fields absent from the mapping keep their value in *out). Keys:
+///   scene, scenario, profile      paths, resolved against `base_dir` (the robot file's folder)
+///   seed (integer), realtime (true/false), wheel_friction (number; < 0: the MJCF's)
+///   camera:   camera_name, width, height, rate_hz, render, depth_noise, band_rows, height_m,
+///             pitch_deg,
+///             noise: {the DepthNoiseOptions fields by name, e.g. max_range_m, random_dropout}
+///   encoders: rate_hz, left_radius_scale, right_radius_scale, track_scale, tick_noise_fraction
+///   gyro:     rate_hz, noise_density, initial_bias, bias_walk, scale_error, integrate_angle
+/// (meanings and units: SimRobotOptions, SimCameraOptions, EncoderOptions, GyroOptions).
+/// Unknown keys and unreadable or impossible values are errors "file:line: ... key 'k' ...".
+bool ParseSimRobotOptions(const YAML::Node& node, const std::string& file,
+                          const std::string& base_dir, SimRobotOptions* out, std::string* error);
+
+}  // namespace testbed::sim

@@ -1,0 +1,60 @@
+#include "slam/prepared_scan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace testbed::slam {
+
+namespace {
+
+// Picks at most `count` of `points`, evenly spread over the scan (0 = all).
+std::vector<BasePoint> Subsample(const std::vector<BasePoint>& points, int count) {
+  if (count <= 0 || static_cast<std::size_t>(count) >= points.size()) return points;
+  std::vector<BasePoint> out;
+  out.reserve(static_cast<std::size_t>(count));
+  const std::size_t n = points.size();
+  for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
+    out.push_back(points[k * n / static_cast<std::size_t>(count)]);
+  }
+  return out;
+}
+
+}  // namespace
+
+PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
+  PreparedScan out;
+  const Pose2& s = scan.sensor_pose;
+  out.sensor = {s.x, s.y};
+  out.map_beams.reserve(scan.ranges.size());
+  std::vector<BasePoint> hits;
+  hits.reserve(scan.ranges.size());
+  const double cs = std::cos(s.theta), sn = std::sin(s.theta);
+  const double free_no_return = std::min(options.max_usable_range, scan.range_max);
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const double r = scan.ranges[i];
+    double length = 0.0;
+    bool hit = false;
+    if (std::isnan(r) || r == -INFINITY) continue;
+    if (r == INFINITY || r >= scan.range_max) {
+      length = free_no_return;  // no return: free space only
+    } else if (r < scan.range_min || r > options.max_range) {
+      continue;
+    } else if (r > options.max_usable_range) {
+      length = options.max_usable_range;  // clipped: free only
+    } else {
+      length = r;
+      hit = true;
+    }
+    if (length <= 0.0) continue;
+    const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    const double lx = length * std::cos(a), ly = length * std::sin(a);
+    const BasePoint end{s.x + cs * lx - sn * ly, s.y + sn * lx + cs * ly};
+    out.map_beams.push_back({end, hit});
+    if (hit) hits.push_back(end);
+  }
+  out.match_points = Subsample(hits, options.match_beams);
+  out.likelihood_points = Subsample(hits, options.likelihood_beams);
+  return out;
+}
+
+}  // namespace testbed::slam

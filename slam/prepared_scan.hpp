@@ -1,0 +1,47 @@
+// A scan prepared once per update for all particles: beams classified by the inverse sensor model's
+// rules (eq. (26)) and turned into points in the base frame, plus the subsets used for matching.
+#pragma once
+
+#include <vector>
+
+#include "slam/sensor_data.hpp"
+
+namespace testbed::slam {
+
+/// A point in the base frame, metres.
+struct BasePoint {
+  double x = 0.0;
+  double y = 0.0;
+};
+
+/// One beam for the map update (eq. (26)): free cells from the sensor to `end`, and the cell at
+/// `end` occupied when `hit`.
+struct MapBeam {
+  BasePoint end;     ///< base frame, metres: the return, or the clipped end of a free-only beam
+  bool hit = false;  ///< true: obstacle at `end`; false: free space only (no return or clipped)
+};
+
+struct PrepareOptions {
+  double max_range = 80.0;         ///< metres: finite returns beyond are ignored
+  double max_usable_range = 30.0;  ///< metres: longer returns and no-returns are free up to here
+  int match_beams = 90;            ///< at most this many returns for scan matching (0 = all)
+  int likelihood_beams = 180;      ///< at most this many returns for the likelihood (0 = all)
+};
+
+struct PreparedScan {
+  BasePoint sensor;                          ///< sensor origin in the base frame, metres
+  std::vector<MapBeam> map_beams;            ///< every beam that updates the map
+  std::vector<BasePoint> match_points;       ///< returns used by the scan matcher (eq. (11))
+  std::vector<BasePoint> likelihood_points;  ///< returns used by p(z | m, x) (eq. (13)-(15), (17))
+};
+
+/// Classifies the beams of `scan` (REP 117 values):
+///   finite r in [range_min, min(range_max, max_usable_range)]: a return (hit);
+///   finite r in (max_usable_range, max_range], or +inf: free space up to max_usable_range (capped
+///   at
+///     the sensor's range_max for +inf), no obstacle;
+///   finite r >= range_max (a sensor that reports its maximum instead of +inf) counts as +inf;
+///   -inf, NaN, r < range_min, r > max_range: ignored.
+PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options);
+
+}  // namespace testbed::slam

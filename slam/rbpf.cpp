@@ -1,0 +1,295 @@
+#include "slam/rbpf.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <unordered_set>
+
+#include "slam/grid_render.hpp"
+#include "slam/map_update.hpp"
+#include "slam/motion_model.hpp"
+#include "slam/path_tree.hpp"
+#include "slam/prepared_scan.hpp"
+#include "slam/proposal.hpp"
+#include "slam/random.hpp"
+#include "slam/resampling.hpp"
+#include "slam/scan_matcher.hpp"
+#include "slam/thread_pool.hpp"
+#include "slam/tiled_grid.hpp"
+
+namespace testbed::slam {
+
+namespace {
+
+struct Particle {
+  Pose2 pose;                      // current pose x_k^i, map frame
+  double log_weight = 0.0;         // log w_k^i, normalised after each update (eq. (18))
+  TiledGrid map;                   // m^i, tiles shared copy-on-write with relatives
+  std::shared_ptr<PathNode> path;  // newest node of x_(1:k)^i
+  explicit Particle(double resolution) : map(resolution) {}
+};
+
+MotionNoise NoiseFrom(const RbpfOptions& o) {
+  MotionNoise n;
+  n.rot_from_rot = o.alpha_rot_from_rot;
+  n.rot_from_trans = o.alpha_rot_from_trans;
+  n.trans_from_trans = o.alpha_trans_from_trans;
+  n.trans_from_rot = o.alpha_trans_from_rot;
+  n.min_sigma_rot = o.motion_min_sigma_rot;
+  n.min_sigma_trans = o.motion_min_sigma_trans;
+  return n;
+}
+
+MatcherOptions MatcherFrom(const RbpfOptions& o) {
+  MatcherOptions m;
+  m.resolution = o.resolution;
+  m.occupied_log_odds = o.occupied_log_odds;
+  m.score_sigma = o.match_sigma;
+  m.likelihood_sigma = o.likelihood_sigma;
+  m.step_linear = o.match_step_linear;
+  m.step_angular = o.match_step_angular;
+  m.refinements = o.match_refinements;
+  m.prior_weight = o.match_prior_weight;
+  return m;
+}
+
+const RbpfOptions& Validated(const RbpfOptions& o) {
+  const std::string error = RbpfOptionsError(o);
+  if (!error.empty()) throw std::invalid_argument("RbpfSlam: " + error);
+  return o;
+}
+
+}  // namespace
+
+struct RbpfSlam::Impl {
+  Impl(const RbpfOptions& o, std::uint64_t s, int threads)
+      : options(Validated(o)),
+        seed(s),
+        pool(threads),
+        motion(NoiseFrom(o)),
+        matcher(MatcherFrom(o)),
+        prepare{o.max_range, o.max_usable_range, o.match_beams, o.likelihood_beams},
+        log_odds{o.log_odds_occupied, o.log_odds_free, o.log_odds_clamp},
+        // eq. (15) approximates an integral over poses by a sum over the lattice: its cell volume.
+        log_lattice_volume(
+            std::log(o.proposal_step_linear * o.proposal_step_linear * o.proposal_step_angular)) {}
+
+  void Initialise(const LaserScan& scan, const OdometryReading& odom);
+  void Update(const LaserScan& scan, const OdometryDelta& u);
+  void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
+                      std::int64_t stamp);
+  double HeadingSweep(const OdometryDelta& u) const;
+  void NormaliseAndResample();
+
+  const RbpfOptions options;
+  const std::uint64_t seed;
+  ThreadPool pool;
+  const MotionModel motion;
+  const ScanMatcher matcher;
+  const PrepareOptions prepare;
+  const LogOddsUpdate log_odds;
+  const double log_lattice_volume;
+
+  std::vector<Particle> particles;
+  std::vector<double> weights;  // normalised, eq. (18)
+  std::vector<char> fell_back;  // per particle, last update used the motion model
+  bool initialised = false;
+  Pose2 last_odom;    // odometry of the previous scan
+  Pose2 update_odom;  // odometry of the last processed scan
+  double travelled = 0.0, turned = 0.0;
+  std::uint64_t update_index = 0;  // derives the random streams of each update
+  int processed = 0;
+  int resamplings = 0;
+  long long fallbacks = 0;
+  double n_eff = 0.0;
+  int best = 0;
+};
+
+void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& odom) {
+  // Step 1: N particles, equal weights, at the first odometry pose (the map frame is the odometry
+  // frame at the first scan); the first scan builds one map that all particles share.
+  const int n = options.particles;
+  Particle first(options.resolution);
+  first.pose = odom.pose;
+  IntegrateScan(first.map, first.pose, PrepareScan(scan, prepare), log_odds);
+  first.path = std::make_shared<PathNode>(StampedPose{scan.stamp_ns, first.pose}, nullptr);
+  particles.assign(static_cast<std::size_t>(n), first);
+  weights.assign(static_cast<std::size_t>(n), 1.0 / n);
+  fell_back.assign(static_cast<std::size_t>(n), 0);
+  n_eff = n;
+  last_odom = update_odom = odom.pose;
+  initialised = true;
+  processed = 1;
+}
+
+void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u,
+                                    double heading_sweep, std::int64_t stamp) {
+  RandomStream rng(DeriveStreamSeed(seed, update_index, static_cast<std::uint64_t>(i)));
+  Particle& p = particles[static_cast<std::size_t>(i)];
+  const Pose2 previous = p.pose;
+  // Eq. (2): the odometry prediction x-bar, drawn from the motion model.
+  const Pose2 predicted = motion.Sample(previous, u, rng);
+  Pose2 x = predicted;
+  double log_eta = 0.0;
+  const MotionPrior prior = motion.Prior(previous, u);
+  const MatchResult match =
+      matcher.Match(p.map, predicted, scan.match_points, &prior, heading_sweep);  // eq. (11)
+  if (scan.match_points.empty() || match.score < options.min_score) {
+    // Poor match: the motion model is the proposal, and the weight is the likelihood at the sample.
+    log_eta = matcher.LogLikelihood(p.map, predicted, scan.likelihood_points);
+    fell_back[static_cast<std::size_t>(i)] = 1;
+  } else {
+    // Eq. (13)-(15) over K poses around the matched pose, then eq. (16).
+    const std::vector<Pose2> points =
+        ProposalPoints(match.pose, options.proposal_samples, options.proposal_step_linear,
+                       options.proposal_step_angular);
+    std::vector<double> log_w(points.size());
+    for (std::size_t j = 0; j < points.size(); ++j) {
+      log_w[j] = matcher.LogLikelihood(p.map, points[j], scan.likelihood_points) +
+                 prior.LogLikelihood(points[j]);
+    }
+    const GaussianProposal g = FitProposal(points, log_w);
+    x = SampleProposal(g, options.proposal_min_sigma_linear, options.proposal_min_sigma_angular,
+                       rng);
+    log_eta = g.log_eta + log_lattice_volume;
+    fell_back[static_cast<std::size_t>(i)] = 0;
+  }
+  // Eq. (17) in log space. The returns of a scan are not independent (neighbouring beams see the
+  // same wall, the map has errors), so the product of their densities is far too sharp for
+  // weighting particles against each other: the weight uses eta^(1 / likelihood_temperature).
+  p.log_weight += log_eta / options.likelihood_temperature;
+  p.pose = x;
+  IntegrateScan(p.map, x, scan, log_odds);  // eq. (21)-(26)
+  p.path = std::make_shared<PathNode>(StampedPose{stamp, x}, std::move(p.path));
+}
+
+void RbpfSlam::Impl::NormaliseAndResample() {
+  const int n = static_cast<int>(particles.size());
+  std::vector<double> log_w(particles.size());
+  for (int i = 0; i < n; ++i)
+    log_w[static_cast<std::size_t>(i)] = particles[static_cast<std::size_t>(i)].log_weight;
+  weights = NormalizeLogWeights(log_w);        // eq. (18)
+  n_eff = slam::EffectiveSampleSize(weights);  // eq. (19)
+  best = static_cast<int>(std::max_element(weights.begin(), weights.end()) - weights.begin());
+  for (int i = 0; i < n; ++i) {
+    particles[static_cast<std::size_t>(i)].log_weight =
+        std::log(weights[static_cast<std::size_t>(i)]);
+  }
+  if (n_eff >= options.resample_threshold * n) return;
+  // Algorithm 1, with its own stream (slot n: no particle uses it).
+  RandomStream rng(DeriveStreamSeed(seed, update_index, static_cast<std::uint64_t>(n)));
+  const std::vector<int> parents = SystematicResample(weights, rng.Uniform01());
+  std::vector<Particle> next;
+  next.reserve(particles.size());
+  int new_best = -1;
+  for (int k = 0; k < n; ++k) {
+    const int parent = parents[static_cast<std::size_t>(k)];
+    next.push_back(particles[static_cast<std::size_t>(parent)]);  // copies tile pointers only
+    next.back().log_weight = -std::log(static_cast<double>(n));
+    if (parent == best && new_best < 0) new_best = k;
+  }
+  particles = std::move(next);
+  weights.assign(particles.size(), 1.0 / n);
+  best = new_best;  // the best particle has weight >= 1/N, so it has at least one copy
+  ++resamplings;
+}
+
+double RbpfSlam::Impl::HeadingSweep(const OdometryDelta& u) const {
+  // Over a short translation the direction of travel, hence rot1, is ill-defined, and an odometry
+  // model built on (rot1, trans, rot2) can be off by up to rot_from_rot * pi in each turn (the
+  // benchmark's corruption is): sweep the heading then, and whenever 3 sigma exceeds a climb step.
+  const double sigma = std::sqrt(motion.RelativeCovariance(u)(2, 2));
+  double sweep = 3.0 * sigma;
+  if (std::abs(u.trans) < options.match_sweep_below_trans) {
+    sweep = std::max(sweep, 3.0 * std::sqrt(2.0) * options.alpha_rot_from_rot * M_PI);
+  }
+  sweep = std::min(sweep, options.match_sweep_max);
+  return sweep > options.match_step_angular ? sweep : 0.0;
+}
+
+void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
+  const PreparedScan prepared = PrepareScan(scan, prepare);
+  const int n = static_cast<int>(particles.size());
+  const double sweep = HeadingSweep(u);
+  pool.ParallelFor(n, [&](int i) { UpdateParticle(i, prepared, u, sweep, scan.stamp_ns); });
+  for (char f : fell_back) fallbacks += f;
+  NormaliseAndResample();
+  ++update_index;
+  ++processed;
+}
+
+RbpfSlam::RbpfSlam(const RbpfOptions& options, std::uint64_t seed, int threads)
+    : impl_(std::make_unique<Impl>(options, seed, threads)) {}
+
+RbpfSlam::~RbpfSlam() = default;
+
+bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
+  Impl& m = *impl_;
+  if (!m.initialised) {
+    m.Initialise(scan, odom);
+    return true;
+  }
+  const Pose2 step = Between(m.last_odom, odom.pose);
+  m.travelled += std::hypot(step.x, step.y);
+  m.turned += std::abs(step.theta);
+  m.last_odom = odom.pose;
+  if (!m.options.update_every_scan && m.travelled < m.options.linear_update &&
+      m.turned < m.options.angular_update) {
+    return false;
+  }
+  const OdometryDelta u = DecomposeMotion(m.update_odom, odom.pose);
+  m.update_odom = odom.pose;
+  m.travelled = m.turned = 0.0;
+  m.Update(scan, u);
+  return true;
+}
+
+Pose2 RbpfSlam::Estimate() const {
+  const Impl& m = *impl_;
+  if (m.particles.empty()) return {};
+  // Eq. (20); the heading is averaged as a unit vector (a plain mean breaks across +-pi).
+  double x = 0.0, y = 0.0, c = 0.0, s = 0.0;
+  for (std::size_t i = 0; i < m.particles.size(); ++i) {
+    const Pose2& p = m.particles[i].pose;
+    x += m.weights[i] * p.x;
+    y += m.weights[i] * p.y;
+    c += m.weights[i] * std::cos(p.theta);
+    s += m.weights[i] * std::sin(p.theta);
+  }
+  return {x, y, std::atan2(s, c)};
+}
+
+std::vector<StampedPose> RbpfSlam::BestTrajectory() const {
+  const Impl& m = *impl_;
+  if (m.particles.empty()) return {};
+  return PathToRoot(m.particles[static_cast<std::size_t>(m.best)].path.get());
+}
+
+ProbabilityGrid RbpfSlam::BestMap() const {
+  const Impl& m = *impl_;
+  ProbabilityGrid out;
+  out.resolution = m.options.resolution;
+  if (m.particles.empty()) return out;
+  return RenderProbabilityGrid(m.particles[static_cast<std::size_t>(m.best)].map);
+}
+
+double RbpfSlam::EffectiveSampleSize() const { return impl_->n_eff; }
+int RbpfSlam::ProcessedScans() const { return impl_->processed; }
+int RbpfSlam::Resamplings() const { return impl_->resamplings; }
+long long RbpfSlam::MotionModelFallbacks() const { return impl_->fallbacks; }
+
+RbpfSlam::MapMemory RbpfSlam::MapMemoryUse() const {
+  MapMemory m;
+  m.tile_bytes = static_cast<long long>(sizeof(GridTile));
+  std::unordered_set<const GridTile*> distinct;
+  for (const Particle& p : impl_->particles) {
+    p.map.ForEachTile([&](const GridTile* t) {
+      ++m.tile_references;
+      distinct.insert(t);
+    });
+  }
+  m.distinct_tiles = static_cast<long long>(distinct.size());
+  return m;
+}
+
+}  // namespace testbed::slam

@@ -1,0 +1,78 @@
+#include "slam/rbpf_options.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace testbed::slam {
+
+namespace {
+
+template <class T>
+std::string Bad(const char* name, const char* expected, T value) {
+  std::ostringstream s;
+  s << name << " must be " << expected << ", got " << value;
+  return s.str();
+}
+
+}  // namespace
+
+std::string RbpfOptionsError(const RbpfOptions& o) {
+  auto finite_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  auto finite_non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
+  if (o.particles < 1) return Bad("particles", ">= 1", o.particles);
+  if (!(o.resample_threshold >= 0.0 && o.resample_threshold <= 1.0))
+    return Bad("resample_threshold", "in [0, 1]", o.resample_threshold);
+  if (!finite_non_negative(o.linear_update)) return Bad("linear_update", ">= 0", o.linear_update);
+  if (!finite_non_negative(o.angular_update))
+    return Bad("angular_update", ">= 0", o.angular_update);
+  const struct {
+    const char* name;
+    double value;
+  } non_negative[] = {{"alpha_rot_from_rot", o.alpha_rot_from_rot},
+                      {"alpha_rot_from_trans", o.alpha_rot_from_trans},
+                      {"alpha_trans_from_trans", o.alpha_trans_from_trans},
+                      {"alpha_trans_from_rot", o.alpha_trans_from_rot},
+                      {"min_score", o.min_score},
+                      {"match_prior_weight", o.match_prior_weight},
+                      {"match_sweep_below_trans", o.match_sweep_below_trans},
+                      {"match_sweep_max", o.match_sweep_max},
+                      {"proposal_min_sigma_linear", o.proposal_min_sigma_linear},
+                      {"proposal_min_sigma_angular", o.proposal_min_sigma_angular}};
+  for (const auto& f : non_negative) {
+    if (!finite_non_negative(f.value)) return Bad(f.name, ">= 0", f.value);
+  }
+  const struct {
+    const char* name;
+    double value;
+  } positive[] = {{"motion_min_sigma_rot", o.motion_min_sigma_rot},
+                  {"motion_min_sigma_trans", o.motion_min_sigma_trans},
+                  {"resolution", o.resolution},
+                  {"max_range", o.max_range},
+                  {"max_usable_range", o.max_usable_range},
+                  {"log_odds_occupied", o.log_odds_occupied},
+                  {"log_odds_clamp", o.log_odds_clamp},
+                  {"match_sigma", o.match_sigma},
+                  {"match_step_linear", o.match_step_linear},
+                  {"match_step_angular", o.match_step_angular},
+                  {"likelihood_sigma", o.likelihood_sigma},
+                  {"proposal_step_linear", o.proposal_step_linear},
+                  {"proposal_step_angular", o.proposal_step_angular}};
+  for (const auto& f : positive) {
+    if (!finite_positive(f.value)) return Bad(f.name, "> 0", f.value);
+  }
+  if (o.log_odds_clamp > 30.0) return Bad("log_odds_clamp", "<= 30", o.log_odds_clamp);
+  if (!(std::isfinite(o.log_odds_free) && o.log_odds_free < 0.0))
+    return Bad("log_odds_free", "< 0", o.log_odds_free);
+  if (!(std::abs(o.occupied_log_odds) < 30.0))
+    return Bad("occupied_log_odds", "in (-30, 30)", o.occupied_log_odds);
+  if (!(std::isfinite(o.likelihood_temperature) && o.likelihood_temperature >= 1.0))
+    return Bad("likelihood_temperature", ">= 1", o.likelihood_temperature);
+  if (o.match_beams < 0) return Bad("match_beams", ">= 0", o.match_beams);
+  if (o.likelihood_beams < 0) return Bad("likelihood_beams", ">= 0", o.likelihood_beams);
+  if (o.match_refinements < 0) return Bad("match_refinements", ">= 0", o.match_refinements);
+  if (o.proposal_samples < 1 || o.proposal_samples > 27 || o.proposal_samples % 2 == 0)
+    return Bad("proposal_samples", "odd and in [1, 27]", o.proposal_samples);
+  return {};
+}
+
+}  // namespace testbed::slam

@@ -1,0 +1,186 @@
+#include "slam/scan_matcher.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace testbed::slam {
+
+namespace {
+
+inline int FloorToInt(double v) {
+  const int i = static_cast<int>(v);
+  return i - (v < i);
+}
+
+// Read access with the last tile cached: consecutive returns of a scan mostly fall in one tile.
+class TileReader {
+ public:
+  explicit TileReader(const TiledGrid& grid) : grid_(grid) {}
+  const GridTile* Tile(int tx, int ty) {
+    if (tx != tx_ || ty != ty_ || !valid_) {
+      tile_ = grid_.FindTile(tx, ty);
+      tx_ = tx;
+      ty_ = ty;
+      valid_ = true;
+    }
+    return tile_;
+  }
+
+ private:
+  const TiledGrid& grid_;
+  const GridTile* tile_ = nullptr;
+  int tx_ = 0, ty_ = 0;
+  bool valid_ = false;
+};
+
+// Squared distance (cells^2) from (fu, fv), relative to the lower-left corner of the cell at window
+// offset (i, j), to that cell's mean hit, if the cell is an obstacle.
+inline void Consider(const GridCell& cell, int threshold_q, float fu, float fv, float* best) {
+  if (cell.log_odds > threshold_q) {
+    constexpr float kHit = 1.0f / 256.0f;
+    const float du = fu - cell.hit_x * kHit, dv = fv - cell.hit_y * kHit;
+    *best = std::min(*best, du * du + dv * dv);
+  }
+}
+
+// The nearest obstacle among the 3 x 3 cells around cell coordinates (u, v) (cells, continuous).
+inline float Nearest(TileReader& reader, double u, double v, int threshold_q) {
+  const int cx = FloorToInt(u), cy = FloorToInt(v);
+  const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
+  float best = kNoMatch;
+  const int lx = cx & kTileMask, ly = cy & kTileMask;
+  if (lx >= 1 && lx <= kTileSize - 2 && ly >= 1 && ly <= kTileSize - 2) {
+    // The whole window lies inside one tile: index it directly.
+    const GridTile* t = reader.Tile(TileOf(cx), TileOf(cy));
+    if (!t) return best;
+    const GridCell* row = &t->cells[(ly - 1) * kTileSize + lx];
+    for (int j = -1; j <= 1; ++j, row += kTileSize) {
+      const float dv = fv - static_cast<float>(j);
+      for (int i = -1; i <= 1; ++i)
+        Consider(row[i], threshold_q, fu - static_cast<float>(i), dv, &best);
+    }
+    return best;
+  }
+  for (int j = -1; j <= 1; ++j) {
+    for (int i = -1; i <= 1; ++i) {
+      const int x = cx + i, y = cy + j;
+      const GridTile* t = reader.Tile(TileOf(x), TileOf(y));
+      if (!t) continue;
+      Consider(t->cells[(y & kTileMask) * kTileSize + (x & kTileMask)], threshold_q,
+               fu - static_cast<float>(i), fv - static_cast<float>(j), &best);
+    }
+  }
+  return best;
+}
+
+// Calls f(d2) with the squared nearest-obstacle distance (cells^2) of every point at `pose`.
+template <class F>
+void ForEachDistance(const TiledGrid& grid, const Pose2& pose, const std::vector<BasePoint>& points,
+                     int threshold_q, F&& f) {
+  TileReader reader(grid);
+  const double inv = grid.inv_resolution();
+  const double c = std::cos(pose.theta) * inv, s = std::sin(pose.theta) * inv;
+  const double px = pose.x * inv, py = pose.y * inv;
+  for (const BasePoint& p : points) {
+    f(Nearest(reader, px + c * p.x - s * p.y, py + s * p.x + c * p.y, threshold_q));
+  }
+}
+
+}  // namespace
+
+float NearestObstacleDistance2(const TiledGrid& grid, double x, double y, float threshold) {
+  TileReader reader(grid);
+  return Nearest(reader, x * grid.inv_resolution(), y * grid.inv_resolution(),
+                 QuantiseLogOdds(threshold));
+}
+
+ScanMatcher::ScanMatcher(const MatcherOptions& options)
+    : options_(options),
+      threshold_q_(QuantiseLogOdds(options.occupied_log_odds)),
+      likelihood_factor_(-0.5 / (options.likelihood_sigma * options.likelihood_sigma)) {
+  // exp(-d^2 / (2 sigma^2)) tabulated over d^2 in [0, kNoMatch) cells^2 (the per-return score).
+  const double k =
+      -0.5 * options.resolution * options.resolution / (options.score_sigma * options.score_sigma);
+  for (int i = 0; i < kScoreTableSize; ++i) {
+    score_table_[static_cast<std::size_t>(i)] =
+        static_cast<float>(std::exp(k * (i + 0.5) * kNoMatch / kScoreTableSize));
+  }
+}
+
+double ScanMatcher::Score(const TiledGrid& grid, const Pose2& pose,
+                          const std::vector<BasePoint>& points) const {
+  assert(grid.resolution() == options_.resolution);
+  constexpr float kToIndex = kScoreTableSize / kNoMatch;
+  float sum = 0.0f;
+  ForEachDistance(grid, pose, points, threshold_q_, [&](float d2) {
+    if (d2 < kNoMatch) sum += score_table_[static_cast<std::size_t>(d2 * kToIndex)];
+  });
+  return sum;
+}
+
+double ScanMatcher::LogLikelihood(const TiledGrid& grid, const Pose2& pose,
+                                  const std::vector<BasePoint>& points) const {
+  float sum = 0.0f;
+  ForEachDistance(grid, pose, points, threshold_q_, [&](float d2) { sum += d2; });
+  return likelihood_factor_ * grid.resolution() * grid.resolution() * sum;
+}
+
+MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
+                               const std::vector<BasePoint>& points, const MotionPrior* prior,
+                               double heading_sweep) const {
+  const double w = prior ? options_.prior_weight : 0.0;
+  auto objective = [&](const Pose2& x, double score) {
+    return w > 0.0 ? score + w * prior->LogLikelihood(x) : score;
+  };
+  MatchResult best{start, Score(grid, start, points), 1};
+  double best_objective = objective(start, best.score);
+  if (heading_sweep > 0.0) {
+    // The odometry's heading is too uncertain for the climb alone (a turn on the spot): sweep the
+    // heading over +-heading_sweep around the prediction's mean first, at half the climb's step.
+    const Pose2 centre = prior ? prior->Mean() : start;
+    const double step = 0.5 * options_.step_angular;
+    for (double d = -heading_sweep; d <= heading_sweep; d += step) {
+      const Pose2 candidate{centre.x, centre.y, NormalizeAngle(centre.theta + d)};
+      const double s = Score(grid, candidate, points);
+      const double o = objective(candidate, s);
+      ++best.evaluations;
+      if (o > best_objective) {
+        best = {candidate, s, best.evaluations};
+        best_objective = o;
+      }
+    }
+  }
+  double lin = options_.step_linear, ang = options_.step_angular;
+  int refinement = 0;
+  while (refinement < options_.refinements && best.evaluations < options_.max_evaluations) {
+    const Pose2 moves[6] = {{lin, 0, 0},  {-lin, 0, 0}, {0, lin, 0},
+                            {0, -lin, 0}, {0, 0, ang},  {0, 0, -ang}};
+    Pose2 step_best = best.pose;
+    double step_score = best.score, step_objective = best_objective;
+    for (const Pose2& m : moves) {
+      const Pose2 candidate{best.pose.x + m.x, best.pose.y + m.y,
+                            NormalizeAngle(best.pose.theta + m.theta)};
+      const double s = Score(grid, candidate, points);
+      const double o = objective(candidate, s);
+      ++best.evaluations;
+      if (o > step_objective) {
+        step_objective = o;
+        step_score = s;
+        step_best = candidate;
+      }
+    }
+    if (step_objective > best_objective) {
+      best.pose = step_best;
+      best.score = step_score;
+      best_objective = step_objective;
+    } else {
+      lin *= 0.5;
+      ang *= 0.5;
+      ++refinement;
+    }
+  }
+  return best;
+}
+
+}  // namespace testbed::slam

@@ -1,0 +1,76 @@
+// Scan matching against a particle's own map, eq. (11): a GMapping-style score (per return, the
+// nearest occupied cell's mean hit in the 3 x 3 cells around its end point, a Gaussian of that
+// distance) maximised by hill climbing from the odometry prediction; and the observation likelihood
+// p(z | m, x) used by the proposal (eq. (13)-(15)) and the weights (eq. (17)).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "slam/motion_model.hpp"
+#include "slam/pose2.hpp"
+#include "slam/prepared_scan.hpp"
+#include "slam/tiled_grid.hpp"
+
+namespace testbed::slam {
+
+/// Squared distance, in cells^2, from world point (x, y) (metres) to the mean hit position of the
+/// nearest obstacle cell (log-odds > threshold) among the 3 x 3 cells around it; kNoMatch if none.
+constexpr float kNoMatch = 8.0f;  // (2 cells)^2 * 2: the farthest point of the window
+
+struct MatcherOptions {
+  double resolution = 0.05;         ///< metres per cell of the grids matched against
+  double occupied_log_odds = 0.0;   ///< a cell counts as an obstacle when its log-odds exceed this
+  double score_sigma = 0.05;        ///< metres: per-return score exp(-d^2 / (2 sigma^2))
+  double likelihood_sigma = 0.075;  ///< metres: per-return log-likelihood -d^2 / (2 sigma^2)
+  double step_linear = 0.05;        ///< metres: first hill-climbing step in x and y
+  double step_angular = 0.05;       ///< radians: first hill-climbing step in theta
+  int refinements = 5;              ///< times the steps are halved before the climb stops
+  /// Weight of log p(x | x_(k-1), u) added to the score during the climb (eq. (11) conditions on
+  /// the prediction): keeps the match near the odometry where the scan does not constrain it (a
+  /// corridor, a narrow or short scan) and stops a climb into a far, wrong alignment. 0 = off.
+  double prior_weight = 0.0;
+  int max_evaluations = 200;  ///< bound on score evaluations per match
+};
+
+struct MatchResult {
+  Pose2 pose;           ///< the best pose found, map frame
+  double score = 0.0;   ///< its score: sum over the matched returns of exp(-d^2 / (2 sigma^2))
+  int evaluations = 0;  ///< score evaluations spent
+};
+
+class ScanMatcher {
+ public:
+  explicit ScanMatcher(const MatcherOptions& options);
+
+  /// Score of base pose `pose` for `points` (base frame) in `grid`: in [0, points.size()].
+  double Score(const TiledGrid& grid, const Pose2& pose,
+               const std::vector<BasePoint>& points) const;
+
+  /// log p(z | m, x), up to a constant that is the same for every pose and particle: the sum over
+  /// `points` of -d^2 / (2 sigma^2), d capped at the search window (a return with no obstacle near
+  /// it costs the cap).
+  double LogLikelihood(const TiledGrid& grid, const Pose2& pose,
+                       const std::vector<BasePoint>& points) const;
+
+  /// Eq. (11): hill climbing from `start` over x, y, theta steps, halving the steps when no
+  /// neighbour improves, `refinements` times. The climb maximises Score + prior_weight * prior(x)
+  /// when a prior is given; MatchResult::score is the Score alone. With `heading_sweep` > 0
+  /// (radians), headings within +-heading_sweep of the prior's mean (or of `start`) are tried
+  /// first, every half step_angular, and the climb starts from the best of them and `start`.
+  MatchResult Match(const TiledGrid& grid, const Pose2& start, const std::vector<BasePoint>& points,
+                    const MotionPrior* prior = nullptr, double heading_sweep = 0.0) const;
+
+  const MatcherOptions& options() const { return options_; }
+
+ private:
+  static constexpr int kScoreTableSize = 1024;
+  MatcherOptions options_;
+  int threshold_q_;                                 // occupied_log_odds in fixed point
+  double likelihood_factor_;                        // -1 / (2 likelihood_sigma^2)
+  std::array<float, kScoreTableSize> score_table_;  // per-return score by squared cell distance
+};
+
+float NearestObstacleDistance2(const TiledGrid& grid, double x, double y, float threshold);
+
+}  // namespace testbed::slam

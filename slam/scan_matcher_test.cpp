@@ -1,0 +1,77 @@
+#include "slam/scan_matcher.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "slam/map_update.hpp"
+#include "slam/prepared_scan.hpp"
+#include "slam/synthetic_room.hpp"
+
+namespace testbed::slam {
+namespace {
+
+constexpr double kResolution = 0.05;
+
+// A map of the synthetic room built from exact scans at a few poses near `truth`.
+TiledGrid RoomMap(const SyntheticRoom& room, const Pose2& truth) {
+  TiledGrid grid(kResolution);
+  PrepareOptions prep;
+  for (const Pose2& d : {Pose2{0, 0, 0}, Pose2{0.3, 0.1, 0.2}, Pose2{-0.2, -0.3, -0.3}}) {
+    const Pose2 p{truth.x + d.x, truth.y + d.y, truth.theta + d.theta};
+    IntegrateScan(grid, p, PrepareScan(room.Scan(p, 361, M_PI, 30.0, 0), prep), {0.85, -0.4, 5.0});
+  }
+  return grid;
+}
+
+// From a start 10 to 15 cm and 3 degrees off, hill climbing recovers the true pose. The score peaks
+// where the end points are nearest the centres of the wall cells, which lie up to half a cell from
+// the true walls: the bound is half a cell, and in heading half a cell over the ~2 m mean range.
+TEST(ScanMatcher, RecoversAKnownOffsetInASyntheticRoom) {
+  const SyntheticRoom room = SyntheticRoom::Default();
+  const Pose2 truth{4.0, 4.0, 0.3};
+  const TiledGrid grid = RoomMap(room, truth);
+  PrepareOptions prep;
+  prep.match_beams = 180;
+  const PreparedScan scan = PrepareScan(room.Scan(truth, 181, M_PI, 30.0, 0), prep);
+  const ScanMatcher matcher{MatcherOptions{}};
+  for (const Pose2& offset :
+       {Pose2{0.12, -0.08, 0.05}, Pose2{-0.1, 0.1, -0.05}, Pose2{0.0, 0.15, 0.0}}) {
+    const Pose2 start{truth.x + offset.x, truth.y + offset.y, truth.theta + offset.theta};
+    const MatchResult m = matcher.Match(grid, start, scan.match_points);
+    EXPECT_NEAR(m.pose.x, truth.x, kResolution / 2);
+    EXPECT_NEAR(m.pose.y, truth.y, kResolution / 2);
+    EXPECT_NEAR(m.pose.theta, truth.theta, kResolution / 2 / 2.0);
+    EXPECT_GT(m.score, matcher.Score(grid, start, scan.match_points));
+    // Almost every return lands next to a wall cell.
+    EXPECT_GT(m.score, 0.8 * static_cast<double>(scan.match_points.size()));
+  }
+}
+
+TEST(ScanMatcher, LikelihoodPeaksAtTheTruePose) {
+  const SyntheticRoom room = SyntheticRoom::Default();
+  const Pose2 truth{8.0, 3.5, -1.0};
+  const TiledGrid grid = RoomMap(room, truth);
+  const PreparedScan scan = PrepareScan(room.Scan(truth, 181, M_PI, 30.0, 0), PrepareOptions{});
+  const ScanMatcher matcher{MatcherOptions{}};
+  const double at_truth = matcher.LogLikelihood(grid, truth, scan.likelihood_points);
+  EXPECT_GT(at_truth, matcher.LogLikelihood(grid, {8.05, 3.5, -1.0}, scan.likelihood_points));
+  EXPECT_GT(at_truth, matcher.LogLikelihood(grid, {8.0, 3.45, -1.0}, scan.likelihood_points));
+  EXPECT_GT(at_truth, matcher.LogLikelihood(grid, {8.0, 3.5, -0.97}, scan.likelihood_points));
+}
+
+TEST(ScanMatcher, NearestObstacleDistanceByHand) {
+  TiledGrid grid(1.0);
+  grid.AddLogOdds(3, 3, 0.85, 5.0);
+  // (3.5, 3.5) is the obstacle cell's centre; (4.2, 3.5) is 0.7 cells from it; from (5.5, 3.5), in
+  // cell (5, 3), the window spans cells 4..6 and misses cell 3.
+  EXPECT_FLOAT_EQ(NearestObstacleDistance2(grid, 3.5, 3.5, 0.0f), 0.0f);
+  EXPECT_NEAR(NearestObstacleDistance2(grid, 4.2, 3.5, 0.0f), 0.49f, 1e-5);
+  EXPECT_FLOAT_EQ(NearestObstacleDistance2(grid, 5.5, 3.5, 0.0f), kNoMatch);
+  // Across a tile border: the obstacle in the last cell of a tile, the point in the next tile.
+  grid.AddLogOdds(kTileSize - 1, 0, 0.85, 5.0);
+  EXPECT_NEAR(NearestObstacleDistance2(grid, kTileSize + 0.5, 0.5, 0.0f), 1.0f, 1e-5);
+}
+
+}  // namespace
+}  // namespace testbed::slam

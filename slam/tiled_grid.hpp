@@ -1,0 +1,133 @@
+// A log-odds occupancy grid (eq. (22)) stored in square tiles shared copy-on-write between
+// particles: copying a TiledGrid copies tile pointers, and a write unshares only the tile it lands
+// in. The grid grows in any direction. Log-odds are fixed point; a cell never observed holds
+// kUnknownQ, below any threshold.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace testbed::slam {
+
+constexpr int kTileBits = 4;                       ///< tiles of 2^4 = 16 x 16 cells
+constexpr int kTileSize = 1 << kTileBits;          ///< cells along a tile side
+constexpr int kTileCells = kTileSize * kTileSize;  ///< cells in a tile
+constexpr int kTileMask = kTileSize - 1;
+
+/// floor(c / kTileSize) for any int c, without relying on the sign behaviour of >>.
+inline int TileOf(int c) { return c >= 0 ? (c >> kTileBits) : ~((~c) >> kTileBits); }
+
+/// Log-odds are stored in fixed point: l = q / kLogOddsScale, |q| <= kMaxLogOddsQ; kUnknownQ marks
+/// a cell never observed. 1/1024 is far below any log-odds step (eq. (24)) and the range is +-31.
+constexpr float kLogOddsScale = 1024.0f;
+constexpr int kMaxLogOddsQ = 32000;
+constexpr std::int16_t kUnknownQ = std::numeric_limits<std::int16_t>::min();
+
+/// l as fixed point (rounded, clamped to the representable range).
+inline int QuantiseLogOdds(double l) {
+  const double q = std::round(l * kLogOddsScale);
+  return static_cast<int>(q > kMaxLogOddsQ ? kMaxLogOddsQ
+                                           : (q < -kMaxLogOddsQ ? -kMaxLogOddsQ : q));
+}
+
+/// One cell: log-odds, and (as GMapping keeps) the mean position of the returns that hit it, in
+/// 1/256 of the cell from its lower-left corner, so matching is not limited to cell centres.
+struct GridCell {
+  std::int16_t log_odds = kUnknownQ;
+  std::uint8_t hit_x = 128;
+  std::uint8_t hit_y = 128;
+};
+
+/// 16 x 16 cells, row-major (index = local_y * kTileSize + local_x), 1.25 KB: small tiles keep the
+/// copy made by the first write after a resampling small.
+struct GridTile {
+  std::array<GridCell, kTileCells> cells{};
+  /// Returns averaged into hit_x / hit_y, saturating at kMaxHitCount (then a moving average).
+  std::array<std::uint8_t, kTileCells> hits{};
+};
+constexpr int kMaxHitCount = 32;
+
+/// Eq. (24) with l_0 = 0 (eq. (25)), fixed point: unobserved starts at 0; clamped to +-clamp_q.
+inline void UpdateLogOdds(GridCell& c, int delta_q, int clamp_q) {
+  const int v = (c.log_odds == kUnknownQ ? 0 : c.log_odds) + delta_q;
+  c.log_odds = static_cast<std::int16_t>(v > clamp_q ? clamp_q : (v < -clamp_q ? -clamp_q : v));
+}
+
+/// Adds a return at fraction (fx, fy) in [0, 1) of cell `i` to the cell's mean hit position.
+inline void AddHit(GridTile& t, int i, double fx, double fy) {
+  const int n = t.hits[i] < kMaxHitCount ? t.hits[i] + 1 : kMaxHitCount;
+  t.hits[i] = static_cast<std::uint8_t>(n);
+  GridCell& c = t.cells[i];
+  auto mean = [n](std::uint8_t m, double f) {
+    const double v = m + (f * 256.0 - m) / n;  // running mean in 1/256 of the cell
+    const long r = std::lround(v);
+    return static_cast<std::uint8_t>(r < 0 ? 0 : (r > 255 ? 255 : r));
+  };
+  c.hit_x = mean(c.hit_x, fx);
+  c.hit_y = mean(c.hit_y, fy);
+}
+
+class TiledGrid {
+ public:
+  /// `resolution` in metres per cell; cell (cx, cy) covers [cx, cx + 1) * resolution in world x, y.
+  explicit TiledGrid(double resolution)
+      : resolution_(resolution), inv_resolution_(1.0 / resolution) {}
+
+  double resolution() const { return resolution_; }
+  double inv_resolution() const { return inv_resolution_; }
+
+  /// The tile at tile coordinates (tx, ty), or nullptr when none was allocated (all unknown).
+  const GridTile* FindTile(int tx, int ty) const {
+    const int ix = tx - tile_x0_, iy = ty - tile_y0_;
+    if (ix < 0 || iy < 0 || ix >= tiles_x_ || iy >= tiles_y_) return nullptr;
+    return index_[static_cast<std::size_t>(iy) * tiles_x_ + ix].get();
+  }
+
+  /// Log-odds of cell (cx, cy); NaN when never observed.
+  float Get(int cx, int cy) const {
+    const GridTile* t = FindTile(TileOf(cx), TileOf(cy));
+    if (!t) return std::numeric_limits<float>::quiet_NaN();
+    const std::int16_t q = t->cells[(cy & kTileMask) * kTileSize + (cx & kTileMask)].log_odds;
+    return q == kUnknownQ ? std::numeric_limits<float>::quiet_NaN() : q / kLogOddsScale;
+  }
+
+  /// The tile (tx, ty) for writing: allocated (all NaN) if missing, copied first if another grid
+  /// shares it (copy-on-write). Grows the tile index when (tx, ty) lies outside it.
+  GridTile* MutableTile(int tx, int ty);
+
+  /// Eq. (24) with l_0 = 0 (eq. (25)): l += delta, clamped to [-clamp, clamp]; an unobserved cell
+  /// starts from 0. The slow single-cell path (the scan integrator writes tiles directly).
+  void AddLogOdds(int cx, int cy, double delta, double clamp);
+
+  /// True when this grid and `other` hold the same tile object at (tx, ty) (both allocated).
+  bool SharesTileWith(const TiledGrid& other, int tx, int ty) const;
+
+  /// Bounds of the allocated tiles in cells: [min_cx, max_cx) x [min_cy, max_cy); empty if none.
+  bool AllocatedCellBounds(int* min_cx, int* min_cy, int* max_cx, int* max_cy) const;
+
+  /// Number of allocated tiles referenced by this grid (shared or not).
+  int AllocatedTiles() const;
+
+  /// Calls f(const GridTile*) for every allocated tile (to count tiles shared between grids).
+  template <class F>
+  void ForEachTile(F&& f) const {
+    for (const auto& t : index_) {
+      if (t) f(t.get());
+    }
+  }
+
+ private:
+  void Grow(int tx, int ty);
+
+  double resolution_;
+  double inv_resolution_;
+  int tile_x0_ = 0, tile_y0_ = 0;  ///< tile coordinates of index_[0]
+  int tiles_x_ = 0, tiles_y_ = 0;  ///< extent of the index in tiles
+  std::vector<std::shared_ptr<GridTile>> index_;
+};
+
+}  // namespace testbed::slam

@@ -1,0 +1,125 @@
+// The `testbed` CLI at its error paths: clear messages naming the culprit, non-zero exits, no
+// crash.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result RunTestbed(const std::string& arguments) {
+  Result r;
+  const std::string command = std::string(TESTBED_CLI) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
+    r.output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+int CountLines(const std::string& text, char first) {
+  int n = 0;
+  bool at_start = true;
+  for (const char c : text) {
+    if (at_start && c == first) ++n;
+    at_start = c == '\n';
+  }
+  return n;
+}
+
+const std::string kSlice = std::string(TESTBED_SOURCE_DIR_DEFAULT) + "/tests/data/intel-300";
+
+TEST(Cli, CorruptReplayEvalEndToEnd) {
+  const std::string dir = ::testing::TempDir() + "/cli_test_end_to_end";
+  std::filesystem::remove_all(dir);
+  // A 40-scan cropped case from the committed slice (its poses are the odometry: a smoke test).
+  Result r = RunTestbed("corrupt --log " + kSlice + "/log --out " + dir + "/case --seed 3 --crop " +
+                        "--max-scans 40");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(CountLines(ReadAll(dir + "/case/log"), 'R'), 40);  // ROBOTLASER1: cropped geometry
+  r = RunTestbed("replay --log " + dir + "/case/log --out " + dir + "/slam --particles 3 " +
+                 "--every-scan --threads 1 --set resolution=0.1");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string trajectory = ReadAll(dir + "/slam/trajectory.txt");
+  EXPECT_EQ(CountLines(trajectory, '#'), 1);
+  EXPECT_EQ(std::count(trajectory.begin(), trajectory.end(), '\n'), 41);  // header + 40 poses
+  EXPECT_EQ(ReadAll(dir + "/slam/map.yaml").rfind("image: map.pgm\nresolution: 0.1\n", 0), 0u);
+  EXPECT_EQ(ReadAll(dir + "/slam/map.pgm").rfind("P5\n", 0), 0u);
+  const std::string metrics = ReadAll(dir + "/slam/metrics.json");
+  for (const char* key : {"\"scans_read\": 40,", "\"scans_processed\": 40,", "\"wall_seconds\"",
+                          "\"update_ms_mean\"", "\"update_ms_p95\"", "\"peak_rss_mb\""}) {
+    EXPECT_NE(metrics.find(key), std::string::npos) << key << " in " << metrics;
+  }
+  r = RunTestbed("eval " + dir + "/case/groundtruth.txt " + dir + "/slam/trajectory.txt --out " +
+                 dir + "/eval.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("pairs: 40 of 40"), std::string::npos) << r.output;
+  EXPECT_NE(ReadAll(dir + "/eval.json").find("\"ate_rmse_m\": "), std::string::npos);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(CliErrors, ReplayMissingLogNamesTheFile) {
+  const Result r =
+      RunTestbed("replay --log /nonexistent/run.log --out " + ::testing::TempDir() + "/x");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/nonexistent/run.log: cannot open"), std::string::npos) << r.output;
+}
+
+TEST(CliErrors, ReplayUnknownOptionKeyIsNamed) {
+  const Result r = RunTestbed("replay --log x.log --set partcles=3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("partcles"), std::string::npos) << r.output;
+  const Result bad = RunTestbed("replay --log x.log --set particles=many");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("'particles' expects an integer"), std::string::npos) << bad.output;
+  const Result zero = RunTestbed("replay --log x.log --particles 0");
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_NE(zero.output.find("particles"), std::string::npos) << zero.output;
+}
+
+TEST(CliErrors, CorruptNeedsOutAndAReadableLog) {
+  Result r = RunTestbed("corrupt --log x.log");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+  r = RunTestbed("corrupt --log /nonexistent/x.log --out " + ::testing::TempDir() + "/y");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/nonexistent/x.log"), std::string::npos) << r.output;
+}
+
+TEST(CliErrors, EvalMissingOrMalformedTrajectory) {
+  Result r = RunTestbed("eval /nonexistent/gt.txt /nonexistent/est.txt");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("/nonexistent/gt.txt"), std::string::npos) << r.output;
+  const std::string bad = ::testing::TempDir() + "/cli_error_bad_trajectory.txt";
+  FILE* f = std::fopen(bad.c_str(), "w");
+  ASSERT_NE(f, nullptr);
+  std::fputs("0 0 0 0\n1 1 oops 0\n", f);
+  std::fclose(f);
+  r = RunTestbed("eval " + bad + " " + bad);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find(bad + ":2:"), std::string::npos) << r.output;
+  r = RunTestbed("eval only-one-file.txt");
+  EXPECT_EQ(r.exit_code, 2);
+}
+
+}  // namespace

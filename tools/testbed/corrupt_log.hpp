@@ -1,0 +1,50 @@
+// Benchmark cases from corrected CARMEN logs (/work/shared/datasets/README.md, "The real-scan
+// benchmark"): corrupt the relative motion between consecutive ground-truth poses with seeded
+// Gaussian noise and a systematic error, integrate it into odometry; optionally crop scans to a
+// depth camera's field of view and range.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "slam/pose2.hpp"
+#include "slam/sensor_data.hpp"
+
+namespace testbed::cli {
+
+struct CorruptOptions {
+  // Noise of the (rot1, trans, rot2) decomposition, as the datasets README defines it:
+  //   sigma_rot   = a1 * |rot| + a2 * trans          (rot1 and rot2 each)
+  //   sigma_trans = a3 * trans + a4 * (|rot1| + |rot2|)
+  double a1 = 0.05;           ///< rad/rad
+  double a2 = 0.02;           ///< rad/m
+  double a3 = 0.05;           ///< m/m
+  double a4 = 0.01;           ///< m/rad
+  double trans_scale = 1.01;  ///< systematic: translation times this (wheel radius error)
+  double rot_scale = 0.99;    ///< systematic: rotations times this (yaw scale error)
+  /// Steps shorter than this (metres) have rot1 = 0 (all rotation in rot2): the heading of a chord
+  /// of a millimetre is noise (ROS AMCL's odometry model uses the same 1 cm rule).
+  double min_trans_for_rot1 = 0.01;
+};
+
+/// The relative motion from pose a to pose b as (rot1, trans, rot2): turn rot1, drive trans, turn
+/// rot2.
+struct MotionDecomposition {
+  double rot1 = 0.0;   ///< radians
+  double trans = 0.0;  ///< metres, >= 0
+  double rot2 = 0.0;   ///< radians
+};
+MotionDecomposition Decompose(const slam::Pose2& a, const slam::Pose2& b,
+                              double min_trans_for_rot1);
+slam::Pose2 ApplyMotion(const slam::Pose2& a, const MotionDecomposition& m);
+
+/// Corrupted odometry for the ground-truth path `truth`, starting at truth[0]. Deterministic for a
+/// seed (std::mt19937_64 + std::normal_distribution; draws per step: rot1, trans, rot2).
+std::vector<slam::Pose2> CorruptOdometry(const std::vector<slam::Pose2>& truth,
+                                         const CorruptOptions& options, std::uint64_t seed);
+
+/// Keeps the beams within +-fov/2 of the sensor's +x axis, and turns ranges >= max_range into
+/// no return (+inf); range_max becomes max_range.
+slam::LaserScan CropScan(const slam::LaserScan& scan, double fov, double max_range);
+
+}  // namespace testbed::cli
