@@ -19,7 +19,7 @@ target_sources(testbed_hal PRIVATE
 )
 testbed_add_test(hal_core_tests
   SOURCES depth_to_scan_test.cpp odometry_test.cpp recording_test.cpp
-           replay_devices_test.cpp robot_config_test.cpp
+           mapping_loop_test.cpp replay_devices_test.cpp robot_config_test.cpp
   LIBS testbed::hal)
 
 # slam-tools: CARMEN logs, map/trajectory writers, option text, atomic output files.

@@ -100,6 +100,8 @@ bool ParseFault(const YAML::Node& node, const std::string& file, SensorFault* fa
   f.String("type", &type, true);
   f.NonNegativeDouble("from_s", &fault->from_s, true);
   f.NonNegativeDouble("to_s", &fault->to_s, true);
+  f.String("wheel", &fault->wheel);  // encoder_slip only (checked below)
+  f.NonNegativeDouble("scale", &fault->scale);
   if (f.ok() && !(fault->to_s > fault->from_s)) f.Fail("to_s", "must be after from_s");
   if (f.ok()) {
     if (type == "camera_drop") {
@@ -108,13 +110,17 @@ bool ParseFault(const YAML::Node& node, const std::string& file, SensorFault* fa
       fault->kind = SensorFault::Kind::kGyroDropout;
     } else if (type == "encoder_slip") {
       fault->kind = SensorFault::Kind::kEncoderSlip;
-      f.String("wheel", &fault->wheel);
-      f.NonNegativeDouble("scale", &fault->scale, true);
-      if (f.ok() && fault->wheel != "left" && fault->wheel != "right" && fault->wheel != "both") {
+      if (!f.Has("scale")) f.Fail("scale", "is required for an encoder_slip fault");
+      if (fault->wheel != "left" && fault->wheel != "right" && fault->wheel != "both") {
         f.Fail("wheel", "must be left, right or both, got '" + fault->wheel + "'");
       }
     } else {
       f.Fail("type", "must be camera_drop, encoder_slip or gyro_dropout, got '" + type + "'");
+    }
+    for (const char* key : {"wheel", "scale"}) {
+      if (fault->kind != SensorFault::Kind::kEncoderSlip && f.Has(key)) {
+        f.Fail(key, "only applies to an encoder_slip fault");
+      }
     }
   }
   f.Finish();

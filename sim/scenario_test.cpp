@@ -76,11 +76,13 @@ TEST(ScenarioParse, UnknownKeysNameFileLineAndKey) {
   std::string e = ParseError("scene: a.xml\nroute:\n  waypoints: [[0, 0]]\n  sped: 0.4\n");
   EXPECT_NE(e.find("bad.yaml:4:"), std::string::npos) << e;
   EXPECT_NE(e.find("unknown key 'sped'"), std::string::npos) << e;
+  e = ParseError("scene: a.xml\nroute: {waypoint: [[2, 0]]}\n");  // misspelt, not just missing
+  EXPECT_NE(e.find("unknown key 'waypoint'"), std::string::npos) << e;
   e = ParseError("scene: a.xml\ndurations: 3\n");
   EXPECT_NE(e.find("bad.yaml:2:"), std::string::npos) << e;
   EXPECT_NE(e.find("'durations'"), std::string::npos) << e;
   e = ParseError("scene: a.xml\nfaults: [{type: camera_drop, from_s: 1, to_s: 2, scale: 1}]\n");
-  EXPECT_NE(e.find("unknown key 'scale'"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'scale' only applies to an encoder_slip fault"), std::string::npos) << e;
 }
 
 TEST(ScenarioParse, BadValuesAreErrors) {

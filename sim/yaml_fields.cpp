@@ -53,7 +53,8 @@ std::string YamlFields::At(const YAML::Node& node) const { return YamlLocation(f
 
 void YamlFields::Fail(const std::string& key, const std::string& what) {
   if (!error_.empty()) return;
-  const YAML::Node n = node_.IsMap() ? node_[key] : YAML::Node();
+  const YAML::Node& map = node_;  // const access: a missing key is not inserted
+  const YAML::Node n = map.IsMap() ? map[key] : YAML::Node(YAML::NodeType::Undefined);
   error_ = (n ? At(n) : At(node_)) + where_ + ": key '" + key + "' " + what;
 }
 
@@ -61,15 +62,16 @@ bool YamlFields::Has(const std::string& key) const { return node_.IsMap() && nod
 
 YAML::Node YamlFields::Get(const std::string& key, bool required) {
   asked_.insert(key);
-  if (!ok()) return YAML::Node();
-  const YAML::Node n = node_[key];
+  if (!ok()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& map = node_;  // const access: a missing key is not inserted
+  const YAML::Node n = map[key];
   if (!n && required) {
-    error_ = At(node_) + where_ + ": missing required key '" + key + "'";
-    return YAML::Node();
+    if (missing_.empty()) missing_ = At(node_) + where_ + ": missing required key '" + key + "'";
+    return YAML::Node(YAML::NodeType::Undefined);
   }
   if (n && n.IsNull()) {
     Fail(key, "has no value");
-    return YAML::Node();
+    return YAML::Node(YAML::NodeType::Undefined);
   }
   return n;
 }
@@ -157,7 +159,7 @@ void YamlFields::String(const std::string& key, std::string* out, bool required)
 YAML::Node YamlFields::Node(const std::string& key, bool required) { return Get(key, required); }
 
 bool YamlFields::Finish() {
-  if (!ok()) return false;
+  if (!error_.empty()) return false;
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
     if (!asked_.count(key)) {
@@ -165,7 +167,7 @@ bool YamlFields::Finish() {
       return false;
     }
   }
-  return true;
+  return missing_.empty();
 }
 
 }  // namespace testbed::sim

@@ -17,8 +17,8 @@ class YamlFields {
   /// `where` prefixes messages, e.g. "scenarios/x.yaml" or "scenarios/x.yaml: route".
   YamlFields(const YAML::Node& node, std::string file, std::string where);
 
-  bool ok() const { return error_.empty(); }
-  const std::string& error() const { return error_; }
+  bool ok() const { return error_.empty() && missing_.empty(); }
+  const std::string& error() const { return error_.empty() ? missing_ : error_; }
   bool Has(const std::string& key) const;
 
   /// Each getter leaves *out unchanged when the key is absent (or fails if `required`).
@@ -29,10 +29,12 @@ class YamlFields {
   void Uint64(const std::string& key, unsigned long long* out, bool required = false);
   void Bool(const std::string& key, bool* out, bool required = false);
   void String(const std::string& key, std::string* out, bool required = false);
-  /// A sub-node (mapping or sequence) the caller reads itself; null node when absent.
+  /// A sub-node (mapping or sequence) the caller reads itself; an undefined (false) node when
+  /// absent.
   YAML::Node Node(const std::string& key, bool required = false);
 
-  /// Fails on any key not asked for by a getter.
+  /// Fails on any key not asked for by a getter (reported before a missing required key: a
+  /// misspelt key is the likelier cause).
   bool Finish();
   /// Records an error about `key` (for checks the getters can't do).
   void Fail(const std::string& key, const std::string& what);
@@ -43,6 +45,7 @@ class YamlFields {
 
   YAML::Node node_;
   std::string file_, where_, error_;
+  std::string missing_;  // first missing required key
   std::set<std::string> asked_;
 };
 

@@ -42,7 +42,7 @@ struct RbpfOptions {
   double match_step_angular = 0.05;  ///< radians: first hill-climbing step
   int match_refinements = 5;         ///< times the hill-climbing steps are halved
   double match_prior_weight = 0.0;   ///< weight of log p(x | x_(k-1), u) in the climb (0 = off)
-  double match_sweep_below_trans = 0.05;  ///< metres: below, sweep headings as if rot1 were +-pi
+  double match_sweep_below_trans = 0.1;  ///< metres: below, sweep headings as if rot1 were +-pi
   double match_sweep_max = 0.6;           ///< radians: widest heading sweep before the climb
   // --- likelihood p(z | m, x), eq. (13)-(15), (17) ---
   int likelihood_beams = 180;       ///< returns used for the likelihood, evenly spread (0 = all)

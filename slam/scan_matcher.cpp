@@ -138,17 +138,28 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
   if (heading_sweep > 0.0) {
     // The odometry's heading is too uncertain for the climb alone (a turn on the spot): sweep the
     // heading over +-heading_sweep around the prediction's mean first, at half the climb's step.
+    // The sweep scores every third point (a coarse look); the winner is re-scored in full.
     const Pose2 centre = prior ? prior->Mean() : start;
     const double step = 0.5 * options_.step_angular;
+    std::vector<BasePoint> coarse;
+    coarse.reserve(points.size() / 3 + 1);
+    for (std::size_t k = 0; k < points.size(); k += 3) coarse.push_back(points[k]);
+    const double scale = coarse.empty() ? 0.0 : static_cast<double>(points.size()) / coarse.size();
+    Pose2 sweep_best = start;
+    double sweep_objective = objective(start, scale * Score(grid, start, coarse));
     for (double d = -heading_sweep; d <= heading_sweep; d += step) {
       const Pose2 candidate{centre.x, centre.y, NormalizeAngle(centre.theta + d)};
-      const double s = Score(grid, candidate, points);
-      const double o = objective(candidate, s);
+      const double o = objective(candidate, scale * Score(grid, candidate, coarse));
       ++best.evaluations;
-      if (o > best_objective) {
-        best = {candidate, s, best.evaluations};
-        best_objective = o;
+      if (o > sweep_objective) {
+        sweep_best = candidate;
+        sweep_objective = o;
       }
+    }
+    const double s = Score(grid, sweep_best, points);
+    if (objective(sweep_best, s) > best_objective) {
+      best = {sweep_best, s, best.evaluations + 1};
+      best_objective = objective(sweep_best, s);
     }
   }
   double lin = options_.step_linear, ang = options_.step_angular;

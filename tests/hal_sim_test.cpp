@@ -1,6 +1,6 @@
 // The HAL over the simulation: gyro fusion against wheel-only heading on a run whose left encoder
-// slips (scenarios/restaurant_busy.yaml), a recorded simulated run replayed frame for frame, and
-// the mapping loop on a short stretch of the restaurant loop.
+// slips (scenarios/restaurant_busy.yaml), a recorded simulated run replayed frame for frame, and band
+// scans of the simulated camera checked against the scene's ground-truth occupancy grid.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,7 +11,9 @@
 #include "hal/odometry.hpp"
 #include "hal/recording.hpp"
 #include "hal/replay_devices.hpp"
+#include "sim/render/ground_truth_grid.hpp"
 #include "sim/sim_devices.hpp"
+#include "sim/simulation.hpp"
 #include "slam/trajectory_eval.hpp"
 
 namespace testbed {
@@ -162,6 +164,69 @@ TEST(HalOverSimulation, RecordedRunReplaysFrameForFrame) {
   ASSERT_EQ(gyro.size(), all_gyro.size());
   for (std::size_t i = 0; i < gyro.size(); ++i) EXPECT_EQ(gyro[i].yaw_rate, all_gyro[i].yaw_rate);
   std::remove(path.c_str());
+}
+
+// The whole chain from the simulated camera to the scan (intrinsics, the camera's optical frame ->
+// CameraMountFromOpticalFrame, band projection, bearings): band-mode returns of noise-free frames,
+// placed with the true pose, land on the scene's ground-truth occupancy grid (the same height
+// band). A return lies on a surface; the nearest point of its bin is within half a beam (0.24
+// deg, 1.5 cm at 3.5 m) of the beam's bearing and the grid's cells are 5 cm, so it must fall within
+// one cell of an occupied cell; we allow 2 % of returns elsewhere for geoms the rasteriser skips
+// (meshes). A camera mirrored left-right, upside down, or pitched wrongly lands most returns off
+// the objects.
+TEST(HalOverSimulation, BandScansLandOnTheGroundTruthGrid) {
+  sim::SimRobotOptions options;
+  options.scenario_file = Source("scenarios/restaurant_loop.yaml");
+  options.camera.width = 320;
+  options.camera.height = 240;
+  options.camera.rate_hz = 1.0;
+  options.camera.depth_noise = false;
+  std::string error;
+  auto robot = sim::MakeSimRobot(options, &error);
+  ASSERT_TRUE(robot) << error;
+  sim::GroundTruthGrid truth_grid;
+  ASSERT_TRUE(sim::RasterizeGroundTruthGrid(robot->simulation().model(), robot->simulation().data(),
+                                            sim::GroundTruthGridOptions{}, &truth_grid, &error))
+      << error;
+  const slam::ProbabilityGrid& g = truth_grid.grid;
+  const auto occupied_near = [&](double x, double y) {
+    const int cx = static_cast<int>(std::floor((x - g.origin_x) / g.resolution));
+    const int cy = static_cast<int>(std::floor((y - g.origin_y) / g.resolution));
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int i = cx + dx, j = cy + dy;
+        if (i >= 0 && j >= 0 && i < g.width && j < g.height &&
+            g.probability[j * g.width + i] > 0.5f)
+          return true;
+      }
+    return false;
+  };
+  hal::DepthToScanOptions scan_options;  // band 0.05 .. 1.2 m, as the grid's
+  scan_options.beams = 120;
+  scan_options.range_max = 4.0;
+  const hal::DepthToScan convert(scan_options, Nominal(*robot).camera,
+                                 robot->camera().Intrinsics());
+  hal::DepthFrame frame;
+  long on = 0, off = 0;
+  while (robot->camera().Read(&frame, nullptr) == hal::ReadStatus::kOk && frame.stamp_ns < 40e9) {
+    slam::LaserScan scan;
+    ASSERT_TRUE(convert.Convert(frame, &scan, &error)) << error;
+    slam::Pose2 pose;
+    ASSERT_TRUE(hal::InterpolatePose(robot->GroundTruth(), frame.stamp_ns, 0, &pose));
+    const slam::Pose2 sensor = slam::Compose(pose, scan.sensor_pose);
+    for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+      const double r = scan.ranges[i];
+      if (!std::isfinite(r)) continue;
+      const double a =
+          sensor.theta + scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+      (occupied_near(sensor.x + r * std::cos(a), sensor.y + r * std::sin(a)) ? on : off) += 1;
+    }
+  }
+  ASSERT_GT(on + off, 1000);  // 40 frames around the first corner saw plenty
+  EXPECT_LT(static_cast<double>(off), 0.02 * static_cast<double>(on + off))
+      << on << " on, " << off << " off";
+  RecordProperty("returns_on_grid", std::to_string(on));
+  RecordProperty("returns_off_grid", std::to_string(off));
 }
 
 }  // namespace
