@@ -30,8 +30,12 @@ class DepthCamera {
  public:
   virtual ~DepthCamera() = default;
   virtual CameraIntrinsics Intrinsics() const = 0;
-  /// Waits for the next frame. `color` may be null (color not wanted this frame).
+  /// Waits for the next frame. `color` may be null (color not wanted this frame). `depth` and
+  /// `color` both null: consume the frame without producing images (its stamp: LastStampNs()).
   virtual ReadStatus Read(DepthFrame* depth, ColorFrame* color) = 0;
+  /// Stamp (ns) of the frame the last successful Read consumed, with or without images; -1 when the
+  /// backend does not report it (then callers must not rely on image-less reads).
+  virtual std::int64_t LastStampNs() const { return -1; }
   /// Human-readable description of the last error (empty if none).
   virtual std::string LastError() const = 0;
 };

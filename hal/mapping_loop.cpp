@@ -1,6 +1,8 @@
 #include "hal/mapping_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <exception>
 
 namespace testbed::hal {
@@ -27,47 +29,122 @@ bool DeviceScanSource::GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) c
   return ground_truth_ && ground_truth_(stamp_ns, pose);
 }
 
-ReadStatus DeviceScanSource::Next(slam::LaserScan* scan, slam::OdometryReading* odometry) {
-  for (;;) {
-    const ReadStatus status = camera_->Read(&frame_, nullptr);
-    if (status == ReadStatus::kError) {
-      error_ = "camera: " + camera_->LastError();
-      return status;
+void DeviceScanSource::SetUpdatePolicy(const slam::RbpfOptions& options) {
+  mirror_ = UpdateMirror{};
+  mirror_.enabled = !options.update_every_scan;
+  mirror_.linear_update = options.linear_update;
+  mirror_.angular_update = options.angular_update;
+}
+
+bool DeviceScanSource::WantImage() const {
+  const UpdateMirror& m = mirror_;
+  if (!m.enabled || !m.camera_stamps || !m.started || m.held) return true;
+  // AddScan updates once either sum reaches its threshold; extrapolate by one frame step.
+  return !(m.travelled + std::max(m.step_linear[0], m.step_linear[1]) < m.linear_update &&
+           m.turned + std::max(m.step_angular[0], m.step_angular[1]) < m.angular_update);
+}
+
+bool DeviceScanSource::MirrorAccepts(const slam::Pose2& pose, bool commit) {
+  UpdateMirror& m = mirror_;
+  if (!m.started) {  // AddScan's first call initialises the filter
+    if (commit) {
+      m.started = true;
+      m.last = pose;
     }
-    if (status == ReadStatus::kEndOfStream) return status;
-    ++stats_.frames;
-    // Gyro first: the odometry interpolates the gyro heading at the encoder stamps.
-    if (gyro_) {
-      gyros_.clear();
-      if (gyro_->Read(frame_.stamp_ns, &gyros_) == ReadStatus::kError) {
-        error_ = "gyro: " + gyro_->LastError();
-        return ReadStatus::kError;
-      }
-      for (const GyroSample& g : gyros_) {
-        if (!odometry_.AddGyro(g)) {
-          error_ = "gyro: " + odometry_.LastError();
-          return ReadStatus::kError;
-        }
-      }
-      stats_.gyro_samples += static_cast<std::int64_t>(gyros_.size());
-    }
-    encoders_.clear();
-    if (base_->ReadEncoders(frame_.stamp_ns, &encoders_) == ReadStatus::kError) {
-      error_ = "base: " + base_->LastError();
+    return true;
+  }
+  // The same sums, in the same order, as RbpfSlam::AddScan (bit-identical decisions).
+  const slam::Pose2 step = slam::Between(m.last, pose);
+  const double step_linear = std::hypot(step.x, step.y), step_angular = std::abs(step.theta);
+  const double travelled = m.travelled + step_linear, turned = m.turned + step_angular;
+  const bool accepts = !(travelled < m.linear_update && turned < m.angular_update);
+  if (commit) {
+    m.last = pose;
+    m.step_linear[1] = m.step_linear[0];
+    m.step_linear[0] = step_linear;
+    m.step_angular[1] = m.step_angular[0];
+    m.step_angular[0] = step_angular;
+    m.travelled = accepts ? 0.0 : travelled;
+    m.turned = accepts ? 0.0 : turned;
+    if (accepts) m.held = false;
+  }
+  return accepts;
+}
+
+ReadStatus DeviceScanSource::ReadFrame(bool image) {
+  const ReadStatus status = camera_->Read(image ? &frame_ : nullptr, nullptr);
+  if (status == ReadStatus::kError) {
+    error_ = "camera: " + camera_->LastError();
+    return status;
+  }
+  if (status == ReadStatus::kEndOfStream) return status;
+  ++stats_.frames;
+  if (image) {
+    // Image-less reads only where the backend reports their stamps (hal/devices.hpp).
+    mirror_.camera_stamps = camera_->LastStampNs() == frame_.stamp_ns;
+  } else {
+    frame_.stamp_ns = camera_->LastStampNs();
+    frame_.depth_m.clear();
+    ++stats_.images_skipped;
+  }
+  return ReadStatus::kOk;
+}
+
+ReadStatus DeviceScanSource::DrainOdometry() {
+  // Gyro first: the odometry interpolates the gyro heading at the encoder stamps.
+  if (gyro_) {
+    gyros_.clear();
+    if (gyro_->Read(frame_.stamp_ns, &gyros_) == ReadStatus::kError) {
+      error_ = "gyro: " + gyro_->LastError();
       return ReadStatus::kError;
     }
-    for (const WheelEncoderSample& e : encoders_) {
-      if (!odometry_.AddEncoders(e)) {
-        error_ = "base: " + odometry_.LastError();
+    for (const GyroSample& g : gyros_) {
+      if (!odometry_.AddGyro(g)) {
+        error_ = "gyro: " + odometry_.LastError();
         return ReadStatus::kError;
       }
     }
-    stats_.encoder_samples += static_cast<std::int64_t>(encoders_.size());
-    stats_.gyro_intervals = odometry_.gyro_intervals();
-    stats_.wheel_intervals = odometry_.wheel_intervals();
+    stats_.gyro_samples += static_cast<std::int64_t>(gyros_.size());
+  }
+  encoders_.clear();
+  if (base_->ReadEncoders(frame_.stamp_ns, &encoders_) == ReadStatus::kError) {
+    error_ = "base: " + base_->LastError();
+    return ReadStatus::kError;
+  }
+  for (const WheelEncoderSample& e : encoders_) {
+    if (!odometry_.AddEncoders(e)) {
+      error_ = "base: " + odometry_.LastError();
+      return ReadStatus::kError;
+    }
+  }
+  stats_.encoder_samples += static_cast<std::int64_t>(encoders_.size());
+  stats_.gyro_intervals = odometry_.gyro_intervals();
+  stats_.wheel_intervals = odometry_.wheel_intervals();
+  return ReadStatus::kOk;
+}
+
+ReadStatus DeviceScanSource::Next(slam::LaserScan* scan, slam::OdometryReading* odometry) {
+  for (;;) {
+    const bool image = WantImage();
+    if (const ReadStatus status = ReadFrame(image); status != ReadStatus::kOk) return status;
+    if (DrainOdometry() == ReadStatus::kError) return ReadStatus::kError;
     if (!odometry_.has_encoders()) {
       ++stats_.frames_without_odometry;  // the motion model needs a first odometry reading
       continue;
+    }
+    *odometry = odometry_.Reading(frame_.stamp_ns);
+    if (mirror_.enabled) {
+      if (!image && MirrorAccepts(odometry->pose, false)) {
+        mirror_.held = true;  // the filter would update here: the next frame (with image) will
+        ++stats_.frames_held;
+        continue;
+      }
+      MirrorAccepts(odometry->pose, true);
+    }
+    if (!image) {  // the filter skips this scan (proved by the mirror): no ranges needed
+      *scan = slam::LaserScan{};
+      scan->stamp_ns = frame_.stamp_ns;
+      return ReadStatus::kOk;
     }
     if (!converter_) {
       const CameraIntrinsics k = camera_->Intrinsics();
@@ -83,7 +160,6 @@ ReadStatus DeviceScanSource::Next(slam::LaserScan* scan, slam::OdometryReading* 
       error_ = "camera: " + why;
       return ReadStatus::kError;
     }
-    *odometry = odometry_.Reading(frame_.stamp_ns);
     return ReadStatus::kOk;
   }
 }
@@ -96,6 +172,7 @@ bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
   bool ok = true;
   try {
     slam::RbpfSlam slam(slam_options, options.seed, options.threads);
+    source->SetUpdatePolicy(slam_options);
     slam::LaserScan scan;
     slam::OdometryReading odometry;
     std::int64_t first_stamp = 0, last_stamp = 0;
@@ -120,7 +197,15 @@ bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
       }
       ++result->scans_read;
       const SteadyClock::time_point t0 = SteadyClock::now();
-      if (slam.AddScan(scan, odometry)) {
+      const bool updated = slam.AddScan(scan, odometry);
+      if (updated && scan.ranges.empty() && source->ImagesSkipped() > 0) {
+        *error =
+            "mapping loop: the filter used a frame read without its image (update policy "
+            "mirror out of step with RbpfSlam::AddScan)";
+        ok = false;
+        break;
+      }
+      if (updated) {
         result->update_ms.push_back(1e3 * Seconds(SteadyClock::now() - t0));
         result->odometry.push_back({scan.stamp_ns, odometry.pose});
         slam::Pose2 truth;
@@ -135,6 +220,7 @@ bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
     result->scans_processed = slam.ProcessedScans();
     result->resamplings = slam.Resamplings();
     result->final_n_eff = slam.EffectiveSampleSize();
+    result->images_skipped = source->ImagesSkipped();
   } catch (const std::exception& e) {
     *error = std::string("SLAM failed: ") + e.what();
     ok = false;

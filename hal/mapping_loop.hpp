@@ -7,6 +7,15 @@
 // DeviceScanSource follows the reading model of hal/devices.hpp: it blocks on the camera for the
 // next frame, drains the gyro and the encoders up to the frame's stamp into WheelOdometry, converts
 // the depth frame with DepthToScan and hands out the scan stamped at the frame.
+//
+// Frames the filter will not use (RbpfSlam::AddScan skips scans until the robot moved linear_update
+// or turned angular_update) are read without their image when RunMapping has passed the update
+// policy (SetUpdatePolicy) and the camera reports image-less reads' stamps: the source mirrors
+// AddScan's travel/turn sums exactly and asks for frame k+1's image when the motion extrapolated by
+// one frame step (the larger of the last two) reaches a threshold. A frame without image is handed
+// out as a scan without ranges only when the mirror proves the filter will skip it; a frame the
+// filter would use but whose image was not asked for is held back instead, and the next frame (with
+// image) takes its place: a filter update may come one frame late, never lost.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +44,12 @@ class ScanSource {
   virtual bool GroundTruthAt(std::int64_t /*stamp_ns*/, slam::Pose2* /*pose*/) const {
     return false;
   }
+  /// RunMapping passes the filter's options before the first Next: a source may then hand out
+  /// scans the filter provably skips without ranges (their images never produced). Default:
+  /// ignored.
+  virtual void SetUpdatePolicy(const slam::RbpfOptions& /*options*/) {}
+  /// Frames read without producing their image (SetUpdatePolicy).
+  virtual std::int64_t ImagesSkipped() const { return 0; }
 };
 
 /// The true pose at a stamp, or false (a backend's ground truth, for DeviceScanSource).
@@ -50,6 +65,8 @@ class DeviceScanSource : public ScanSource {
   ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) override;
   std::string LastError() const override { return error_; }
   bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const override;
+  void SetUpdatePolicy(const slam::RbpfOptions& options) override;
+  std::int64_t ImagesSkipped() const override { return stats_.images_skipped; }
 
   struct Stats {
     std::int64_t frames = 0;                   ///< depth frames read
@@ -57,11 +74,32 @@ class DeviceScanSource : public ScanSource {
     std::int64_t encoder_samples = 0;
     std::int64_t gyro_samples = 0;
     long gyro_intervals = 0, wheel_intervals = 0;  ///< where delta_theta came from (WheelOdometry)
+    std::int64_t images_skipped = 0;  ///< frames read without image (the filter skips them)
+    std::int64_t frames_held = 0;     ///< the filter would have used them, image not asked: held
   };
   const Stats& stats() const { return stats_; }
   const WheelOdometry& odometry() const { return odometry_; }
 
  private:
+  // RbpfSlam::AddScan's update policy, mirrored over the scans handed out (same formulas).
+  struct UpdateMirror {
+    bool enabled = false;        // SetUpdatePolicy with distances (not update_every_scan)
+    bool camera_stamps = false;  // the camera reports image-less reads' stamps (LastStampNs)
+    double linear_update = 0.0, angular_update = 0.0;
+    bool started = false;  // the first scan (the filter's initialisation) was handed out
+    slam::Pose2 last;      // odometry of the last scan handed out
+    double travelled = 0.0, turned = 0.0;  // since the filter's last update
+    // |step| to the last two scans handed out, newest first: frame and encoder rates beat (30 vs
+    // 50 Hz: a frame step spans one or two encoder intervals), so the larger one extrapolates.
+    double step_linear[2] = {0.0, 0.0}, step_angular[2] = {0.0, 0.0};
+    bool held = false;  // a frame the filter would have used was held back
+  };
+  bool WantImage() const;
+  // What AddScan would do with `pose` next; `commit`: update the mirror as AddScan would.
+  bool MirrorAccepts(const slam::Pose2& pose, bool commit);
+  ReadStatus ReadFrame(bool image);
+  ReadStatus DrainOdometry();
+
   DepthCamera* camera_;
   Base* base_;
   Gyro* gyro_;
@@ -71,6 +109,7 @@ class DeviceScanSource : public ScanSource {
   WheelOdometry odometry_;
   GroundTruthFn ground_truth_;
   DepthFrame frame_;
+  UpdateMirror mirror_;
   std::vector<WheelEncoderSample> encoders_;
   std::vector<GyroSample> gyros_;
   Stats stats_;
@@ -95,10 +134,11 @@ struct MappingResult {
   int scans_processed = 0;
   int resamplings = 0;
   double final_n_eff = 0.0;
-  double wall_seconds = 0.0;      ///< the loop, reading included
-  double sensor_seconds = 0.0;    ///< first to last scan stamp
-  std::vector<double> update_ms;  ///< wall ms of every filter update
-  bool stopped = false;           ///< ended by should_stop or the duration, not the stream's end
+  double wall_seconds = 0.0;        ///< the loop, reading included
+  double sensor_seconds = 0.0;      ///< first to last scan stamp
+  std::int64_t images_skipped = 0;  ///< frames read without image (ScanSource::ImagesSkipped)
+  std::vector<double> update_ms;    ///< wall ms of every filter update
+  bool stopped = false;             ///< ended by should_stop or the duration, not the stream's end
 };
 
 /// Maps from `source` until it ends, `duration_s` of sensor time passed, or `should_stop` (may be

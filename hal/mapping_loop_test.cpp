@@ -1,13 +1,15 @@
 // The mapping loop's contract on a scripted scan source: it maps to the end of the stream, stops at
 // the duration or when asked, keeps the odometry and ground truth of the processed scans (dropping
 // ground truth that does not cover them all), and reports a source error with what it mapped so
-// far.
+// far. DeviceScanSource asks for the images of only the frames the filter uses, and the filter
+// then processes the same frames (or, where the motion jumps, the frame after) as with every image.
 #include "hal/mapping_loop.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace testbed::hal {
 namespace {
@@ -108,6 +110,151 @@ TEST(MappingLoop, PartialGroundTruthIsDroppedAndErrorsKeepTheResult) {
   EXPECT_EQ(error, "scripted failure");
   EXPECT_EQ(r.scans_read, 4);
   EXPECT_EQ(r.trajectory.size(), 4u);  // what was mapped before the error
+}
+
+// A 30 Hz depth camera facing a wall 2 m away; counts the reads with and without image.
+class WallCamera : public DepthCamera {
+ public:
+  WallCamera(int frames, bool reports_stamps) : frames_(frames), reports_stamps_(reports_stamps) {}
+  CameraIntrinsics Intrinsics() const override {
+    CameraIntrinsics k;
+    k.width = 32;
+    k.height = 24;
+    k.fx = k.fy = 30.0;
+    k.cx = 15.5;
+    k.cy = 11.5;
+    return k;
+  }
+  ReadStatus Read(DepthFrame* depth, ColorFrame* /*color*/) override {
+    if (next_ >= frames_) return ReadStatus::kEndOfStream;
+    stamp_ = StampOf(next_++);
+    if (!depth) {
+      ++imageless_;
+      return ReadStatus::kOk;
+    }
+    ++images_;
+    depth->stamp_ns = stamp_;
+    depth->intrinsics = Intrinsics();
+    depth->depth_m.assign(32 * 24, 2.0f);
+    return ReadStatus::kOk;
+  }
+  std::int64_t LastStampNs() const override { return reports_stamps_ ? stamp_ : -1; }
+  std::string LastError() const override { return {}; }
+  static std::int64_t StampOf(int frame) { return (frame * 1000000000LL + 15) / 30; }
+  int images_ = 0, imageless_ = 0;
+
+ private:
+  int frames_;
+  bool reports_stamps_;
+  int next_ = 0;
+  std::int64_t stamp_ = -1;
+};
+
+// 50 Hz wheel encoders of a base that stands, drives at 0.5 m/s, turns on the spot at 1 rad/s and
+// then drives with a speed that jumps between 0.2 and 1.6 m/s every 0.3 s (the one-frame
+// extrapolation then misses: the update policy's threshold is crossed by an unforeseen step).
+class ScriptedBase : public Base {
+ public:
+  explicit ScriptedBase(const WheelGeometry& w) {
+    const double dt = 1e-4;
+    double left = 0.0, right = 0.0;  // m travelled by each wheel
+    for (int k = 0; k * 0.02 <= 8.0; ++k) {
+      const std::int64_t stamp = k * 20000000LL;
+      const auto ticks = [&](double metres) {
+        const double t =
+            std::llround(metres / (2 * M_PI * w.wheel_radius) * w.ticks_per_revolution);
+        return static_cast<std::uint16_t>(static_cast<std::int64_t>(t) & 0xffff);
+      };
+      samples_.push_back({stamp, ticks(left), ticks(right)});
+      for (double t = k * 0.02; t < (k + 1) * 0.02 - dt / 2; t += dt) {
+        double v = 0.0, omega = 0.0;
+        if (t >= 1.0 && t < 3.0) v = 0.5;
+        if (t >= 3.0 && t < 5.0) omega = 1.0;
+        if (t >= 5.0) v = static_cast<int>((t - 5.0) / 0.3) % 2 ? 1.6 : 0.2;
+        left += (v - omega * w.track_width / 2) * dt;
+        right += (v + omega * w.track_width / 2) * dt;
+      }
+    }
+  }
+  ReadStatus ReadEncoders(std::int64_t until_ns, std::vector<WheelEncoderSample>* out) override {
+    while (next_ < samples_.size() && samples_[next_].stamp_ns <= until_ns)
+      out->push_back(samples_[next_++]);
+    return ReadStatus::kOk;
+  }
+  void SetVelocity(const VelocityCommand&) override {}
+  std::string LastError() const override { return {}; }
+
+ private:
+  std::vector<WheelEncoderSample> samples_;
+  std::size_t next_ = 0;
+};
+
+struct GatedRun {
+  MappingResult result;
+  int images = 0, imageless = 0;
+  DeviceScanSource::Stats stats;
+};
+
+GatedRun MapWall(bool reports_stamps, const slam::RbpfOptions& slam_options) {
+  RobotGeometry geometry;
+  WallCamera camera(240, reports_stamps);  // 8 s
+  ScriptedBase base(geometry.wheels);
+  DeviceScanSource source(&camera, &base, nullptr, geometry, DepthToScanOptions{},
+                          OdometryOptions{});
+  GatedRun run;
+  std::string error;
+  EXPECT_TRUE(RunMapping(&source, slam_options, MappingOptions{}, nullptr, &run.result, &error))
+      << error;
+  run.images = camera.images_;
+  run.imageless = camera.imageless_;
+  run.stats = source.stats();
+  return run;
+}
+
+slam::RbpfOptions DistanceOptions() {
+  slam::RbpfOptions o;
+  o.particles = 4;
+  o.linear_update = 0.3;
+  o.angular_update = 0.4;
+  return o;
+}
+
+TEST(MappingLoop, ReadsTheImagesOfOnlyTheFramesTheFilterUses) {
+  const GatedRun all = MapWall(false, DistanceOptions());  // no stamps: every image is read
+  const GatedRun gated = MapWall(true, DistanceOptions());
+  EXPECT_EQ(all.images, 240);
+  EXPECT_EQ(all.imageless, 0);
+  EXPECT_EQ(all.result.images_skipped, 0);
+  EXPECT_EQ(gated.images + gated.imageless, 240);
+  EXPECT_EQ(gated.result.images_skipped, gated.imageless);
+  // Where the motion is steady (the first 5 s: standing, 0.5 m/s, 1 rad/s) the filter updates at
+  // the very same frames; the first difference is an update one frame late, in the speed jumps.
+  // Every late update delays the schedule by a frame, so the counts differ by at most the holds.
+  const std::vector<slam::StampedPose>& a = all.result.odometry;
+  const std::vector<slam::StampedPose>& g = gated.result.odometry;
+  ASSERT_GT(a.size(), 12u);  // 2 m driven (0.3 m an update) and 2 rad turned (0.4 rad an update)
+  EXPECT_GT(gated.stats.frames_held, 0);
+  const long lost = static_cast<long>(a.size()) - static_cast<long>(g.size());
+  EXPECT_LE(std::abs(lost), gated.stats.frames_held);
+  std::size_t same = 0;
+  while (same < a.size() && same < g.size() && a[same].stamp_ns == g[same].stamp_ns) ++same;
+  ASSERT_LT(same, g.size());
+  EXPECT_GT(a[same].stamp_ns, 5000000000LL);
+  EXPECT_EQ(g[same].stamp_ns,
+            WallCamera::StampOf(static_cast<int>(std::llround(a[same].stamp_ns * 30e-9)) + 1));
+  // Images: the processed frames plus, at most, one per update that the extrapolation asked for
+  // too early (the filter then skips it) and one per held frame.
+  EXPECT_LE(gated.images, 2 * gated.result.scans_processed + gated.stats.frames_held);
+  EXPECT_LT(gated.images, 240 / 3);
+}
+
+TEST(MappingLoop, EveryImageIsReadWhenTheFilterUsesEveryScan) {
+  slam::RbpfOptions o = DistanceOptions();
+  o.update_every_scan = true;
+  const GatedRun run = MapWall(true, o);
+  EXPECT_EQ(run.images, 240);
+  EXPECT_EQ(run.result.images_skipped, 0);
+  EXPECT_EQ(run.result.scans_processed, 240 - run.stats.frames_without_odometry);
 }
 
 }  // namespace

@@ -109,26 +109,29 @@ class ReplayCamera : public DepthCamera {
     }
     if (s_->depth.empty())
       return s_->status == ReadStatus::kError ? ReadStatus::kError : ReadStatus::kEndOfStream;
-    *depth = std::move(s_->depth.front());
+    last_stamp_ns_ = s_->depth.front().stamp_ns;
+    if (depth) *depth = std::move(s_->depth.front());  // null: the frame is consumed unseen
     s_->depth.pop_front();
     // The writer puts a frame's color right after its depth: read one record further to see it.
     if (s_->color.empty()) s_->ReadOne();
-    while (!s_->color.empty() && s_->color.front().stamp_ns < depth->stamp_ns)
+    while (!s_->color.empty() && s_->color.front().stamp_ns < last_stamp_ns_)
       s_->color.pop_front();
     if (color) {
       *color = ColorFrame{};
-      if (!s_->color.empty() && s_->color.front().stamp_ns == depth->stamp_ns) {
+      if (!s_->color.empty() && s_->color.front().stamp_ns == last_stamp_ns_) {
         *color = std::move(s_->color.front());
         s_->color.pop_front();
       }
     }
     return ReadStatus::kOk;
   }
+  std::int64_t LastStampNs() const override { return last_stamp_ns_; }
   std::string LastError() const override { return s_->Error(); }
 
  private:
   RecordingReplay::State* s_;
   const RecordingHeader* header_;
+  std::int64_t last_stamp_ns_ = -1;
 };
 
 template <class Sample>

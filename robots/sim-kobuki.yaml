@@ -27,3 +27,13 @@ slam:
   angular_update: 0.2
   max_range: 4.0
   max_usable_range: 3.5
+  # Gyro-fused odometry is good to about 1 % (heading from the gyro, not the wheels), so the motion
+  # noise is set to match it, and the narrow 58-degree scan is trusted less than for a lidar: matching
+  # keeps the odometry prior (weight 3) and does not sweep headings. Measured on a recording of
+  # scenarios/restaurant_loop.yaml, seeds 1-5: ATE 0.029-0.057 m (mean 0.041) against 0.060 m for
+  # odometry alone; the filter's lidar defaults gave 0.22-0.26 m.
+  alpha_rot_from_rot: 0.01      # rad/rad
+  alpha_rot_from_trans: 0.005   # rad/m
+  alpha_trans_from_trans: 0.02  # m/m
+  match_prior_weight: 3
+  match_sweep_max: 0            # rad

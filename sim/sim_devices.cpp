@@ -44,6 +44,7 @@ class SimRobotImpl {
     hal::ReadStatus Read(hal::DepthFrame* depth, hal::ColorFrame* color) override {
       return r_->ReadFrame(depth, color);
     }
+    std::int64_t LastStampNs() const override { return r_->last_frame_ns; }
     std::string LastError() const override { return r_->camera_error; }
 
    private:
@@ -98,6 +99,7 @@ class SimRobotImpl {
                  slam::DeriveStreamSeed(o.seed, kEncoderStream, 0)),
         gyro_model(o.gyro, slam::DeriveStreamSeed(o.seed, kGyroStream, 0)),
         depth_rng(slam::DeriveStreamSeed(o.seed, kDepthStream, 0)),
+        depth_noise(o.camera.noise),
         clock_device(this),
         camera_device(this),
         base_device(this),
@@ -167,6 +169,7 @@ class SimRobotImpl {
     const std::int64_t now = sim->NowNs();
     RecordTruth();
     ++stats.frames;
+    last_frame_ns = now;
     if (depth) {
       depth->stamp_ns = now;
       depth->intrinsics = intrinsics;
@@ -178,8 +181,10 @@ class SimRobotImpl {
       color->height = intrinsics.height;
       color->rgb.clear();
     }
+    // Kinematics refreshed at every frame, images asked or not: the route follower reads them, so
+    // the physics (and every sensor's data) does not depend on which frames are rendered.
+    if (renderer) sim->UpdateKinematics();
     if (!renderer || (!depth && !color)) return hal::ReadStatus::kOk;
-    sim->UpdateKinematics();
     std::string error;
     const bool band = band_end > band_begin;
     const bool rendered =
@@ -193,7 +198,13 @@ class SimRobotImpl {
     if (depth) {
       depth->stamp_ns = now;
       depth->intrinsics = intrinsics;
-      if (options.camera.depth_noise) ApplyDepthNoise(options.camera.noise, &depth_rng, depth);
+      if (options.camera.depth_noise) {
+        // One stream per frame: a frame's noise does not depend on which other frames were
+        // rendered (the mapping loop renders only the frames its filter uses).
+        depth_rng.seed(slam::DeriveStreamSeed(options.seed, kDepthStream,
+                                              static_cast<std::uint64_t>(frame_index)));
+        depth_noise.Apply(&depth_rng, depth);
+      }
     }
     if (color) color->stamp_ns = now;
     return hal::ReadStatus::kOk;
@@ -216,11 +227,13 @@ class SimRobotImpl {
   WheelEncoderModel encoders;
   GyroModel gyro_model;
   std::mt19937_64 depth_rng;
+  DepthNoise depth_noise;  // one per camera: its scratch images are reused from frame to frame
   SimRobotGeometry geometry;
   std::deque<hal::WheelEncoderSample> encoder_queue;
   std::deque<hal::GyroSample> gyro_queue;
   std::vector<slam::StampedPose> truth;
   std::int64_t encoder_index = 0, gyro_index = 0, frame_index = 0;
+  std::int64_t last_frame_ns = -1;   // stamp of the last frame delivered (hal::DepthCamera)
   int band_begin = 0, band_end = 0;  // depth rows delivered (band_rows > 0), else empty
   std::string camera_error;
   SimRobot::Stats stats;

@@ -39,11 +39,11 @@ struct RbpfOptions {
   int match_beams = 90;             ///< returns used for matching, evenly spread (0 = all)
   double match_sigma = 0.05;        ///< metres: width of the per-return score
   double match_step_linear = 0.05;  ///< metres: first hill-climbing step
-  double match_step_angular = 0.05;  ///< radians: first hill-climbing step
-  int match_refinements = 5;         ///< times the hill-climbing steps are halved
-  double match_prior_weight = 0.0;   ///< weight of log p(x | x_(k-1), u) in the climb (0 = off)
+  double match_step_angular = 0.05;      ///< radians: first hill-climbing step
+  int match_refinements = 5;             ///< times the hill-climbing steps are halved
+  double match_prior_weight = 0.0;       ///< weight of log p(x | x_(k-1), u) in the climb (0 = off)
   double match_sweep_below_trans = 0.1;  ///< metres: below, sweep headings as if rot1 were +-pi
-  double match_sweep_max = 0.6;           ///< radians: widest heading sweep before the climb
+  double match_sweep_max = 0.6;          ///< radians: widest heading sweep before the climb
   // --- likelihood p(z | m, x), eq. (13)-(15), (17) ---
   int likelihood_beams = 180;       ///< returns used for the likelihood, evenly spread (0 = all)
   double likelihood_sigma = 0.075;  ///< metres: per-return Gaussian of the obstacle distance

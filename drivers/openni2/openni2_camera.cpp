@@ -109,6 +109,7 @@ class OpenNI2Camera::Impl {
   DeviceClockMapper mapper_;
   bool have_stamp_ = false;
   std::uint64_t last_timestamp_us_ = 0;
+  std::int64_t last_stamp_ns_ = -1;  // robot-clock stamp of the last depth frame read
   int last_frame_index_ = 0;
   SteadyTime last_attempt_;
 };
@@ -302,7 +303,13 @@ hal::ReadStatus OpenNI2Camera::Impl::Read(hal::DepthFrame* depth, hal::ColorFram
   last_timestamp_us_ = ts_us;
   last_frame_index_ = frame.getFrameIndex();
   const auto device_ns = static_cast<std::int64_t>(ts_us) * 1000;
-  depth->stamp_ns = info_.is_file ? device_ns : mapper_.Map(device_ns, arrival_ns);
+  last_stamp_ns_ = info_.is_file ? device_ns : mapper_.Map(device_ns, arrival_ns);
+  ++stats_.frames;
+  if (!depth) {  // consumed without its depth image (hal/devices.hpp)
+    if (color) ReadColor(color);
+    return hal::ReadStatus::kOk;
+  }
+  depth->stamp_ns = last_stamp_ns_;
   depth->intrinsics = intrinsics_;
   depth->depth_m.resize(static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height);
   const auto* bytes = static_cast<const std::uint8_t*>(frame.getData());
@@ -313,7 +320,6 @@ hal::ReadStatus OpenNI2Camera::Impl::Read(hal::DepthFrame* depth, hal::ColorFram
     float* out = depth->depth_m.data() + static_cast<std::size_t>(v) * intrinsics_.width;
     for (int u = 0; u < intrinsics_.width; ++u) out[u] = row[u] * scale;  // 0 stays "no return"
   }
-  ++stats_.frames;
   if (color) ReadColor(color);
   return hal::ReadStatus::kOk;
 }
@@ -354,6 +360,7 @@ hal::ReadStatus OpenNI2Camera::Read(hal::DepthFrame* depth, hal::ColorFrame* col
   return impl_->Read(depth, color);
 }
 
+std::int64_t OpenNI2Camera::LastStampNs() const { return impl_->last_stamp_ns_; }
 std::string OpenNI2Camera::LastError() const { return impl_->error_; }
 const OpenNI2CameraInfo& OpenNI2Camera::info() const { return impl_->info_; }
 OpenNI2CameraStats OpenNI2Camera::stats() const { return impl_->stats_; }

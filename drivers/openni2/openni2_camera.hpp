@@ -64,6 +64,7 @@ class OpenNI2Camera : public hal::DepthCamera {
   /// and the next calls try to reopen the device (at most every reconnect_interval_ms). A recording
   /// that has played its last frame returns kEndOfStream.
   hal::ReadStatus Read(hal::DepthFrame* depth, hal::ColorFrame* color) override;
+  std::int64_t LastStampNs() const override;
   std::string LastError() const override;
 
   const OpenNI2CameraInfo& info() const;

@@ -184,6 +184,7 @@ int RunMap(int argc, char** argv) {
                         ",\n  \"seed\": " + std::to_string(seed) +
                         ",\n  \"scans_read\": " + std::to_string(result.scans_read) +
                         ",\n  \"scans_processed\": " + std::to_string(result.scans_processed) +
+                        ",\n  \"images_skipped\": " + std::to_string(result.images_skipped) +
                         ",\n  \"sensor_seconds\": " + FormatDouble(result.sensor_seconds) +
                         ",\n  \"wall_seconds\": " + FormatDouble(result.wall_seconds) +
                         ",\n  \"real_time_factor\": " + FormatDouble(rtf) +
@@ -220,10 +221,10 @@ int RunMap(int argc, char** argv) {
   std::fprintf(stderr, "testbed map: %s\n", robot->Summary().c_str());
   std::fprintf(
       stderr,
-      "testbed map: %d of %ld scans processed, %.1f s of sensor time in %.1f s (%.2fx real "
-      "time), %.2f ms mean / %.2f ms p95 per update\n",
-      result.scans_processed, result.scans_read, result.sensor_seconds, result.wall_seconds, rtf,
-      mean_ms, p95_ms);
+      "testbed map: %d of %ld scans processed (%lld frames without image), %.1f s of sensor "
+      "time in %.1f s (%.2fx real time), %.2f ms mean / %.2f ms p95 per update\n",
+      result.scans_processed, result.scans_read, static_cast<long long>(result.images_skipped),
+      result.sensor_seconds, result.wall_seconds, rtf, mean_ms, p95_ms);
   if (scores.known)
     std::fprintf(
         stderr,
