@@ -17,6 +17,7 @@
 #include "slam/rbpf.hpp"
 #include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
+#include "tools/testbed/run_report.hpp"
 
 namespace testbed::cli {
 namespace {
@@ -24,38 +25,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-double PeakResidentMegabytes() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: ru_maxrss in kilobytes
-}
-
-// Nearest-rank percentile of `values` (sorted in place), q in [0, 1].
-double Percentile(std::vector<double>* values, double q) {
-  if (values->empty()) return 0.0;
-  std::sort(values->begin(), values->end());
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values->size())));
-  return (*values)[std::min(values->size() - 1, rank == 0 ? 0 : rank - 1)];
-}
-
-// `text` as a JSON string literal (quotes, backslashes and control characters escaped).
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
-      out += buffer;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
 
 }  // namespace
 
@@ -160,7 +129,7 @@ int RunReplay(int argc, char** argv) {
   double mean_ms = 0.0;
   for (const double ms : update_ms) mean_ms += ms;
   if (!update_ms.empty()) mean_ms /= static_cast<double>(update_ms.size());
-  const double p95_ms = Percentile(&update_ms, 0.95);
+  const double p95_ms = Percentile(update_ms, 0.95);
   const double peak_mb = PeakResidentMegabytes();
   using hal::FormatDouble;
   const std::string metrics =
