@@ -2,9 +2,9 @@
 // Kobuki base, log replay) implements them; everything above (scan conversion, odometry, the RBPF)
 // sees only these and the plain data of hal/sensor_data.hpp.
 //
-// Reading model (the same for every backend): the mapping loop blocks on DepthCamera::Read for the next
-// frame, then drains the base's and the gyro's samples up to that frame's stamp. Reads never block
-// longer than a frame period on a live device; a simulation advances its clock inside Read.
+// Reading model (the same for every backend): the mapping loop blocks on DepthCamera::Read for the
+// next frame, then drains the base's and the gyro's samples up to that frame's stamp. Reads never
+// block longer than a frame period on a live device; a simulation advances its clock inside Read.
 #pragma once
 
 #include <cstdint>

@@ -114,8 +114,7 @@ class ReplayCamera : public DepthCamera {
     s_->depth.pop_front();
     // The writer puts a frame's color right after its depth: read one record further to see it.
     if (s_->color.empty()) s_->ReadOne();
-    while (!s_->color.empty() && s_->color.front().stamp_ns < last_stamp_ns_)
-      s_->color.pop_front();
+    while (!s_->color.empty() && s_->color.front().stamp_ns < last_stamp_ns_) s_->color.pop_front();
     if (color) {
       *color = ColorFrame{};
       if (!s_->color.empty() && s_->color.front().stamp_ns == last_stamp_ns_) {

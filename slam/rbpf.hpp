@@ -1,13 +1,13 @@
-// Rao-Blackwellized particle filter SLAM (METHOD.md, eq. (10)-(26), Algorithm 1): the library's entry
-// point. Feed it one scan with the odometry reading taken at the scan's time; read the estimate, the best
-// particle's path and its map.
+// Rao-Blackwellized particle filter SLAM (METHOD.md, eq. (10)-(26), Algorithm 1): the library's
+// entry point. Feed it one scan with the odometry reading taken at the scan's time; read the
+// estimate, the best particle's path and its map.
 //
 // CONTRACT (shared with tools/ and hal/; the implementation may add members, not change these):
 //   RbpfSlam slam(options, seed, threads);
-//   bool updated = slam.AddScan(scan, odom);   // false when the scan was skipped (update distances)
-//   slam.Estimate();        // eq. (20) weighted mean of the particles' current poses
-//   slam.BestTrajectory();  // best particle's path, one pose per processed scan (stamp = scan stamp)
-//   slam.BestMap();         // best particle's map as a probability grid
+//   bool updated = slam.AddScan(scan, odom);   // false when the scan was skipped (update
+//   distances) slam.Estimate();        // eq. (20) weighted mean of the particles' current poses
+//   slam.BestTrajectory();  // best particle's path, one pose per processed scan (stamp = scan
+//   stamp) slam.BestMap();         // best particle's map as a probability grid
 #pragma once
 
 #include <cstdint>
@@ -40,9 +40,10 @@ class RbpfSlam {
   RbpfSlam(const RbpfSlam&) = delete;
   RbpfSlam& operator=(const RbpfSlam&) = delete;
 
-  /// Processes one scan with the odometry at the scan's time. The first call initialises the filter.
-  /// Returns true if the filter was updated, false if the scan was skipped because the robot has not
-  /// moved linear_update / angular_update since the last update (unless options.update_every_scan).
+  /// Processes one scan with the odometry at the scan's time. The first call initialises the
+  /// filter. Returns true if the filter was updated, false if the scan was skipped because the
+  /// robot has not moved linear_update / angular_update since the last update (unless
+  /// options.update_every_scan).
   bool AddScan(const LaserScan& scan, const OdometryReading& odom);
 
   /// Eq. (20): the weighted mean of the particles' current poses (map frame).
@@ -67,8 +68,9 @@ class RbpfSlam {
   /// proposal instead of eq. (12)-(16)).
   long long MotionModelFallbacks() const;
 
-  /// Memory held by the particles' maps: tiles referenced (summed over particles, what copying every
-  /// map would cost) and distinct tiles (what copy-on-write stores), with the bytes of one tile.
+  /// Memory held by the particles' maps: tiles referenced (summed over particles, what copying
+  /// every map would cost) and distinct tiles (what copy-on-write stores), with the bytes of one
+  /// tile.
   struct MapMemory {
     long long tile_references = 0;
     long long distinct_tiles = 0;

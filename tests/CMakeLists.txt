@@ -25,3 +25,6 @@ add_dependencies(map_cli_tests testbed)
 target_compile_definitions(map_cli_tests PRIVATE TESTBED_CLI="$<TARGET_FILE:testbed>"
                                                  TESTBED_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}"
                                                  $<$<BOOL:${TESTBED_BUILD_SIM}>:TESTBED_HAVE_SIM>)
+# Both CLI tests share tests/run_testbed.hpp (included by its repository path).
+target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_include_directories(map_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})

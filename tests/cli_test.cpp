@@ -11,31 +11,13 @@
 #include <iterator>
 #include <string>
 
+#include "tests/run_testbed.hpp"
+
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result RunTestbed(const std::string& arguments) {
-  Result r;
-  const std::string command = std::string(TESTBED_CLI) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0)
-    r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using testbed::testing::ReadAll;
+using testbed::testing::Result;
+using testbed::testing::RunTestbed;
 
 int CountLines(const std::string& text, char first) {
   int n = 0;

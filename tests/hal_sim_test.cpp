@@ -1,6 +1,6 @@
 // The HAL over the simulation: gyro fusion against wheel-only heading on a run whose left encoder
-// slips (scenarios/restaurant_busy.yaml), a recorded simulated run replayed frame for frame, and band
-// scans of the simulated camera checked against the scene's ground-truth occupancy grid.
+// slips (scenarios/restaurant_busy.yaml), a recorded simulated run replayed frame for frame, and
+// band scans of the simulated camera checked against the scene's ground-truth occupancy grid.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -1,6 +1,6 @@
-// `testbed map` and `testbed record` from the command line: a CARMEN replay with ground truth writes
-// every output and the ATE; robot-file errors name the file, line and key and exit 2; with the
-// simulation, record -> replay -> map gives the trajectory of mapping the simulation live.
+// `testbed map` and `testbed record` from the command line: a CARMEN replay with ground truth
+// writes every output and the ATE; robot-file errors name the file, line and key and exit 2; with
+// the simulation, record -> replay -> map gives the trajectory of mapping the simulation live.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -11,30 +11,13 @@
 #include <iterator>
 #include <string>
 
+#include "tests/run_testbed.hpp"
+
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-Result RunTestbed(const std::string& arguments) {
-  Result r;
-  const std::string command = std::string(TESTBED_CLI) + " " + arguments + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n = 0;
-  while ((n = std::fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return r;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+using testbed::testing::ReadAll;
+using testbed::testing::Result;
+using testbed::testing::RunTestbed;
 
 const std::string kSource = TESTBED_SOURCE_DIR_DEFAULT;
 
@@ -53,8 +36,8 @@ TEST(MapCli, ReplaysACarmenLogWithGroundTruth) {
                               "/tests/data/intel-300/groundtruth.txt --set particles=5 "
                               "--set max_range=80 --set max_usable_range=30 --duration 200");
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* f : {"trajectory.txt", "odometry.txt", "groundtruth.txt", "map.pgm", "map.yaml",
-                        "metrics.json"})
+  for (const char* f :
+       {"trajectory.txt", "odometry.txt", "groundtruth.txt", "map.pgm", "map.yaml", "metrics.json"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   const std::string metrics = ReadAll(dir + "/metrics.json");
   EXPECT_NE(metrics.find("\"ate_rmse_m\": "), std::string::npos) << metrics;
@@ -64,15 +47,17 @@ TEST(MapCli, ReplaysACarmenLogWithGroundTruth) {
 
 TEST(MapCli, RobotFileErrorsNameFileLineAndKey) {
   const std::string dir = Dir("errors");
-  std::ofstream(dir + "/bad.yaml") << "name: bad\ncamera: {backend: replay}\nbase: {backend: replay}\n"
-                                      "gyro: {backend: none}\nreplay: {file: x.log}\nscan:\n  beamz: 3\n";
+  std::ofstream(dir + "/bad.yaml")
+      << "name: bad\ncamera: {backend: replay}\nbase: {backend: replay}\n"
+         "gyro: {backend: none}\nreplay: {file: x.log}\nscan:\n  beamz: 3\n";
   Result r = RunTestbed("map --robot " + dir + "/bad.yaml --out " + dir + "/out");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find(dir + "/bad.yaml:7: key 'scan.beamz': unknown key"), std::string::npos)
       << r.output;
   r = RunTestbed("map --robot " + dir + "/missing.yaml");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find("missing.yaml: cannot open the robot file"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("missing.yaml: cannot open the robot file"), std::string::npos)
+      << r.output;
   r = RunTestbed("map --robot " + kSource + "/robots/replay.yaml --set scan.beams=1");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.output.find("--set scan.beams: beams must be 0"), std::string::npos) << r.output;
@@ -87,14 +72,16 @@ TEST(MapCli, RobotFileErrorsNameFileLineAndKey) {
 }
 
 #ifdef TESTBED_HAVE_SIM
-// 3 s of the simulated restaurant at 320x240: mapping the recording gives the live run's scan stamps
-// and, depth being the camera's millimetres either way, the same trajectory to within the
+// 3 s of the simulated restaurant at 320x240: mapping the recording gives the live run's scan
+// stamps and, depth being the camera's millimetres either way, the same trajectory to within the
 // millimetre rounding of the recorded depth.
 TEST(MapCli, RecordThenMapTheRecording) {
   const std::string dir = Dir("record");
   const std::string robot = kSource + "/robots/sim-restaurant.yaml";
-  const std::string small = " --set sim.camera.width=320 --set sim.camera.height=240 --set particles=5";
-  Result r = RunTestbed("record --robot " + robot + " --out " + dir + "/run.tbrec --duration 3" + small);
+  const std::string small =
+      " --set sim.camera.width=320 --set sim.camera.height=240 --set particles=5";
+  Result r =
+      RunTestbed("record --robot " + robot + " --out " + dir + "/run.tbrec --duration 3" + small);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = RunTestbed("map --robot " + kSource + "/robots/replay.yaml --set replay.file=" + dir +
                  "/run.tbrec --set particles=5 --out " + dir + "/replayed");

@@ -20,28 +20,12 @@
 #include "slam/trajectory_eval.hpp"
 #include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
-#include "tools/testbed/run_report.hpp"
 #include "tools/testbed/robot_factory.hpp"
+#include "tools/testbed/run_report.hpp"
+#include "tools/testbed/stop_signals.hpp"
 
 namespace testbed::cli {
 namespace {
-
-// Ctrl-C and SIGTERM end the run cleanly (the outputs are still written): the signals are blocked
-// in every thread and polled between scans, so no handler and no global flag are needed.
-sigset_t BlockStopSignals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  return set;
-}
-
-bool StopRequested() {
-  sigset_t pending;
-  sigpending(&pending);
-  return sigismember(&pending, SIGINT) == 1 || sigismember(&pending, SIGTERM) == 1;
-}
 
 struct Scores {
   bool known = false;

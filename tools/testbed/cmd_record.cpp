@@ -15,26 +15,10 @@
 #include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
 #include "tools/testbed/robot_factory.hpp"
+#include "tools/testbed/stop_signals.hpp"
 
 namespace testbed::cli {
-namespace {
-
-// Ctrl-C / SIGTERM finish the recording cleanly: blocked in every thread, polled between frames.
-void BlockStopSignals() {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-}
-
-bool StopRequested() {
-  sigset_t pending;
-  sigpending(&pending);
-  return sigismember(&pending, SIGINT) == 1 || sigismember(&pending, SIGTERM) == 1;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 int RunRecord(int argc, char** argv) {
   Args args(
