@@ -29,7 +29,9 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
   std::vector<BasePoint> hits;
   hits.reserve(scan.ranges.size());
   const double cs = std::cos(s.theta), sn = std::sin(s.theta);
-  const double free_no_return = std::min(options.max_usable_range, scan.range_max);
+  double free_no_return = std::min(options.max_usable_range, scan.range_max);
+  if (options.no_return_range > 0.0)
+    free_no_return = std::min(free_no_return, options.no_return_range);
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
     double length = 0.0;

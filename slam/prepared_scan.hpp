@@ -24,6 +24,7 @@ struct MapBeam {
 struct PrepareOptions {
   double max_range = 80.0;         ///< metres: finite returns beyond are ignored
   double max_usable_range = 30.0;  ///< metres: longer returns and no-returns are free up to here
+  double no_return_range = 0.0;    ///< metres: no-returns clear only to this (0 = max_usable_range)
   int match_beams = 90;            ///< at most this many returns for scan matching (0 = all)
   int likelihood_beams = 180;      ///< at most this many returns for the likelihood (0 = all)
 };
@@ -37,9 +38,9 @@ struct PreparedScan {
 
 /// Classifies the beams of `scan` (REP 117 values):
 ///   finite r in [range_min, min(range_max, max_usable_range)]: a return (hit);
-///   finite r in (max_usable_range, max_range], or +inf: free space up to max_usable_range (capped
-///   at
-///     the sensor's range_max for +inf), no obstacle;
+///   finite r in (max_usable_range, max_range]: free space up to max_usable_range, no obstacle;
+///   +inf (no return): free space up to max_usable_range, or no_return_range when that is set and
+///   shorter, capped at the sensor's range_max; no obstacle;
 ///   finite r >= range_max (a sensor that reports its maximum instead of +inf) counts as +inf;
 ///   -inf, NaN, r < range_min, r > max_range: ignored.
 PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options);

@@ -50,6 +50,9 @@ MatcherOptions MatcherFrom(const RbpfOptions& o) {
   m.step_angular = o.match_step_angular;
   m.refinements = o.match_refinements;
   m.prior_weight = o.match_prior_weight;
+  m.sweep_prior_weight = o.match_sweep_prior_weight;
+  m.coarse_score_sigma = o.match_sigma_coarse;
+  m.coarse_levels = o.match_coarse_levels;
   return m;
 }
 
@@ -68,7 +71,8 @@ struct RbpfSlam::Impl {
         pool(threads),
         motion(NoiseFrom(o)),
         matcher(MatcherFrom(o)),
-        prepare{o.max_range, o.max_usable_range, o.match_beams, o.likelihood_beams},
+        prepare{o.max_range, o.max_usable_range, o.no_return_range, o.match_beams,
+                o.likelihood_beams},
         log_odds{o.log_odds_occupied, o.log_odds_free, o.log_odds_clamp},
         // eq. (15) approximates an integral over poses by a sum over the lattice: its cell volume.
         log_lattice_volume(
@@ -179,12 +183,21 @@ void RbpfSlam::Impl::NormaliseAndResample() {
   // Algorithm 1, with its own stream (slot n: no particle uses it).
   RandomStream rng(DeriveStreamSeed(seed, update_index, static_cast<std::uint64_t>(n)));
   const std::vector<int> parents = SystematicResample(weights, rng.Uniform01());
+  // The last copy of each parent takes the parent itself (a move): copying a grid copies its whole
+  // tile index, one reference-count increment per tile.
+  std::vector<int> copies_left(particles.size(), 0);
+  for (int parent : parents) ++copies_left[static_cast<std::size_t>(parent)];
   std::vector<Particle> next;
   next.reserve(particles.size());
   int new_best = -1;
   for (int k = 0; k < n; ++k) {
     const int parent = parents[static_cast<std::size_t>(k)];
-    next.push_back(particles[static_cast<std::size_t>(parent)]);  // copies tile pointers only
+    Particle& source = particles[static_cast<std::size_t>(parent)];
+    if (--copies_left[static_cast<std::size_t>(parent)] == 0) {
+      next.push_back(std::move(source));
+    } else {
+      next.push_back(source);  // copies tile pointers only
+    }
     next.back().log_weight = -std::log(static_cast<double>(n));
     if (parent == best && new_best < 0) new_best = k;
   }

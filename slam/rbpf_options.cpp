@@ -33,9 +33,12 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
                       {"alpha_trans_from_trans", o.alpha_trans_from_trans},
                       {"alpha_trans_from_rot", o.alpha_trans_from_rot},
                       {"min_score", o.min_score},
+                      {"no_return_range", o.no_return_range},
+                      {"match_sigma_coarse", o.match_sigma_coarse},
                       {"match_prior_weight", o.match_prior_weight},
                       {"match_sweep_below_trans", o.match_sweep_below_trans},
                       {"match_sweep_max", o.match_sweep_max},
+                      {"match_sweep_prior_weight", o.match_sweep_prior_weight},
                       {"proposal_min_sigma_linear", o.proposal_min_sigma_linear},
                       {"proposal_min_sigma_angular", o.proposal_min_sigma_angular}};
   for (const auto& f : non_negative) {
@@ -70,6 +73,7 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
   if (o.match_beams < 0) return Bad("match_beams", ">= 0", o.match_beams);
   if (o.likelihood_beams < 0) return Bad("likelihood_beams", ">= 0", o.likelihood_beams);
   if (o.match_refinements < 0) return Bad("match_refinements", ">= 0", o.match_refinements);
+  if (o.match_coarse_levels < 0) return Bad("match_coarse_levels", ">= 0", o.match_coarse_levels);
   if (o.proposal_samples < 1 || o.proposal_samples > 27 || o.proposal_samples % 2 == 0)
     return Bad("proposal_samples", "odd and in [1, 27]", o.proposal_samples);
   return {};

@@ -29,6 +29,8 @@ struct RbpfOptions {
   double resolution = 0.05;        ///< metres per cell
   double max_range = 80.0;         ///< metres: finite returns beyond are ignored
   double max_usable_range = 30.0;  ///< metres: longer beams and no-returns clear free space to here
+  double no_return_range = 0.0;  ///< metres: no-returns clear only this far (0 = max_usable_range);
+                                 ///< a no-return is often a dark or glass surface, not open space
   double log_odds_occupied = 0.85;  ///< delta_l of the end cell (eq. (24)), > 0
   double log_odds_free = -0.4;      ///< delta_l of the cells before it (eq. (24)), < 0
   double log_odds_clamp = 5.0;      ///< |l| is clamped to this (keeps the map adaptable)
@@ -38,12 +40,16 @@ struct RbpfOptions {
                                     ///< the score sums exp(-d^2/(2 match_sigma^2)) over match_beams
   int match_beams = 90;             ///< returns used for matching, evenly spread (0 = all)
   double match_sigma = 0.05;        ///< metres: width of the per-return score
+  double match_sigma_coarse = 0.0;  ///< metres: wider score for the sweep and the first
+                                    ///< match_coarse_levels climb steps (0 = match_sigma only)
+  int match_coarse_levels = 2;      ///< climb step sizes scored with match_sigma_coarse
   double match_step_linear = 0.05;  ///< metres: first hill-climbing step
   double match_step_angular = 0.05;      ///< radians: first hill-climbing step
   int match_refinements = 5;             ///< times the hill-climbing steps are halved
   double match_prior_weight = 0.0;       ///< weight of log p(x | x_(k-1), u) in the climb (0 = off)
   double match_sweep_below_trans = 0.1;  ///< metres: below, sweep headings as if rot1 were +-pi
   double match_sweep_max = 0.6;          ///< radians: widest heading sweep before the climb
+  double match_sweep_prior_weight = 0.0;  ///< weight of log p(x | x_(k-1), u) in the sweep only
   // --- likelihood p(z | m, x), eq. (13)-(15), (17) ---
   int likelihood_beams = 180;       ///< returns used for the likelihood, evenly spread (0 = all)
   double likelihood_sigma = 0.075;  ///< metres: per-return Gaussian of the obstacle distance

@@ -27,6 +27,7 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("resolution", o.resolution);
   visit("max_range", o.max_range);
   visit("max_usable_range", o.max_usable_range);
+  visit("no_return_range", o.no_return_range);
   visit("log_odds_occupied", o.log_odds_occupied);
   visit("log_odds_free", o.log_odds_free);
   visit("log_odds_clamp", o.log_odds_clamp);
@@ -34,12 +35,15 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("min_score", o.min_score);
   visit("match_beams", o.match_beams);
   visit("match_sigma", o.match_sigma);
+  visit("match_sigma_coarse", o.match_sigma_coarse);
+  visit("match_coarse_levels", o.match_coarse_levels);
   visit("match_step_linear", o.match_step_linear);
   visit("match_step_angular", o.match_step_angular);
   visit("match_refinements", o.match_refinements);
   visit("match_prior_weight", o.match_prior_weight);
   visit("match_sweep_below_trans", o.match_sweep_below_trans);
   visit("match_sweep_max", o.match_sweep_max);
+  visit("match_sweep_prior_weight", o.match_sweep_prior_weight);
   visit("likelihood_beams", o.likelihood_beams);
   visit("likelihood_sigma", o.likelihood_sigma);
   visit("likelihood_temperature", o.likelihood_temperature);

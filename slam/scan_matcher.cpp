@@ -95,26 +95,38 @@ float NearestObstacleDistance2(const TiledGrid& grid, double x, double y, float 
                  QuantiseLogOdds(threshold));
 }
 
+namespace {
+
+// exp(-d^2 / (2 sigma^2)) tabulated over d^2 in [0, kNoMatch) cells^2 (the per-return score).
+template <class Table>
+void FillScoreTable(double resolution, double sigma, Table* table) {
+  const double k = -0.5 * resolution * resolution / (sigma * sigma);
+  const std::size_t n = table->size();
+  for (std::size_t i = 0; i < n; ++i) {
+    (*table)[i] = static_cast<float>(std::exp(k * (i + 0.5) * kNoMatch / n));
+  }
+}
+
+}  // namespace
+
 ScanMatcher::ScanMatcher(const MatcherOptions& options)
     : options_(options),
       threshold_q_(QuantiseLogOdds(options.occupied_log_odds)),
       likelihood_factor_(-0.5 / (options.likelihood_sigma * options.likelihood_sigma)) {
-  // exp(-d^2 / (2 sigma^2)) tabulated over d^2 in [0, kNoMatch) cells^2 (the per-return score).
-  const double k =
-      -0.5 * options.resolution * options.resolution / (options.score_sigma * options.score_sigma);
-  for (int i = 0; i < kScoreTableSize; ++i) {
-    score_table_[static_cast<std::size_t>(i)] =
-        static_cast<float>(std::exp(k * (i + 0.5) * kNoMatch / kScoreTableSize));
+  FillScoreTable(options.resolution, options.score_sigma, &fine_table_);
+  coarse_table_ = fine_table_;
+  if (options.coarse_score_sigma > 0.0) {
+    FillScoreTable(options.resolution, options.coarse_score_sigma, &coarse_table_);
   }
 }
 
-double ScanMatcher::Score(const TiledGrid& grid, const Pose2& pose,
-                          const std::vector<BasePoint>& points) const {
+double ScanMatcher::ScoreWith(const ScoreTable& table, const TiledGrid& grid, const Pose2& pose,
+                              const std::vector<BasePoint>& points) const {
   assert(grid.resolution() == options_.resolution);
   constexpr float kToIndex = kScoreTableSize / kNoMatch;
   float sum = 0.0f;
   ForEachDistance(grid, pose, points, threshold_q_, [&](float d2) {
-    if (d2 < kNoMatch) sum += score_table_[static_cast<std::size_t>(d2 * kToIndex)];
+    if (d2 < kNoMatch) sum += table[static_cast<std::size_t>(d2 * kToIndex)];
   });
   return sum;
 }
@@ -133,38 +145,55 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
   auto objective = [&](const Pose2& x, double score) {
     return w > 0.0 ? score + w * prior->LogLikelihood(x) : score;
   };
-  MatchResult best{start, Score(grid, start, points), 1};
+  // The sweep and the first coarse_levels step sizes score with the coarse kernel (see options).
+  const bool two_stage = options_.coarse_score_sigma > 0.0 && options_.coarse_levels > 0;
+  const ScoreTable* table = two_stage ? &coarse_table_ : &fine_table_;
+  MatchResult best{start, ScoreWith(*table, grid, start, points), 1};
   double best_objective = objective(start, best.score);
   if (heading_sweep > 0.0) {
     // The odometry's heading is too uncertain for the climb alone (a turn on the spot): sweep the
     // heading over +-heading_sweep around the prediction's mean first, at half the climb's step.
-    // The sweep scores every third point (a coarse look); the winner is re-scored in full.
+    // The sweep scores every third point (a sparse look); the winner is re-scored in full.
+    const double ws = prior ? std::max(w, options_.sweep_prior_weight) : 0.0;
+    auto sweep_objective_of = [&](const Pose2& x, double score) {
+      return ws > 0.0 ? score + ws * prior->LogLikelihood(x) : score;
+    };
     const Pose2 centre = prior ? prior->Mean() : start;
     const double step = 0.5 * options_.step_angular;
-    std::vector<BasePoint> coarse;
-    coarse.reserve(points.size() / 3 + 1);
-    for (std::size_t k = 0; k < points.size(); k += 3) coarse.push_back(points[k]);
-    const double scale = coarse.empty() ? 0.0 : static_cast<double>(points.size()) / coarse.size();
+    std::vector<BasePoint> sparse;
+    sparse.reserve(points.size() / 3 + 1);
+    for (std::size_t k = 0; k < points.size(); k += 3) sparse.push_back(points[k]);
+    const double scale = sparse.empty() ? 0.0 : static_cast<double>(points.size()) / sparse.size();
     Pose2 sweep_best = start;
-    double sweep_objective = objective(start, scale * Score(grid, start, coarse));
+    double sweep_objective =
+        sweep_objective_of(start, scale * ScoreWith(*table, grid, start, sparse));
     for (double d = -heading_sweep; d <= heading_sweep; d += step) {
       const Pose2 candidate{centre.x, centre.y, NormalizeAngle(centre.theta + d)};
-      const double o = objective(candidate, scale * Score(grid, candidate, coarse));
+      const double o =
+          sweep_objective_of(candidate, scale * ScoreWith(*table, grid, candidate, sparse));
       ++best.evaluations;
       if (o > sweep_objective) {
         sweep_best = candidate;
         sweep_objective = o;
       }
     }
-    const double s = Score(grid, sweep_best, points);
+    const double s = ScoreWith(*table, grid, sweep_best, points);
     if (objective(sweep_best, s) > best_objective) {
       best = {sweep_best, s, best.evaluations + 1};
       best_objective = objective(sweep_best, s);
     }
   }
+  auto to_fine = [&] {
+    // Leaving the coarse stage: the objective of the pose reached, with the fine kernel.
+    table = &fine_table_;
+    best.score = ScoreWith(*table, grid, best.pose, points);
+    best_objective = objective(best.pose, best.score);
+    ++best.evaluations;
+  };
   double lin = options_.step_linear, ang = options_.step_angular;
   int refinement = 0;
   while (refinement < options_.refinements && best.evaluations < options_.max_evaluations) {
+    if (table != &fine_table_ && refinement >= options_.coarse_levels) to_fine();
     const Pose2 moves[6] = {{lin, 0, 0},  {-lin, 0, 0}, {0, lin, 0},
                             {0, -lin, 0}, {0, 0, ang},  {0, 0, -ang}};
     Pose2 step_best = best.pose;
@@ -172,7 +201,7 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
     for (const Pose2& m : moves) {
       const Pose2 candidate{best.pose.x + m.x, best.pose.y + m.y,
                             NormalizeAngle(best.pose.theta + m.theta)};
-      const double s = Score(grid, candidate, points);
+      const double s = ScoreWith(*table, grid, candidate, points);
       const double o = objective(candidate, s);
       ++best.evaluations;
       if (o > step_objective) {
@@ -191,6 +220,7 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
       ++refinement;
     }
   }
+  if (table != &fine_table_) to_fine();  // MatchResult::score is always the fine Score
   return best;
 }
 

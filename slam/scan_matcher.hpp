@@ -30,7 +30,17 @@ struct MatcherOptions {
   /// the prediction): keeps the match near the odometry where the scan does not constrain it (a
   /// corridor, a narrow or short scan) and stops a climb into a far, wrong alignment. 0 = off.
   double prior_weight = 0.0;
+  /// Weight of the same prior in the heading sweep only (the sweep picks among headings up to
+  /// match_sweep_max apart, where a symmetric room can score a wrong heading as well as the
+  /// right one). The larger of this and prior_weight is used there. 0 = off.
+  double sweep_prior_weight = 0.0;
   int max_evaluations = 200;  ///< bound on score evaluations per match
+  /// Coarse-to-fine: the heading sweep and the first `coarse_levels` step sizes of the climb score
+  /// with this wider sigma (metres), the rest with score_sigma. A wide kernel reaches a wall
+  /// further off (loop closures, large odometry errors); a narrow one places the scan precisely.
+  /// 0 = off (score_sigma throughout).
+  double coarse_score_sigma = 0.0;
+  int coarse_levels = 2;
 };
 
 struct MatchResult {
@@ -45,7 +55,9 @@ class ScanMatcher {
 
   /// Score of base pose `pose` for `points` (base frame) in `grid`: in [0, points.size()].
   double Score(const TiledGrid& grid, const Pose2& pose,
-               const std::vector<BasePoint>& points) const;
+               const std::vector<BasePoint>& points) const {
+    return ScoreWith(fine_table_, grid, pose, points);
+  }
 
   /// log p(z | m, x), up to a constant that is the same for every pose and particle: the sum over
   /// `points` of -d^2 / (2 sigma^2), d capped at the search window (a return with no obstacle near
@@ -65,10 +77,14 @@ class ScanMatcher {
 
  private:
   static constexpr int kScoreTableSize = 1024;
+  using ScoreTable = std::array<float, kScoreTableSize>;  // per-return score by squared distance
+  double ScoreWith(const ScoreTable& table, const TiledGrid& grid, const Pose2& pose,
+                   const std::vector<BasePoint>& points) const;
   MatcherOptions options_;
-  int threshold_q_;                                 // occupied_log_odds in fixed point
-  double likelihood_factor_;                        // -1 / (2 likelihood_sigma^2)
-  std::array<float, kScoreTableSize> score_table_;  // per-return score by squared cell distance
+  int threshold_q_;           // occupied_log_odds in fixed point
+  double likelihood_factor_;  // -1 / (2 likelihood_sigma^2)
+  ScoreTable fine_table_;     // score_sigma
+  ScoreTable coarse_table_;   // coarse_score_sigma (a copy of fine_table_ when off)
 };
 
 float NearestObstacleDistance2(const TiledGrid& grid, double x, double y, float threshold);

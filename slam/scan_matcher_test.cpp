@@ -48,6 +48,32 @@ TEST(ScanMatcher, RecoversAKnownOffsetInASyntheticRoom) {
   }
 }
 
+// With the coarse-to-fine stages on, the fine stage still places the scan to the same bounds, and
+// the reported score is the fine kernel's score at the returned pose (what min_score is against).
+TEST(ScanMatcher, CoarseToFineKeepsTheFinePrecisionAndScore) {
+  const SyntheticRoom room = SyntheticRoom::Default();
+  const Pose2 truth{4.0, 4.0, 0.3};
+  const TiledGrid grid = RoomMap(room, truth);
+  PrepareOptions prep;
+  prep.match_beams = 180;
+  const PreparedScan scan = PrepareScan(room.Scan(truth, 181, M_PI, 30.0, 0), prep);
+  MatcherOptions options;
+  options.coarse_score_sigma = 0.1;
+  options.coarse_levels = 2;
+  const ScanMatcher matcher{options};
+  for (const Pose2& offset :
+       {Pose2{0.12, -0.08, 0.05}, Pose2{-0.1, 0.1, -0.05}, Pose2{0.0, 0.15, 0.0}}) {
+    const Pose2 start{truth.x + offset.x, truth.y + offset.y, truth.theta + offset.theta};
+    for (double sweep : {0.0, 0.2}) {
+      const MatchResult m = matcher.Match(grid, start, scan.match_points, nullptr, sweep);
+      EXPECT_NEAR(m.pose.x, truth.x, kResolution / 2);
+      EXPECT_NEAR(m.pose.y, truth.y, kResolution / 2);
+      EXPECT_NEAR(m.pose.theta, truth.theta, kResolution / 2 / 2.0);
+      EXPECT_DOUBLE_EQ(m.score, matcher.Score(grid, m.pose, scan.match_points));
+    }
+  }
+}
+
 TEST(ScanMatcher, LikelihoodPeaksAtTheTruePose) {
   const SyntheticRoom room = SyntheticRoom::Default();
   const Pose2 truth{8.0, 3.5, -1.0};
