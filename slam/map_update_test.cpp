@@ -59,6 +59,27 @@ TEST(MapUpdate, NoReturnClearsFreeSpaceToTheUsableRangeWithoutAnObstacle) {
   EXPECT_TRUE(std::isnan(h.Get(2, 0)));
 }
 
+TEST(MapUpdate, NoReturnRangeShortensOnlyTheNoReturnClearing) {
+  PrepareOptions prep;
+  prep.max_usable_range = 30.0;
+  prep.no_return_range = 1.2;
+  const float inf = std::numeric_limits<float>::infinity();
+  // A no-return clears to x = 0.5 + 1.2 = 1.7: cells 0 and 1.
+  TiledGrid g(1.0);
+  IntegrateScan(g, {0.5, 0.5, 0.0}, PrepareScan(OneBeam(inf, 80.0), prep), {kOcc, kFree, 5.0});
+  EXPECT_FLOAT_EQ(g.Get(1, 0), Q(kFree));
+  EXPECT_TRUE(std::isnan(g.Get(2, 0)));
+  // A sensor reporting its maximum (80 m) instead of +inf is a no-return as well.
+  TiledGrid m(1.0);
+  IntegrateScan(m, {0.5, 0.5, 0.0}, PrepareScan(OneBeam(80.0f, 80.0), prep), {kOcc, kFree, 5.0});
+  EXPECT_TRUE(std::isnan(m.Get(2, 0)));
+  // A return is not affected: free up to its end at x = 3.5, occupied there.
+  TiledGrid h(1.0);
+  IntegrateScan(h, {0.5, 0.5, 0.0}, PrepareScan(OneBeam(3.0f, 80.0), prep), {kOcc, kFree, 5.0});
+  EXPECT_FLOAT_EQ(h.Get(2, 0), Q(kFree));
+  EXPECT_FLOAT_EQ(h.Get(3, 0), Q(kOcc));
+}
+
 TEST(MapUpdate, ReturnBeyondTheUsableRangeIsClippedFreeOnly) {
   const TiledGrid g = Integrate(OneBeam(10.0f, 80.0), 2.2);
   EXPECT_FLOAT_EQ(g.Get(2, 0), Q(kFree));

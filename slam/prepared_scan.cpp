@@ -8,9 +8,9 @@ namespace testbed::slam {
 namespace {
 
 // Picks at most `count` of `points`, evenly spread over the scan (0 = all).
-std::vector<BasePoint> Subsample(const std::vector<BasePoint>& points, int count) {
+std::vector<MatchPoint> Subsample(const std::vector<MatchPoint>& points, int count) {
   if (count <= 0 || static_cast<std::size_t>(count) >= points.size()) return points;
-  std::vector<BasePoint> out;
+  std::vector<MatchPoint> out;
   out.reserve(static_cast<std::size_t>(count));
   const std::size_t n = points.size();
   for (std::size_t k = 0; k < static_cast<std::size_t>(count); ++k) {
@@ -26,7 +26,7 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
   const Pose2& s = scan.sensor_pose;
   out.sensor = {s.x, s.y};
   out.map_beams.reserve(scan.ranges.size());
-  std::vector<BasePoint> hits;
+  std::vector<MatchPoint> hits;
   hits.reserve(scan.ranges.size());
   const double cs = std::cos(s.theta), sn = std::sin(s.theta);
   double free_no_return = std::min(options.max_usable_range, scan.range_max);
@@ -52,7 +52,11 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
     const double lx = length * std::cos(a), ly = length * std::sin(a);
     const BasePoint end{s.x + cs * lx - sn * ly, s.y + sn * lx + cs * ly};
     out.map_beams.push_back({end, hit});
-    if (hit) hits.push_back(end);
+    if (hit) {
+      const double ux = cs * std::cos(a) - sn * std::sin(a),
+                   uy = sn * std::cos(a) + cs * std::sin(a);
+      hits.push_back({end.x, end.y, ux, uy});
+    }
   }
   out.match_points = Subsample(hits, options.match_beams);
   out.likelihood_points = Subsample(hits, options.likelihood_beams);

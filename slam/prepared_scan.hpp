@@ -14,6 +14,16 @@ struct BasePoint {
   double y = 0.0;
 };
 
+/// A return used for matching: its end point and the beam's unit direction (sensor to end point),
+/// both in the base frame. The direction finds the cell just before the return (GMapping's
+/// free-cell check: a wall seen from its other side, or a cell inside clutter, does not match).
+struct MatchPoint {
+  double x = 0.0;   ///< metres
+  double y = 0.0;   ///< metres
+  double ux = 1.0;  ///< unit direction of the beam
+  double uy = 0.0;
+};
+
 /// One beam for the map update (eq. (26)): free cells from the sensor to `end`, and the cell at
 /// `end` occupied when `hit`.
 struct MapBeam {
@@ -30,10 +40,10 @@ struct PrepareOptions {
 };
 
 struct PreparedScan {
-  BasePoint sensor;                          ///< sensor origin in the base frame, metres
-  std::vector<MapBeam> map_beams;            ///< every beam that updates the map
-  std::vector<BasePoint> match_points;       ///< returns used by the scan matcher (eq. (11))
-  std::vector<BasePoint> likelihood_points;  ///< returns used by p(z | m, x) (eq. (13)-(15), (17))
+  BasePoint sensor;                           ///< sensor origin in the base frame, metres
+  std::vector<MapBeam> map_beams;             ///< every beam that updates the map
+  std::vector<MatchPoint> match_points;       ///< returns used by the scan matcher (eq. (11))
+  std::vector<MatchPoint> likelihood_points;  ///< returns used by p(z | m, x) (eq. (13)-(15), (17))
 };
 
 /// Classifies the beams of `scan` (REP 117 values):

@@ -53,6 +53,7 @@ MatcherOptions MatcherFrom(const RbpfOptions& o) {
   m.sweep_prior_weight = o.match_sweep_prior_weight;
   m.coarse_score_sigma = o.match_sigma_coarse;
   m.coarse_levels = o.match_coarse_levels;
+  m.front_check = o.match_front_check;
   return m;
 }
 

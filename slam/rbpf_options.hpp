@@ -40,6 +40,8 @@ struct RbpfOptions {
                                     ///< the score sums exp(-d^2/(2 match_sigma^2)) over match_beams
   int match_beams = 90;             ///< returns used for matching, evenly spread (0 = all)
   double match_sigma = 0.05;        ///< metres: width of the per-return score
+  bool match_front_check = false;   ///< a return matches a cell only if the cell before it along
+                                    ///< the beam is not an obstacle (GMapping's free-cell check)
   double match_sigma_coarse = 0.0;  ///< metres: wider score for the sweep and the first
                                     ///< match_coarse_levels climb steps (0 = match_sigma only)
   int match_coarse_levels = 2;      ///< climb step sizes scored with match_sigma_coarse

@@ -74,16 +74,77 @@ inline float Nearest(TileReader& reader, double u, double v, int threshold_q) {
   return best;
 }
 
-// Calls f(d2) with the squared nearest-obstacle distance (cells^2) of every point at `pose`.
+// As Consider, and only when `front`, the cell before it along the beam, is not an obstacle.
+inline void ConsiderWithFront(const GridCell& cell, const GridCell& front, int threshold_q,
+                              float fu, float fv, float* best) {
+  if (front.log_odds <= threshold_q) Consider(cell, threshold_q, fu, fv, best);
+}
+
+// Nearest with GMapping's free-cell check: a cell of the window counts only when the cell at
+// offset (ox, oy) from it (the one the beam crosses just before, each offset in [-2, 2]) is not an
+// obstacle.
+inline float NearestWithFront(TileReader& reader, double u, double v, int ox, int oy,
+                              int threshold_q) {
+  const int cx = FloorToInt(u), cy = FloorToInt(v);
+  const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
+  float best = kNoMatch;
+  const int lx = cx & kTileMask, ly = cy & kTileMask;
+  const int mx = 1 + std::abs(ox), my = 1 + std::abs(oy);
+  if (lx >= mx && lx <= kTileSize - 1 - mx && ly >= my && ly <= kTileSize - 1 - my) {
+    // The window and its front cells lie inside one tile: index it directly.
+    const GridTile* t = reader.Tile(TileOf(cx), TileOf(cy));
+    if (!t) return best;
+    const int front = oy * kTileSize + ox;
+    const GridCell* row = &t->cells[(ly - 1) * kTileSize + lx];
+    for (int j = -1; j <= 1; ++j, row += kTileSize) {
+      const float dv = fv - static_cast<float>(j);
+      for (int i = -1; i <= 1; ++i) {
+        ConsiderWithFront(row[i], row[i + front], threshold_q, fu - static_cast<float>(i), dv,
+                          &best);
+      }
+    }
+    return best;
+  }
+  const GridCell unknown{};
+  auto cell_at = [&](int x, int y) -> const GridCell& {
+    const GridTile* t = reader.Tile(TileOf(x), TileOf(y));
+    return t ? t->cells[(y & kTileMask) * kTileSize + (x & kTileMask)] : unknown;
+  };
+  for (int j = -1; j <= 1; ++j) {
+    for (int i = -1; i <= 1; ++i) {
+      const int x = cx + i, y = cy + j;
+      const GridCell& cell = cell_at(x, y);
+      if (cell.log_odds <= threshold_q) continue;
+      ConsiderWithFront(cell, cell_at(x + ox, y + oy), threshold_q, fu - static_cast<float>(i),
+                        fv - static_cast<float>(j), &best);
+    }
+  }
+  return best;
+}
+
+// Calls f(d2) with the squared nearest-obstacle distance (cells^2) of every point at `pose`; with
+// `front_check`, through NearestWithFront, the front cell found sqrt(2) cells back along the beam
+// (so that it is never the end point's own cell, as GMapping's freeCellRatio).
 template <class F>
-void ForEachDistance(const TiledGrid& grid, const Pose2& pose, const std::vector<BasePoint>& points,
-                     int threshold_q, F&& f) {
+void ForEachDistance(const TiledGrid& grid, const Pose2& pose,
+                     const std::vector<MatchPoint>& points, int threshold_q, bool front_check,
+                     F&& f) {
   TileReader reader(grid);
   const double inv = grid.inv_resolution();
-  const double c = std::cos(pose.theta) * inv, s = std::sin(pose.theta) * inv;
+  const double cr = std::cos(pose.theta), sr = std::sin(pose.theta);
+  const double c = cr * inv, s = sr * inv;
   const double px = pose.x * inv, py = pose.y * inv;
-  for (const BasePoint& p : points) {
-    f(Nearest(reader, px + c * p.x - s * p.y, py + s * p.x + c * p.y, threshold_q));
+  for (const MatchPoint& p : points) {
+    const double u = px + c * p.x - s * p.y, v = py + s * p.x + c * p.y;
+    if (!front_check) {
+      f(Nearest(reader, u, v, threshold_q));
+      continue;
+    }
+    const double back = std::sqrt(2.0);  // cells
+    const double fu = u - back * (cr * p.ux - sr * p.uy), fv = v - back * (sr * p.ux + cr * p.uy);
+    const int ox = FloorToInt(fu) - FloorToInt(u), oy = FloorToInt(fv) - FloorToInt(v);
+    assert(ox >= -2 && ox <= 2 && oy >= -2 && oy <= 2);
+    f(NearestWithFront(reader, u, v, ox, oy, threshold_q));
   }
 }
 
@@ -121,25 +182,26 @@ ScanMatcher::ScanMatcher(const MatcherOptions& options)
 }
 
 double ScanMatcher::ScoreWith(const ScoreTable& table, const TiledGrid& grid, const Pose2& pose,
-                              const std::vector<BasePoint>& points) const {
+                              const std::vector<MatchPoint>& points) const {
   assert(grid.resolution() == options_.resolution);
   constexpr float kToIndex = kScoreTableSize / kNoMatch;
   float sum = 0.0f;
-  ForEachDistance(grid, pose, points, threshold_q_, [&](float d2) {
+  ForEachDistance(grid, pose, points, threshold_q_, options_.front_check, [&](float d2) {
     if (d2 < kNoMatch) sum += table[static_cast<std::size_t>(d2 * kToIndex)];
   });
   return sum;
 }
 
 double ScanMatcher::LogLikelihood(const TiledGrid& grid, const Pose2& pose,
-                                  const std::vector<BasePoint>& points) const {
+                                  const std::vector<MatchPoint>& points) const {
   float sum = 0.0f;
-  ForEachDistance(grid, pose, points, threshold_q_, [&](float d2) { sum += d2; });
+  ForEachDistance(grid, pose, points, threshold_q_, options_.front_check,
+                  [&](float d2) { sum += d2; });
   return likelihood_factor_ * grid.resolution() * grid.resolution() * sum;
 }
 
 MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
-                               const std::vector<BasePoint>& points, const MotionPrior* prior,
+                               const std::vector<MatchPoint>& points, const MotionPrior* prior,
                                double heading_sweep) const {
   const double w = prior ? options_.prior_weight : 0.0;
   auto objective = [&](const Pose2& x, double score) {
@@ -160,7 +222,7 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
     };
     const Pose2 centre = prior ? prior->Mean() : start;
     const double step = 0.5 * options_.step_angular;
-    std::vector<BasePoint> sparse;
+    std::vector<MatchPoint> sparse;
     sparse.reserve(points.size() / 3 + 1);
     for (std::size_t k = 0; k < points.size(); k += 3) sparse.push_back(points[k]);
     const double scale = sparse.empty() ? 0.0 : static_cast<double>(points.size()) / sparse.size();
@@ -192,13 +254,20 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
   };
   double lin = options_.step_linear, ang = options_.step_angular;
   int refinement = 0;
+  int came_from = -1;  // the move that undoes the last accepted one: its pose was just left
   while (refinement < options_.refinements && best.evaluations < options_.max_evaluations) {
-    if (table != &fine_table_ && refinement >= options_.coarse_levels) to_fine();
+    if (table != &fine_table_ && refinement >= options_.coarse_levels) {
+      to_fine();
+      came_from = -1;
+    }
     const Pose2 moves[6] = {{lin, 0, 0},  {-lin, 0, 0}, {0, lin, 0},
                             {0, -lin, 0}, {0, 0, ang},  {0, 0, -ang}};
     Pose2 step_best = best.pose;
     double step_score = best.score, step_objective = best_objective;
-    for (const Pose2& m : moves) {
+    int step_move = -1;
+    for (int k = 0; k < 6; ++k) {
+      if (k == came_from) continue;
+      const Pose2& m = moves[k];
       const Pose2 candidate{best.pose.x + m.x, best.pose.y + m.y,
                             NormalizeAngle(best.pose.theta + m.theta)};
       const double s = ScoreWith(*table, grid, candidate, points);
@@ -208,16 +277,19 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
         step_objective = o;
         step_score = s;
         step_best = candidate;
+        step_move = k;
       }
     }
     if (step_objective > best_objective) {
       best.pose = step_best;
       best.score = step_score;
       best_objective = step_objective;
+      came_from = step_move ^ 1;  // moves come in opposite pairs: 0/1, 2/3, 4/5
     } else {
       lin *= 0.5;
       ang *= 0.5;
       ++refinement;
+      came_from = -1;
     }
   }
   if (table != &fine_table_) to_fine();  // MatchResult::score is always the fine Score

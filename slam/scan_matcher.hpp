@@ -35,6 +35,9 @@ struct MatcherOptions {
   /// right one). The larger of this and prior_weight is used there. 0 = off.
   double sweep_prior_weight = 0.0;
   int max_evaluations = 200;  ///< bound on score evaluations per match
+  /// GMapping's free-cell check: a cell near a return counts as its obstacle only when the cell the
+  /// beam crosses just before it is not an obstacle too (walls seen from behind, clutter).
+  bool front_check = false;
   /// Coarse-to-fine: the heading sweep and the first `coarse_levels` step sizes of the climb score
   /// with this wider sigma (metres), the rest with score_sigma. A wide kernel reaches a wall
   /// further off (loop closures, large odometry errors); a narrow one places the scan precisely.
@@ -55,7 +58,7 @@ class ScanMatcher {
 
   /// Score of base pose `pose` for `points` (base frame) in `grid`: in [0, points.size()].
   double Score(const TiledGrid& grid, const Pose2& pose,
-               const std::vector<BasePoint>& points) const {
+               const std::vector<MatchPoint>& points) const {
     return ScoreWith(fine_table_, grid, pose, points);
   }
 
@@ -63,15 +66,16 @@ class ScanMatcher {
   /// `points` of -d^2 / (2 sigma^2), d capped at the search window (a return with no obstacle near
   /// it costs the cap).
   double LogLikelihood(const TiledGrid& grid, const Pose2& pose,
-                       const std::vector<BasePoint>& points) const;
+                       const std::vector<MatchPoint>& points) const;
 
   /// Eq. (11): hill climbing from `start` over x, y, theta steps, halving the steps when no
   /// neighbour improves, `refinements` times. The climb maximises Score + prior_weight * prior(x)
   /// when a prior is given; MatchResult::score is the Score alone. With `heading_sweep` > 0
   /// (radians), headings within +-heading_sweep of the prior's mean (or of `start`) are tried
   /// first, every half step_angular, and the climb starts from the best of them and `start`.
-  MatchResult Match(const TiledGrid& grid, const Pose2& start, const std::vector<BasePoint>& points,
-                    const MotionPrior* prior = nullptr, double heading_sweep = 0.0) const;
+  MatchResult Match(const TiledGrid& grid, const Pose2& start,
+                    const std::vector<MatchPoint>& points, const MotionPrior* prior = nullptr,
+                    double heading_sweep = 0.0) const;
 
   const MatcherOptions& options() const { return options_; }
 
@@ -79,7 +83,7 @@ class ScanMatcher {
   static constexpr int kScoreTableSize = 1024;
   using ScoreTable = std::array<float, kScoreTableSize>;  // per-return score by squared distance
   double ScoreWith(const ScoreTable& table, const TiledGrid& grid, const Pose2& pose,
-                   const std::vector<BasePoint>& points) const;
+                   const std::vector<MatchPoint>& points) const;
   MatcherOptions options_;
   int threshold_q_;           // occupied_log_odds in fixed point
   double likelihood_factor_;  // -1 / (2 likelihood_sigma^2)

@@ -86,6 +86,26 @@ TEST(ScanMatcher, LikelihoodPeaksAtTheTruePose) {
   EXPECT_GT(at_truth, matcher.LogLikelihood(grid, {8.0, 3.5, -0.97}, scan.likelihood_points));
 }
 
+// A wall two cells thick (cells 3 and 4 of row 0, one-metre cells) and a return at (4.5, 0.5),
+// the middle of the back cell, on a beam along +x. Without the free-cell check it matches cell 4
+// exactly (score ~1); with it, cell 4 is rejected (the cell before it along the beam, 3, is an
+// obstacle) and the return matches cell 3's centre one cell away: score exp(-1 / 2).
+TEST(ScanMatcher, FrontCheckRejectsACellBehindAnObstacleByHand) {
+  TiledGrid grid(1.0);
+  grid.AddLogOdds(3, 0, 0.85, 5.0);
+  grid.AddLogOdds(4, 0, 0.85, 5.0);
+  const std::vector<MatchPoint> points = {{4.5, 0.5, 1.0, 0.0}};
+  MatcherOptions options;
+  options.resolution = 1.0;
+  options.score_sigma = 1.0;
+  EXPECT_GT(ScanMatcher(options).Score(grid, Pose2{}, points), 0.99);
+  options.front_check = true;
+  EXPECT_NEAR(ScanMatcher(options).Score(grid, Pose2{}, points), std::exp(-0.5), 0.005);
+  // The same return on a beam along -x: cell 4 is then the wall's front face, and matches.
+  const std::vector<MatchPoint> from_behind = {{4.5, 0.5, -1.0, 0.0}};
+  EXPECT_GT(ScanMatcher(options).Score(grid, Pose2{}, from_behind), 0.99);
+}
+
 TEST(ScanMatcher, NearestObstacleDistanceByHand) {
   TiledGrid grid(1.0);
   grid.AddLogOdds(3, 3, 0.85, 5.0);

@@ -168,7 +168,9 @@ int RunKobukiEmulator(int argc, char** argv) {
   const sigset_t stop_signals = BlockStopSignals();  // before the emulator's thread starts
   auto emulator = drivers::KobukiEmulator::Create(options, world.get(), &error);
   if (!emulator) {
-    args.PrintError(error);
+    // The driver names itself ("kobuki-emulator: ..."); PrintError adds the command's own prefix.
+    const std::string own = "kobuki-emulator: ";
+    args.PrintError(error.compare(0, own.size(), own) == 0 ? error.substr(own.size()) : error);
     return 1;
   }
   std::printf("%s\n", emulator->slave_path().c_str());
