@@ -24,16 +24,20 @@ TiledGrid RoomMap(const SyntheticRoom& room, const Pose2& truth) {
   return grid;
 }
 
+// An exact 181-beam scan of the synthetic room from `truth`, every return kept for matching.
+PreparedScan ExactScan(const Pose2& truth) {
+  PrepareOptions prep;
+  prep.match_beams = 180;
+  return PrepareScan(SyntheticRoom::Default().Scan(truth, 181, M_PI, 30.0, 0), prep);
+}
+
 // From a start 10 to 15 cm and 3 degrees off, hill climbing recovers the true pose. The score peaks
 // where the end points are nearest the centres of the wall cells, which lie up to half a cell from
 // the true walls: the bound is half a cell, and in heading half a cell over the ~2 m mean range.
 TEST(ScanMatcher, RecoversAKnownOffsetInASyntheticRoom) {
-  const SyntheticRoom room = SyntheticRoom::Default();
   const Pose2 truth{4.0, 4.0, 0.3};
-  const TiledGrid grid = RoomMap(room, truth);
-  PrepareOptions prep;
-  prep.match_beams = 180;
-  const PreparedScan scan = PrepareScan(room.Scan(truth, 181, M_PI, 30.0, 0), prep);
+  const TiledGrid grid = RoomMap(SyntheticRoom::Default(), truth);
+  const PreparedScan scan = ExactScan(truth);
   const ScanMatcher matcher{MatcherOptions{}};
   for (const Pose2& offset :
        {Pose2{0.12, -0.08, 0.05}, Pose2{-0.1, 0.1, -0.05}, Pose2{0.0, 0.15, 0.0}}) {
@@ -51,12 +55,9 @@ TEST(ScanMatcher, RecoversAKnownOffsetInASyntheticRoom) {
 // With the coarse-to-fine stages on, the fine stage still places the scan to the same bounds, and
 // the reported score is the fine kernel's score at the returned pose (what min_score is against).
 TEST(ScanMatcher, CoarseToFineKeepsTheFinePrecisionAndScore) {
-  const SyntheticRoom room = SyntheticRoom::Default();
   const Pose2 truth{4.0, 4.0, 0.3};
-  const TiledGrid grid = RoomMap(room, truth);
-  PrepareOptions prep;
-  prep.match_beams = 180;
-  const PreparedScan scan = PrepareScan(room.Scan(truth, 181, M_PI, 30.0, 0), prep);
+  const TiledGrid grid = RoomMap(SyntheticRoom::Default(), truth);
+  const PreparedScan scan = ExactScan(truth);
   MatcherOptions options;
   options.coarse_score_sigma = 0.1;
   options.coarse_levels = 2;
