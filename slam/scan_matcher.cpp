@@ -122,13 +122,15 @@ inline float NearestWithFront(TileReader& reader, double u, double v, int ox, in
   return best;
 }
 
-// Calls f(d2) with the squared nearest-obstacle distance (cells^2) of every point at `pose`; with
-// `front_check`, through NearestWithFront, the front cell found sqrt(2) cells back along the beam
-// (so that it is never the end point's own cell, as GMapping's freeCellRatio).
+// The sum over the points at `pose` of f(d2), d2 the squared nearest-obstacle distance (cells^2),
+// in point order (the sum is a local, so it stays in a register); with `front_check`, through
+// NearestWithFront, the front cell found sqrt(2) cells back along the beam (so that it is never the
+// end point's own cell, as GMapping's freeCellRatio).
 template <class F>
-void ForEachDistance(const TiledGrid& grid, const Pose2& pose,
-                     const std::vector<MatchPoint>& points, int threshold_q, bool front_check,
-                     F&& f) {
+float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
+                       const std::vector<MatchPoint>& points, int threshold_q, bool front_check,
+                       F&& f) {
+  float sum = 0.0f;
   TileReader reader(grid);
   const double inv = grid.inv_resolution();
   const double cr = std::cos(pose.theta), sr = std::sin(pose.theta);
@@ -137,15 +139,16 @@ void ForEachDistance(const TiledGrid& grid, const Pose2& pose,
   for (const MatchPoint& p : points) {
     const double u = px + c * p.x - s * p.y, v = py + s * p.x + c * p.y;
     if (!front_check) {
-      f(Nearest(reader, u, v, threshold_q));
+      sum += f(Nearest(reader, u, v, threshold_q));
       continue;
     }
     const double back = std::sqrt(2.0);  // cells
     const double fu = u - back * (cr * p.ux - sr * p.uy), fv = v - back * (sr * p.ux + cr * p.uy);
     const int ox = FloorToInt(fu) - FloorToInt(u), oy = FloorToInt(fv) - FloorToInt(v);
     assert(ox >= -2 && ox <= 2 && oy >= -2 && oy <= 2);
-    f(NearestWithFront(reader, u, v, ox, oy, threshold_q));
+    sum += f(NearestWithFront(reader, u, v, ox, oy, threshold_q));
   }
+  return sum;
 }
 
 }  // namespace
@@ -185,18 +188,16 @@ double ScanMatcher::ScoreWith(const ScoreTable& table, const TiledGrid& grid, co
                               const std::vector<MatchPoint>& points) const {
   assert(grid.resolution() == options_.resolution);
   constexpr float kToIndex = kScoreTableSize / kNoMatch;
-  float sum = 0.0f;
-  ForEachDistance(grid, pose, points, threshold_q_, options_.front_check, [&](float d2) {
-    if (d2 < kNoMatch) sum += table[static_cast<std::size_t>(d2 * kToIndex)];
+  // A return with no obstacle in its window adds 0 (exactly: the sum is unchanged).
+  return SumOverDistances(grid, pose, points, threshold_q_, options_.front_check, [&](float d2) {
+    return d2 < kNoMatch ? table[static_cast<std::size_t>(d2 * kToIndex)] : 0.0f;
   });
-  return sum;
 }
 
 double ScanMatcher::LogLikelihood(const TiledGrid& grid, const Pose2& pose,
                                   const std::vector<MatchPoint>& points) const {
-  float sum = 0.0f;
-  ForEachDistance(grid, pose, points, threshold_q_, options_.front_check,
-                  [&](float d2) { sum += d2; });
+  const float sum = SumOverDistances(grid, pose, points, threshold_q_, options_.front_check,
+                                     [](float d2) { return d2; });
   return likelihood_factor_ * grid.resolution() * grid.resolution() * sum;
 }
 
