@@ -75,6 +75,31 @@ TEST(ScanMatcher, CoarseToFineKeepsTheFinePrecisionAndScore) {
   }
 }
 
+// The heading sweep finds a heading 0.5 rad off the odometry's, which the climb alone misses; a
+// dominant sweep-only prior keeps the sweep at the odometry's heading, so the match is then the
+// same as with no sweep at all.
+TEST(ScanMatcher, SweepPriorWeightHoldsTheSweepAtTheOdometryHeading) {
+  const Pose2 truth{4.0, 4.0, 0.3};
+  const TiledGrid grid = RoomMap(SyntheticRoom::Default(), truth);
+  const PreparedScan scan = ExactScan(truth);
+  const Pose2 odometry{truth.x, truth.y, truth.theta + 0.5};
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity() * 1e-4;
+  covariance(2, 2) = 0.05 * 0.05;
+  // From the origin, so the prior's mean is `odometry`; 0.05 rad heading sigma.
+  const MotionPrior prior(Pose2{}, odometry, covariance);
+  MatcherOptions options;
+  const MatchResult swept =
+      ScanMatcher(options).Match(grid, odometry, scan.match_points, &prior, 0.4);
+  EXPECT_NEAR(swept.pose.theta, truth.theta, 0.01);
+  options.sweep_prior_weight = 1e6;
+  const ScanMatcher held(options);
+  const MatchResult kept = held.Match(grid, odometry, scan.match_points, &prior, 0.4);
+  const MatchResult unswept = held.Match(grid, odometry, scan.match_points, &prior, 0.0);
+  EXPECT_DOUBLE_EQ(kept.pose.theta, unswept.pose.theta);
+  EXPECT_DOUBLE_EQ(kept.pose.x, unswept.pose.x);
+  EXPECT_GT(std::abs(kept.pose.theta - truth.theta), 0.1);  // the climb alone does not get there
+}
+
 TEST(ScanMatcher, LikelihoodPeaksAtTheTruePose) {
   const SyntheticRoom room = SyntheticRoom::Default();
   const Pose2 truth{8.0, 3.5, -1.0};
