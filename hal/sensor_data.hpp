@@ -1,5 +1,5 @@
-// Plain data that crosses the hardware abstraction layer. Timestamps: integer nanoseconds on the robot
-// clock (`stamp_ns`), as everywhere in the project.
+// Plain data that crosses the hardware abstraction layer. Timestamps: integer nanoseconds on the
+// robot clock (`stamp_ns`), as everywhere in the project.
 #pragma once
 
 #include <cstdint>
@@ -7,8 +7,9 @@
 
 namespace testbed::hal {
 
-/// Pinhole intrinsics of a depth (and registered color) image, in pixels. Optical frame: +z forward,
-/// +x right, +y down; pixel (u, v) has column u, row v, and the ray (u - cx) / fx, (v - cy) / fy, 1.
+/// Pinhole intrinsics of a depth (and registered color) image, in pixels. Optical frame: +z
+/// forward, +x right, +y down; pixel (u, v) has column u, row v, and the ray (u - cx) / fx, (v -
+/// cy) / fy, 1.
 struct CameraIntrinsics {
   int width = 0;
   int height = 0;
@@ -26,7 +27,8 @@ struct DepthFrame {
   std::vector<float> depth_m;
 };
 
-/// A color image registered to the depth image (same intrinsics and size): row-major RGB, 3 bytes a pixel.
+/// A color image registered to the depth image (same intrinsics and size): row-major RGB, 3 bytes a
+/// pixel.
 struct ColorFrame {
   std::int64_t stamp_ns = 0;
   int width = 0;
@@ -44,9 +46,9 @@ struct WheelEncoderSample {
 /// A gyro reading about the base's vertical axis (counter-clockwise positive).
 struct GyroSample {
   std::int64_t stamp_ns = 0;
-  double yaw_rate = 0.0;     ///< rad/s
-  bool has_angle = false;    ///< true when the device also integrates a heading (Kobuki does)
-  double yaw_angle = 0.0;    ///< radians, valid when has_angle
+  double yaw_rate = 0.0;   ///< rad/s
+  bool has_angle = false;  ///< true when the device also integrates a heading (Kobuki does)
+  double yaw_angle = 0.0;  ///< radians, valid when has_angle
 };
 
 /// A velocity command for a differential base.

@@ -1,5 +1,6 @@
-// Plain sensor data the SLAM library consumes. Every timestamp in the project is an integer count of
-// nanoseconds (`stamp_ns`) on the robot clock (simulated clock, device clock mapped to it, or log time).
+// Plain sensor data the SLAM library consumes. Every timestamp in the project is an integer count
+// of nanoseconds (`stamp_ns`) on the robot clock (simulated clock, device clock mapped to it, or
+// log time).
 #pragma once
 
 #include <cstdint>
@@ -26,8 +27,9 @@ struct LaserScan {
   std::vector<float> ranges;     ///< metres, size = number of beams
 };
 
-/// Cumulative wheel (or wheel + gyro) odometry: the base pose in the odometry frame. Only differences
-/// between consecutive readings are used (the motion model, eq. (1)-(4)), so the frame's origin is free.
+/// Cumulative wheel (or wheel + gyro) odometry: the base pose in the odometry frame. Only
+/// differences between consecutive readings are used (the motion model, eq. (1)-(4)), so the
+/// frame's origin is free.
 struct OdometryReading {
   std::int64_t stamp_ns = 0;
   Pose2 pose;

@@ -8,7 +8,9 @@
 namespace testbed::cli {
 
 Args::Args(std::string command, std::string usage, std::string description)
-    : command_(std::move(command)), usage_(std::move(usage)), description_(std::move(description)) {}
+    : command_(std::move(command)),
+      usage_(std::move(usage)),
+      description_(std::move(description)) {}
 
 void Args::AddOption(const std::string& name, const std::string& help,
                      const std::string& default_value, bool required) {
@@ -84,12 +86,14 @@ bool Args::Parse(int argc, char** argv) {
     }
   }
   if (positional.size() != positional_specs_.size()) {
-    PrintError("expected " + std::to_string(positional_specs_.size()) + " positional argument(s), got " +
-               std::to_string(positional.size()) + "\nusage: " + usage_);
+    PrintError("expected " + std::to_string(positional_specs_.size()) +
+               " positional argument(s), got " + std::to_string(positional.size()) +
+               "\nusage: " + usage_);
     exit_code_ = 2;
     return false;
   }
-  for (size_t i = 0; i < positional.size(); ++i) positionals_[positional_specs_[i].first] = positional[i];
+  for (size_t i = 0; i < positional.size(); ++i)
+    positionals_[positional_specs_[i].first] = positional[i];
   for (const auto& [name, spec] : specs_) {
     if (spec.required && !values_.count(name)) {
       PrintError("missing required option --" + name + "\nusage: " + usage_);
@@ -163,11 +167,12 @@ std::string Args::HelpText() const {
   std::ostringstream out;
   out << "usage: " << usage_ << "\n\n" << description_ << "\n";
   if (!positional_specs_.empty() || !order_.empty()) out << "\n";
-  for (const auto& [name, help] : positional_specs_) out << "  " << name << "\n      " << help << "\n";
+  for (const auto& [name, help] : positional_specs_)
+    out << "  " << name << "\n      " << help << "\n";
   for (const auto& name : order_) {
     const Spec& s = specs_.at(name);
-    out << "  --" << name << (s.flag ? "" : " VALUE") << (s.repeated ? " (repeatable)" : "") << "\n      "
-        << s.help;
+    out << "  --" << name << (s.flag ? "" : " VALUE") << (s.repeated ? " (repeatable)" : "")
+        << "\n      " << s.help;
     if (!s.default_value.empty()) out << " [default: " << s.default_value << "]";
     if (s.required) out << " [required]";
     out << "\n";

@@ -11,12 +11,13 @@ namespace testbed::cli {
 
 class Args {
  public:
-  /// `command` is e.g. "replay"; `usage` the one-line synopsis; `description` a paragraph for --help.
+  /// `command` is e.g. "replay"; `usage` the one-line synopsis; `description` a paragraph for
+  /// --help.
   Args(std::string command, std::string usage, std::string description);
 
   /// Declares `--name VALUE`. An empty `default_value` with `required` makes it mandatory.
-  void AddOption(const std::string& name, const std::string& help, const std::string& default_value = "",
-                 bool required = false);
+  void AddOption(const std::string& name, const std::string& help,
+                 const std::string& default_value = "", bool required = false);
   /// Declares `--name VALUE` that may repeat (e.g. --set key=value).
   void AddRepeated(const std::string& name, const std::string& help);
   /// Declares a boolean `--name`.
@@ -24,8 +25,10 @@ class Args {
   /// Declares positional arguments by name (all required).
   void AddPositional(const std::string& name, const std::string& help);
 
-  /// Parses argv[1..argc) (argv[0] is the subcommand name). Returns false on error or after printing
-  /// --help; `exit_code()` then says what the subcommand should return (0 for --help, 2 for errors).
+  /// Parses argv[1..argc) (argv[0] is the subcommand name). Returns false on error or after
+  /// printing
+  /// --help; `exit_code()` then says what the subcommand should return (0 for --help, 2 for
+  /// errors).
   bool Parse(int argc, char** argv);
   int exit_code() const { return exit_code_; }
 

@@ -1,5 +1,6 @@
-// The `testbed` subcommands. Each is `int Run<Name>(int argc, char** argv)` with argv[0] the subcommand's
-// name, returning the process exit code; each lives in its own tools/testbed/cmd_<name>.cpp.
+// The `testbed` subcommands. Each is `int Run<Name>(int argc, char** argv)` with argv[0] the
+// subcommand's name, returning the process exit code; each lives in its own
+// tools/testbed/cmd_<name>.cpp.
 #pragma once
 
 namespace testbed::cli {

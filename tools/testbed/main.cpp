@@ -13,20 +13,25 @@ constexpr Command kCommands[] = {
      RunCorrupt},
     {"eval", "score a trajectory against ground truth (ATE after SE(2) alignment, relative errors)",
      RunEval},
-    {"map", "map live from the devices a robot file names (simulation, real robot, recording)", RunMap},
+    {"map", "map live from the devices a robot file names (simulation, real robot, recording)",
+     RunMap},
     {"record", "record a robot's sensor streams to a testbed recording", RunRecord},
-    {"kobuki-emulator", "speak the Kobuki serial protocol on a pseudo-terminal, fed by the simulation",
+    {"kobuki-emulator",
+     "speak the Kobuki serial protocol on a pseudo-terminal, fed by the simulation",
      RunKobukiEmulator},
 #ifdef TESTBED_HAVE_SIM
     {"render", "render what the robot's camera sees in a scene (depth and color PNGs)", RunRender},
-    {"simulate", "run a scenario in the simulation headless and write the sensor streams", RunSimulate},
+    {"simulate", "run a scenario in the simulation headless and write the sensor streams",
+     RunSimulate},
 #endif
 };
 
 void PrintUsage(FILE* out) {
-  std::fputs("usage: testbed COMMAND [OPTIONS]\n\nA headless testbed for 2D RBPF SLAM on service robots.\n\n"
-             "commands:\n",
-             out);
+  std::fputs(
+      "usage: testbed COMMAND [OPTIONS]\n\nA headless testbed for 2D RBPF SLAM on service "
+      "robots.\n\n"
+      "commands:\n",
+      out);
   for (const Command& c : kCommands) std::fprintf(out, "  %-16s %s\n", c.name, c.summary);
   std::fputs("\n`testbed COMMAND --help` describes a command's options.\n", out);
 }
@@ -40,7 +45,8 @@ int main(int argc, char** argv) {
     PrintUsage(stderr);
     return 2;
   }
-  if (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+  if (!std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") ||
+      !std::strcmp(argv[1], "help")) {
     PrintUsage(stdout);
     return 0;
   }
