@@ -7,11 +7,6 @@ namespace testbed::slam {
 
 namespace {
 
-inline int FloorToInt(double v) {
-  const int i = static_cast<int>(v);
-  return i - (v < i);
-}
-
 // Caches the tile last written, so a run of cells in one tile costs one copy-on-write check.
 class TileWriter {
  public:

@@ -49,14 +49,11 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
     }
     if (length <= 0.0) continue;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-    const double lx = length * std::cos(a), ly = length * std::sin(a);
+    const double ca = std::cos(a), sa = std::sin(a);
+    const double lx = length * ca, ly = length * sa;
     const BasePoint end{s.x + cs * lx - sn * ly, s.y + sn * lx + cs * ly};
     out.map_beams.push_back({end, hit});
-    if (hit) {
-      const double ux = cs * std::cos(a) - sn * std::sin(a),
-                   uy = sn * std::cos(a) + cs * std::sin(a);
-      hits.push_back({end.x, end.y, ux, uy});
-    }
+    if (hit) hits.push_back({end.x, end.y, cs * ca - sn * sa, sn * ca + cs * sa});
   }
   out.match_points = Subsample(hits, options.match_beams);
   out.likelihood_points = Subsample(hits, options.likelihood_beams);

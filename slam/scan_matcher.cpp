@@ -8,11 +8,6 @@ namespace testbed::slam {
 
 namespace {
 
-inline int FloorToInt(double v) {
-  const int i = static_cast<int>(v);
-  return i - (v < i);
-}
-
 // Read access with the last tile cached: consecutive returns of a scan mostly fall in one tile.
 class TileReader {
  public:
@@ -45,63 +40,28 @@ inline void Consider(const GridCell& cell, int threshold_q, float fu, float fv, 
 }
 
 // The nearest obstacle among the 3 x 3 cells around cell coordinates (u, v) (cells, continuous).
-inline float Nearest(TileReader& reader, double u, double v, int threshold_q) {
+// With kFrontCheck (GMapping's free-cell check) a cell of the window counts only when the cell at
+// offset (ox, oy) from it, the one the beam crosses just before it (each offset in [-2, 2]), is not
+// an obstacle; without, ox and oy are 0 and unused.
+template <bool kFrontCheck>
+inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int threshold_q) {
   const int cx = FloorToInt(u), cy = FloorToInt(v);
   const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
   float best = kNoMatch;
-  const int lx = cx & kTileMask, ly = cy & kTileMask;
-  if (lx >= 1 && lx <= kTileSize - 2 && ly >= 1 && ly <= kTileSize - 2) {
-    // The whole window lies inside one tile: index it directly.
-    const GridTile* t = reader.Tile(TileOf(cx), TileOf(cy));
-    if (!t) return best;
-    const GridCell* row = &t->cells[(ly - 1) * kTileSize + lx];
-    for (int j = -1; j <= 1; ++j, row += kTileSize) {
-      const float dv = fv - static_cast<float>(j);
-      for (int i = -1; i <= 1; ++i)
-        Consider(row[i], threshold_q, fu - static_cast<float>(i), dv, &best);
-    }
-    return best;
-  }
-  for (int j = -1; j <= 1; ++j) {
-    for (int i = -1; i <= 1; ++i) {
-      const int x = cx + i, y = cy + j;
-      const GridTile* t = reader.Tile(TileOf(x), TileOf(y));
-      if (!t) continue;
-      Consider(t->cells[(y & kTileMask) * kTileSize + (x & kTileMask)], threshold_q,
-               fu - static_cast<float>(i), fv - static_cast<float>(j), &best);
-    }
-  }
-  return best;
-}
-
-// As Consider, and only when `front`, the cell before it along the beam, is not an obstacle.
-inline void ConsiderWithFront(const GridCell& cell, const GridCell& front, int threshold_q,
-                              float fu, float fv, float* best) {
-  if (front.log_odds <= threshold_q) Consider(cell, threshold_q, fu, fv, best);
-}
-
-// Nearest with GMapping's free-cell check: a cell of the window counts only when the cell at
-// offset (ox, oy) from it (the one the beam crosses just before, each offset in [-2, 2]) is not an
-// obstacle.
-inline float NearestWithFront(TileReader& reader, double u, double v, int ox, int oy,
-                              int threshold_q) {
-  const int cx = FloorToInt(u), cy = FloorToInt(v);
-  const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
-  float best = kNoMatch;
+  auto consider = [&](const GridCell& cell, const GridCell* front, int i, int j) {
+    if (kFrontCheck && front->log_odds > threshold_q) return;
+    Consider(cell, threshold_q, fu - static_cast<float>(i), fv - static_cast<float>(j), &best);
+  };
   const int lx = cx & kTileMask, ly = cy & kTileMask;
   const int mx = 1 + std::abs(ox), my = 1 + std::abs(oy);
   if (lx >= mx && lx <= kTileSize - 1 - mx && ly >= my && ly <= kTileSize - 1 - my) {
-    // The window and its front cells lie inside one tile: index it directly.
+    // The whole window (and its front cells) lies inside one tile: index it directly.
     const GridTile* t = reader.Tile(TileOf(cx), TileOf(cy));
     if (!t) return best;
     const int front = oy * kTileSize + ox;
     const GridCell* row = &t->cells[(ly - 1) * kTileSize + lx];
     for (int j = -1; j <= 1; ++j, row += kTileSize) {
-      const float dv = fv - static_cast<float>(j);
-      for (int i = -1; i <= 1; ++i) {
-        ConsiderWithFront(row[i], row[i + front], threshold_q, fu - static_cast<float>(i), dv,
-                          &best);
-      }
+      for (int i = -1; i <= 1; ++i) consider(row[i], &row[i + front], i, j);
     }
     return best;
   }
@@ -115,17 +75,16 @@ inline float NearestWithFront(TileReader& reader, double u, double v, int ox, in
       const int x = cx + i, y = cy + j;
       const GridCell& cell = cell_at(x, y);
       if (cell.log_odds <= threshold_q) continue;
-      ConsiderWithFront(cell, cell_at(x + ox, y + oy), threshold_q, fu - static_cast<float>(i),
-                        fv - static_cast<float>(j), &best);
+      consider(cell, kFrontCheck ? &cell_at(x + ox, y + oy) : nullptr, i, j);
     }
   }
   return best;
 }
 
 // The sum over the points at `pose` of f(d2), d2 the squared nearest-obstacle distance (cells^2),
-// in point order (the sum is a local, so it stays in a register); with `front_check`, through
-// NearestWithFront, the front cell found sqrt(2) cells back along the beam (so that it is never the
-// end point's own cell, as GMapping's freeCellRatio).
+// in point order (the sum is a local, so it stays in a register); with `front_check`, the front
+// cell is found sqrt(2) cells back along the beam (so that it is never the end point's own cell, as
+// GMapping's freeCellRatio).
 template <class F>
 float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
                        const std::vector<MatchPoint>& points, int threshold_q, bool front_check,
@@ -139,14 +98,14 @@ float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
   for (const MatchPoint& p : points) {
     const double u = px + c * p.x - s * p.y, v = py + s * p.x + c * p.y;
     if (!front_check) {
-      sum += f(Nearest(reader, u, v, threshold_q));
+      sum += f(Nearest<false>(reader, u, v, 0, 0, threshold_q));
       continue;
     }
     const double back = std::sqrt(2.0);  // cells
     const double fu = u - back * (cr * p.ux - sr * p.uy), fv = v - back * (sr * p.ux + cr * p.uy);
     const int ox = FloorToInt(fu) - FloorToInt(u), oy = FloorToInt(fv) - FloorToInt(v);
     assert(ox >= -2 && ox <= 2 && oy >= -2 && oy <= 2);
-    sum += f(NearestWithFront(reader, u, v, ox, oy, threshold_q));
+    sum += f(Nearest<true>(reader, u, v, ox, oy, threshold_q));
   }
   return sum;
 }
@@ -155,8 +114,8 @@ float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
 
 float NearestObstacleDistance2(const TiledGrid& grid, double x, double y, float threshold) {
   TileReader reader(grid);
-  return Nearest(reader, x * grid.inv_resolution(), y * grid.inv_resolution(),
-                 QuantiseLogOdds(threshold));
+  return Nearest<false>(reader, x * grid.inv_resolution(), y * grid.inv_resolution(), 0, 0,
+                        QuantiseLogOdds(threshold));
 }
 
 namespace {
@@ -204,10 +163,12 @@ double ScanMatcher::LogLikelihood(const TiledGrid& grid, const Pose2& pose,
 MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
                                const std::vector<MatchPoint>& points, const MotionPrior* prior,
                                double heading_sweep) const {
-  const double w = prior ? options_.prior_weight : 0.0;
-  auto objective = [&](const Pose2& x, double score) {
-    return w > 0.0 ? score + w * prior->LogLikelihood(x) : score;
+  // Score + weight * log p(x | x_(k-1), u); the climb's weight is prior_weight.
+  auto with_prior = [&](double weight, const Pose2& x, double score) {
+    return weight > 0.0 ? score + weight * prior->LogLikelihood(x) : score;
   };
+  const double w = prior ? options_.prior_weight : 0.0;
+  auto objective = [&](const Pose2& x, double score) { return with_prior(w, x, score); };
   // The sweep and the first coarse_levels step sizes score with the coarse kernel (see options).
   const bool two_stage = options_.coarse_score_sigma > 0.0 && options_.coarse_levels > 0;
   const ScoreTable* table = two_stage ? &coarse_table_ : &fine_table_;
@@ -218,9 +179,6 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
     // heading over +-heading_sweep around the prediction's mean first, at half the climb's step.
     // The sweep scores every third point (a sparse look); the winner is re-scored in full.
     const double ws = prior ? std::max(w, options_.sweep_prior_weight) : 0.0;
-    auto sweep_objective_of = [&](const Pose2& x, double score) {
-      return ws > 0.0 ? score + ws * prior->LogLikelihood(x) : score;
-    };
     const Pose2 centre = prior ? prior->Mean() : start;
     const double step = 0.5 * options_.step_angular;
     std::vector<MatchPoint> sparse;
@@ -228,12 +186,11 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
     for (std::size_t k = 0; k < points.size(); k += 3) sparse.push_back(points[k]);
     const double scale = sparse.empty() ? 0.0 : static_cast<double>(points.size()) / sparse.size();
     Pose2 sweep_best = start;
-    double sweep_objective =
-        sweep_objective_of(start, scale * ScoreWith(*table, grid, start, sparse));
+    double sweep_objective = with_prior(ws, start, scale * ScoreWith(*table, grid, start, sparse));
     for (double d = -heading_sweep; d <= heading_sweep; d += step) {
       const Pose2 candidate{centre.x, centre.y, NormalizeAngle(centre.theta + d)};
       const double o =
-          sweep_objective_of(candidate, scale * ScoreWith(*table, grid, candidate, sparse));
+          with_prior(ws, candidate, scale * ScoreWith(*table, grid, candidate, sparse));
       ++best.evaluations;
       if (o > sweep_objective) {
         sweep_best = candidate;

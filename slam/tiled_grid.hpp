@@ -18,6 +18,12 @@ constexpr int kTileSize = 1 << kTileBits;          ///< cells along a tile side
 constexpr int kTileCells = kTileSize * kTileSize;  ///< cells in a tile
 constexpr int kTileMask = kTileSize - 1;
 
+/// floor(v) as an int, for cell coordinates (cheaper than std::floor plus a conversion).
+inline int FloorToInt(double v) {
+  const int i = static_cast<int>(v);
+  return i - (v < i);
+}
+
 /// floor(c / kTileSize) for any int c, without relying on the sign behaviour of >>.
 inline int TileOf(int c) { return c >= 0 ? (c >> kTileBits) : ~((~c) >> kTileBits); }
 
