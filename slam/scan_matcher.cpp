@@ -32,7 +32,7 @@ class TileReader {
 // Squared distance (cells^2) from (fu, fv), relative to the lower-left corner of the cell at window
 // offset (i, j), to that cell's mean hit, if the cell is an obstacle.
 inline void Consider(const GridCell& cell, int threshold_q, float fu, float fv, float* best) {
-  if (cell.log_odds > threshold_q) {
+  if (IsObstacle(cell, threshold_q)) {
     constexpr float kHit = 1.0f / 256.0f;
     const float du = fu - cell.hit_x * kHit, dv = fv - cell.hit_y * kHit;
     *best = std::min(*best, du * du + dv * dv);
@@ -49,7 +49,7 @@ inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int
   const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
   float best = kNoMatch;
   auto consider = [&](const GridCell& cell, const GridCell* front, int i, int j) {
-    if (kFrontCheck && front->log_odds > threshold_q) return;
+    if (kFrontCheck && IsObstacle(*front, threshold_q)) return;
     Consider(cell, threshold_q, fu - static_cast<float>(i), fv - static_cast<float>(j), &best);
   };
   const int lx = cx & kTileMask, ly = cy & kTileMask;
@@ -74,7 +74,7 @@ inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int
     for (int i = -1; i <= 1; ++i) {
       const int x = cx + i, y = cy + j;
       const GridCell& cell = cell_at(x, y);
-      if (cell.log_odds <= threshold_q) continue;
+      if (!IsObstacle(cell, threshold_q)) continue;
       consider(cell, kFrontCheck ? &cell_at(x + ox, y + oy) : nullptr, i, j);
     }
   }

@@ -14,13 +14,13 @@
 
 namespace testbed::slam {
 
-/// Squared distance, in cells^2, from world point (x, y) (metres) to the mean hit position of the
-/// nearest obstacle cell (log-odds > threshold) among the 3 x 3 cells around it; kNoMatch if none.
+/// What NearestObstacleDistance2 returns when no obstacle lies in the window (cells^2).
 constexpr float kNoMatch = 8.0f;  // (2 cells)^2 * 2: the farthest point of the window
 
 struct MatcherOptions {
-  double resolution = 0.05;         ///< metres per cell of the grids matched against
-  double occupied_log_odds = 0.0;   ///< a cell counts as an obstacle when its log-odds exceed this
+  double resolution = 0.05;  ///< metres per cell of the grids matched against
+  /// A cell counts as an obstacle when it was hit and its log-odds exceed this (IsObstacle).
+  double occupied_log_odds = -2.5;
   double score_sigma = 0.05;        ///< metres: per-return score exp(-d^2 / (2 sigma^2))
   double likelihood_sigma = 0.075;  ///< metres: per-return log-likelihood -d^2 / (2 sigma^2)
   double step_linear = 0.05;        ///< metres: first hill-climbing step in x and y
@@ -91,6 +91,9 @@ class ScanMatcher {
   ScoreTable coarse_table_;   // coarse_score_sigma (a copy of fine_table_ when off)
 };
 
+/// Squared distance, in cells^2, from world point (x, y) (metres) to the mean hit position of the
+/// nearest obstacle cell (IsObstacle with `threshold`, log-odds) among the 3 x 3 cells around it;
+/// kNoMatch if none.
 float NearestObstacleDistance2(const TiledGrid& grid, double x, double y, float threshold);
 
 }  // namespace testbed::slam

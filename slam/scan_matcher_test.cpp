@@ -118,8 +118,8 @@ TEST(ScanMatcher, LikelihoodPeaksAtTheTruePose) {
 // obstacle) and the return matches cell 3's centre one cell away: score exp(-1 / 2).
 TEST(ScanMatcher, FrontCheckRejectsACellBehindAnObstacleByHand) {
   TiledGrid grid(1.0);
-  grid.AddLogOdds(3, 0, 0.85, 5.0);
-  grid.AddLogOdds(4, 0, 0.85, 5.0);
+  grid.AddReturn(3, 0, 0.85, 5.0);
+  grid.AddReturn(4, 0, 0.85, 5.0);
   const std::vector<MatchPoint> points = {{4.5, 0.5, 1.0, 0.0}};
   MatcherOptions options;
   options.resolution = 1.0;
@@ -132,16 +132,31 @@ TEST(ScanMatcher, FrontCheckRejectsACellBehindAnObstacleByHand) {
   EXPECT_GT(ScanMatcher(options).Score(grid, Pose2{}, from_behind), 0.99);
 }
 
+// What counts as an obstacle, one-metre cells. Cell (3, 3): one return (+0.85) and four beams
+// through it (-0.4 each), log-odds -0.75. Cell (10, 3): four beams through it, never hit, -1.6.
+TEST(ScanMatcher, AnObstacleWasHitAndIsAboveTheThresholdByHand) {
+  TiledGrid grid(1.0);
+  grid.AddReturn(3, 3, 0.85, 5.0);
+  for (int k = 0; k < 4; ++k) {
+    grid.AddLogOdds(3, 3, -0.4, 5.0);
+    grid.AddLogOdds(10, 3, -0.4, 5.0);
+  }
+  EXPECT_FLOAT_EQ(NearestObstacleDistance2(grid, 3.5, 3.5, 0.0f), kNoMatch);  // -0.75 <= 0
+  EXPECT_FLOAT_EQ(NearestObstacleDistance2(grid, 3.5, 3.5, -1.0f), 0.0f);     // -0.75 > -1
+  // Above -2 but never hit: free space seen four times is not a wall.
+  EXPECT_FLOAT_EQ(NearestObstacleDistance2(grid, 10.5, 3.5, -2.0f), kNoMatch);
+}
+
 TEST(ScanMatcher, NearestObstacleDistanceByHand) {
   TiledGrid grid(1.0);
-  grid.AddLogOdds(3, 3, 0.85, 5.0);
+  grid.AddReturn(3, 3, 0.85, 5.0);
   // (3.5, 3.5) is the obstacle cell's centre; (4.2, 3.5) is 0.7 cells from it; from (5.5, 3.5), in
   // cell (5, 3), the window spans cells 4..6 and misses cell 3.
   EXPECT_FLOAT_EQ(NearestObstacleDistance2(grid, 3.5, 3.5, 0.0f), 0.0f);
   EXPECT_NEAR(NearestObstacleDistance2(grid, 4.2, 3.5, 0.0f), 0.49f, 1e-5);
   EXPECT_FLOAT_EQ(NearestObstacleDistance2(grid, 5.5, 3.5, 0.0f), kNoMatch);
   // Across a tile border: the obstacle in the last cell of a tile, the point in the next tile.
-  grid.AddLogOdds(kTileSize - 1, 0, 0.85, 5.0);
+  grid.AddReturn(kTileSize - 1, 0, 0.85, 5.0);
   EXPECT_NEAR(NearestObstacleDistance2(grid, kTileSize + 0.5, 0.5, 0.0f), 1.0f, 1e-5);
 }
 

@@ -62,6 +62,12 @@ void TiledGrid::AddLogOdds(int cx, int cy, double delta, double clamp) {
                 QuantiseLogOdds(clamp));
 }
 
+void TiledGrid::AddReturn(int cx, int cy, double delta, double clamp) {
+  AddLogOdds(cx, cy, delta, clamp);
+  AddHit(*MutableTile(TileOf(cx), TileOf(cy)), (cy & kTileMask) * kTileSize + (cx & kTileMask), 0.5,
+         0.5);
+}
+
 bool TiledGrid::SharesTileWith(const TiledGrid& other, int tx, int ty) const {
   const GridTile* a = FindTile(tx, ty);
   return a != nullptr && a == other.FindTile(tx, ty);

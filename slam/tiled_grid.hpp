@@ -46,16 +46,24 @@ struct GridCell {
   std::int16_t log_odds = kUnknownQ;
   std::uint8_t hit_x = 128;
   std::uint8_t hit_y = 128;
+  /// Returns averaged into hit_x / hit_y, saturating at kMaxHitCount (then a moving average).
+  std::uint8_t hits = 0;
 };
+constexpr int kMaxHitCount = 32;
 
-/// 16 x 16 cells, row-major (index = local_y * kTileSize + local_x), 1.25 KB: small tiles keep the
+/// Whether scan matching treats `c` as an obstacle: hit at least once, and log-odds above
+/// `threshold_q` (fixed point). A threshold below 0 keeps a wall that beams also crossed more often
+/// than they hit it (seen at a grazing angle, where neighbouring beams pass through its cells), as
+/// GMapping's hit-ratio test does; for a threshold >= 0 the hit condition is implied.
+inline bool IsObstacle(const GridCell& c, int threshold_q) {
+  return c.log_odds > threshold_q && c.hits > 0;
+}
+
+/// 16 x 16 cells, row-major (index = local_y * kTileSize + local_x), 1.5 KB: small tiles keep the
 /// copy made by the first write after a resampling small.
 struct GridTile {
   std::array<GridCell, kTileCells> cells{};
-  /// Returns averaged into hit_x / hit_y, saturating at kMaxHitCount (then a moving average).
-  std::array<std::uint8_t, kTileCells> hits{};
 };
-constexpr int kMaxHitCount = 32;
 
 /// Eq. (24) with l_0 = 0 (eq. (25)), fixed point: unobserved starts at 0; clamped to +-clamp_q.
 inline void UpdateLogOdds(GridCell& c, int delta_q, int clamp_q) {
@@ -65,9 +73,9 @@ inline void UpdateLogOdds(GridCell& c, int delta_q, int clamp_q) {
 
 /// Adds a return at fraction (fx, fy) in [0, 1) of cell `i` to the cell's mean hit position.
 inline void AddHit(GridTile& t, int i, double fx, double fy) {
-  const int n = t.hits[i] < kMaxHitCount ? t.hits[i] + 1 : kMaxHitCount;
-  t.hits[i] = static_cast<std::uint8_t>(n);
   GridCell& c = t.cells[i];
+  const int n = c.hits < kMaxHitCount ? c.hits + 1 : kMaxHitCount;
+  c.hits = static_cast<std::uint8_t>(n);
   auto mean = [n](std::uint8_t m, double f) {
     const double v = m + (f * 256.0 - m) / n;  // running mean in 1/256 of the cell
     const long r = std::lround(v);
@@ -108,6 +116,10 @@ class TiledGrid {
   /// Eq. (24) with l_0 = 0 (eq. (25)): l += delta, clamped to [-clamp, clamp]; an unobserved cell
   /// starts from 0. The slow single-cell path (the scan integrator writes tiles directly).
   void AddLogOdds(int cx, int cy, double delta, double clamp);
+
+  /// A return at the centre of cell (cx, cy): AddLogOdds with the occupied `delta`, and the hit
+  /// added to the cell's mean (the slow single-cell path, for hand-made grids).
+  void AddReturn(int cx, int cy, double delta, double clamp);
 
   /// True when this grid and `other` hold the same tile object at (tx, ty) (both allocated).
   bool SharesTileWith(const TiledGrid& other, int tx, int ty) const;
