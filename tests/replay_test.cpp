@@ -55,13 +55,13 @@ TEST(ReplaySlice, RbpfBeatsOdometryByFarOnTheIntelSlice) {
   RecordProperty("slam_ate_m", std::to_string(slam_ate));
   // Measured (see tests/data/README.md): odometry alone 4.26 m on this slice (fixed data: exact).
   EXPECT_NEAR(odom_ate, 4.26, 0.01);
-  // Measured with the defaults at 11:58 (`testbed replay --every-scan --seed S` + `testbed eval`):
-  // seeds 1-5 scored 0.073, 0.078, 0.068, 0.101, 0.093 m (an earlier filter version at 11:40:
-  // 0.057-0.115 m). Regressions measured the same way: one particle 0.190 m, no scan matching
-  // (min_score=1e9) 2.08 m, 0.2 m cells 1.07 m. The bound sits at ~1.8x the worst seed, just below
-  // the one-particle filter. The run is deterministic for a seed, so only a change of the filter's
-  // results moves this figure.
-  constexpr double kMaxAteM = 0.18;
+  // Measured with the defaults (`testbed replay --every-scan --seed S` + `testbed eval`): seeds 1-5
+  // scored 0.050, 0.051, 0.043, 0.066, 0.047 m. Regressions measured the same way (seed 1): one
+  // particle 0.222 m, no scan matching (min_score=1e9) 0.226 m; the bound, ~1.8x the worst seed,
+  // catches both. Milder ones stay under it: the earlier obstacle threshold (occupied_log_odds=0)
+  // 0.070 m, 0.2 m cells 0.089 m. The run is deterministic for a seed, so only a change of the
+  // filter's results moves this figure.
+  constexpr double kMaxAteM = 0.12;
   EXPECT_LT(slam_ate, kMaxAteM) << "odometry alone: " << odom_ate << " m";
 }
 
