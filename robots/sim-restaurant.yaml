@@ -37,9 +37,10 @@ slam:
   # noise is set to match it, and the narrow 58-degree scan is trusted less than for a lidar: matching
   # keeps the odometry prior (weight 3) and does not sweep headings. Measured on a recording of
   # scenarios/restaurant_loop.yaml, seeds 1-5: ATE 0.029-0.057 m (mean 0.041) against 0.060 m for
-  # odometry alone; the filter's lidar defaults gave 0.22-0.26 m. With the obstacle threshold
-  # occupied_log_odds at its default -2.5 (it was 0 then): `testbed map --robot robots/sim-restaurant.yaml
-  # --seed S`, S = 1-5, ATE 0.033-0.047 m (mean 0.041); at 0, 0.029-0.053 m (mean 0.040).
+  # odometry alone; the filter's lidar defaults gave 0.22-0.26 m. With the later library defaults
+  # (occupied_log_odds -2.5, match_sigma 0.075; they were 0 and 0.05 then): `testbed map --robot
+  # robots/sim-restaurant.yaml --seed S`, S = 1-5, ATE 0.022-0.047 m (mean 0.036); with 0 and 0.05,
+  # 0.029-0.053 m (mean 0.040).
   alpha_rot_from_rot: 0.01      # rad/rad
   alpha_rot_from_trans: 0.005   # rad/m
   alpha_trans_from_trans: 0.02  # m/m

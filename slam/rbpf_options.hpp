@@ -37,25 +37,28 @@ struct RbpfOptions {
   /// Matching treats a cell as an obstacle when it was hit at least once and its l is above this.
   /// Below 0 a wall stays an obstacle though beams crossed it more often than they hit it (at a
   /// grazing angle neighbouring beams cross its cells), as GMapping's hit-ratio test keeps it.
-  /// Measured (tools/bench-replay --crop full, seeds 1-16, mean ATE in m) for thresholds 0, -2,
+  /// Measured (tools/bench-replay --crop full, seeds 1-16, mean ATE in m, match_sigma 0.05) at 0, -2,
   /// -2.5, -3, -4: intel 0.074 0.066 0.063 0.068 0.067, aces 0.295 0.318 0.245 0.210 0.311.
   double occupied_log_odds = -2.5;
   // --- scan matching, eq. (11) ---
-  double min_score = 0.0;           ///< [minimumScore] below this match score use the motion model;
-                                    ///< the score sums exp(-d^2/(2 match_sigma^2)) over match_beams
-  int match_beams = 90;             ///< returns used for matching, evenly spread (0 = all)
-  double match_sigma = 0.05;        ///< metres: width of the per-return score
-  bool match_front_check = false;   ///< a return matches a cell only if the cell before it along
-                                    ///< the beam is not an obstacle (GMapping's free-cell check)
-  double match_sigma_coarse = 0.0;  ///< metres: wider score for the sweep and the first
-                                    ///< match_coarse_levels climb steps (0 = match_sigma only)
-  int match_coarse_levels = 2;      ///< climb step sizes scored with match_sigma_coarse
-  double match_step_linear = 0.05;  ///< metres: first hill-climbing step
-  double match_step_angular = 0.05;      ///< radians: first hill-climbing step
-  int match_refinements = 5;             ///< times the hill-climbing steps are halved
-  double match_prior_weight = 0.0;       ///< weight of log p(x | x_(k-1), u) in the climb (0 = off)
-  double match_sweep_below_trans = 0.1;  ///< metres: below, sweep headings as if rot1 were +-pi
-  double match_sweep_max = 0.6;          ///< radians: widest heading sweep before the climb
+  double min_score = 0.0;  ///< [minimumScore] below this match score use the motion model;
+                           ///< the score sums exp(-d^2/(2 match_sigma^2)) over match_beams
+  int match_beams = 90;    ///< returns used for matching, evenly spread (0 = all)
+  /// Metres: width of the per-return score. Measured (tools/bench-replay --crop full, mean ATE in
+  /// m, seeds 1-16; freiburg-079 seeds 1-3) at 0.05 / 0.075: intel 0.063 / 0.059, aces 0.245 /
+  /// 0.256, freiburg-079 0.072 / 0.070.
+  double match_sigma = 0.075;
+  bool match_front_check = false;    ///< a return matches a cell only if the cell before it along
+                                     ///< the beam is not an obstacle (GMapping's free-cell check)
+  double match_sigma_coarse = 0.0;   ///< metres: wider score for the sweep and the first
+                                     ///< match_coarse_levels climb steps (0 = match_sigma only)
+  int match_coarse_levels = 2;       ///< climb step sizes scored with match_sigma_coarse
+  double match_step_linear = 0.05;   ///< metres: first hill-climbing step
+  double match_step_angular = 0.05;  ///< radians: first hill-climbing step
+  int match_refinements = 5;         ///< times the hill-climbing steps are halved
+  double match_prior_weight = 0.0;   ///< weight of log p(x | x_(k-1), u) in the climb (0 = off)
+  double match_sweep_below_trans = 0.1;   ///< metres: below, sweep headings as if rot1 were +-pi
+  double match_sweep_max = 0.6;           ///< radians: widest heading sweep before the climb
   double match_sweep_prior_weight = 0.0;  ///< weight of log p(x | x_(k-1), u) in the sweep only
   // --- likelihood p(z | m, x), eq. (13)-(15), (17) ---
   int likelihood_beams = 180;       ///< returns used for the likelihood, evenly spread (0 = all)

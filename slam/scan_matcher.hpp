@@ -21,7 +21,7 @@ struct MatcherOptions {
   double resolution = 0.05;  ///< metres per cell of the grids matched against
   /// A cell counts as an obstacle when it was hit and its log-odds exceed this (IsObstacle).
   double occupied_log_odds = -2.5;
-  double score_sigma = 0.05;        ///< metres: per-return score exp(-d^2 / (2 sigma^2))
+  double score_sigma = 0.075;       ///< metres: per-return score exp(-d^2 / (2 sigma^2))
   double likelihood_sigma = 0.075;  ///< metres: per-return log-likelihood -d^2 / (2 sigma^2)
   double step_linear = 0.05;        ///< metres: first hill-climbing step in x and y
   double step_angular = 0.05;       ///< radians: first hill-climbing step in theta

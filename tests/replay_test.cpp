@@ -56,12 +56,12 @@ TEST(ReplaySlice, RbpfBeatsOdometryByFarOnTheIntelSlice) {
   // Measured (see tests/data/README.md): odometry alone 4.26 m on this slice (fixed data: exact).
   EXPECT_NEAR(odom_ate, 4.26, 0.01);
   // Measured with the defaults (`testbed replay --every-scan --seed S` + `testbed eval`): seeds 1-5
-  // scored 0.050, 0.051, 0.043, 0.066, 0.047 m. Regressions measured the same way (seed 1): one
-  // particle 0.222 m, no scan matching (min_score=1e9) 0.226 m; the bound, ~1.8x the worst seed,
-  // catches both. Milder ones stay under it: the earlier obstacle threshold (occupied_log_odds=0)
-  // 0.070 m, 0.2 m cells 0.089 m. The run is deterministic for a seed, so only a change of the
+  // scored 0.048, 0.082, 0.095, 0.051, 0.064 m. Regressions measured the same way (seed 1): one
+  // particle 0.200 m, no scan matching (min_score=1e9) 0.226 m, 0.2 m cells 0.943 m; the bound,
+  // ~1.6x the worst seed, catches them. A milder one stays under it: the earlier obstacle threshold
+  // (occupied_log_odds=0) 0.140 m. The run is deterministic for a seed, so only a change of the
   // filter's results moves this figure.
-  constexpr double kMaxAteM = 0.12;
+  constexpr double kMaxAteM = 0.15;
   EXPECT_LT(slam_ate, kMaxAteM) << "odometry alone: " << odom_ate << " m";
 }
 
