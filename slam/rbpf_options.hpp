@@ -37,8 +37,8 @@ struct RbpfOptions {
   /// Matching treats a cell as an obstacle when it was hit at least once and its l is above this.
   /// Below 0 a wall stays an obstacle though beams crossed it more often than they hit it (at a
   /// grazing angle neighbouring beams cross its cells), as GMapping's hit-ratio test keeps it.
-  /// Measured (tools/bench-replay --crop full, seeds 1-16, mean ATE in m, match_sigma 0.05) at 0, -2,
-  /// -2.5, -3, -4: intel 0.074 0.066 0.063 0.068 0.067, aces 0.295 0.318 0.245 0.210 0.311.
+  /// Measured (tools/bench-replay --crop full, seeds 1-16, mean ATE in m, match_sigma 0.05) at
+  /// 0, -2, -2.5, -3, -4: intel 0.074 0.066 0.063 0.068 0.067, aces 0.295 0.318 0.245 0.210 0.311.
   double occupied_log_odds = -2.5;
   // --- scan matching, eq. (11) ---
   double min_score = 0.0;  ///< [minimumScore] below this match score use the motion model;
