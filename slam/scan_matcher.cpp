@@ -31,12 +31,15 @@ class TileReader {
 
 // Squared distance (cells^2) from (fu, fv), relative to the lower-left corner of the cell at window
 // offset (i, j), to that cell's mean hit, if the cell is an obstacle.
-inline void Consider(const GridCell& cell, int threshold_q, float fu, float fv, float* best) {
-  if (IsObstacle(cell, threshold_q)) {
-    constexpr float kHit = 1.0f / 256.0f;
-    const float du = fu - cell.hit_x * kHit, dv = fv - cell.hit_y * kHit;
-    *best = std::min(*best, du * du + dv * dv);
-  }
+// Branch-free (the distance is computed for every cell and selected): which cells of a window are
+// obstacles is unpredictable, and mispredicted branches cost more than the arithmetic.
+inline void Consider(const GridCell& cell, bool counts, int threshold_q, float fu, float fv,
+                     float* best) {
+  constexpr float kHit = 1.0f / 256.0f;
+  const float du = fu - cell.hit_x * kHit, dv = fv - cell.hit_y * kHit;
+  const float d2 = du * du + dv * dv;
+  const bool obstacle = counts & (cell.log_odds > threshold_q) & (cell.hits > 0);
+  *best = obstacle && d2 < *best ? d2 : *best;
 }
 
 // The nearest obstacle among the 3 x 3 cells around cell coordinates (u, v) (cells, continuous).
@@ -49,8 +52,9 @@ inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int
   const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
   float best = kNoMatch;
   auto consider = [&](const GridCell& cell, const GridCell* front, int i, int j) {
-    if (kFrontCheck && IsObstacle(*front, threshold_q)) return;
-    Consider(cell, threshold_q, fu - static_cast<float>(i), fv - static_cast<float>(j), &best);
+    const bool counts = !kFrontCheck || !IsObstacle(*front, threshold_q);
+    Consider(cell, counts, threshold_q, fu - static_cast<float>(i), fv - static_cast<float>(j),
+             &best);
   };
   const int lx = cx & kTileMask, ly = cy & kTileMask;
   const int mx = 1 + std::abs(ox), my = 1 + std::abs(oy);
