@@ -63,11 +63,11 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
   for (const auto& f : positive) {
     if (!finite_positive(f.value)) return Bad(f.name, "> 0", f.value);
   }
-  if (o.log_odds_clamp > 30.0) return Bad("log_odds_clamp", "<= 30", o.log_odds_clamp);
+  if (o.log_odds_clamp > 15.0) return Bad("log_odds_clamp", "<= 15", o.log_odds_clamp);
   if (!(std::isfinite(o.log_odds_free) && o.log_odds_free < 0.0))
     return Bad("log_odds_free", "< 0", o.log_odds_free);
-  if (!(std::abs(o.occupied_log_odds) < 30.0))
-    return Bad("occupied_log_odds", "in (-30, 30)", o.occupied_log_odds);
+  if (!(std::abs(o.occupied_log_odds) < 15.0))
+    return Bad("occupied_log_odds", "in (-15, 15)", o.occupied_log_odds);
   if (!(std::isfinite(o.likelihood_temperature) && o.likelihood_temperature >= 1.0))
     return Bad("likelihood_temperature", ">= 1", o.likelihood_temperature);
   if (o.match_beams < 0) return Bad("match_beams", ">= 0", o.match_beams);

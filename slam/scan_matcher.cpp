@@ -38,7 +38,7 @@ inline void Consider(const GridCell& cell, bool counts, int threshold_q, float f
   constexpr float kHit = 1.0f / 256.0f;
   const float du = fu - cell.hit_x * kHit, dv = fv - cell.hit_y * kHit;
   const float d2 = du * du + dv * dv;
-  const bool obstacle = counts & (cell.log_odds > threshold_q) & (cell.hits > 0);
+  const bool obstacle = counts & IsObstacle(cell, threshold_q);
   *best = obstacle && d2 < *best ? d2 : *best;
 }
 

@@ -28,10 +28,13 @@ inline int FloorToInt(double v) {
 inline int TileOf(int c) { return c >= 0 ? (c >> kTileBits) : ~((~c) >> kTileBits); }
 
 /// Log-odds are stored in fixed point: l = q / kLogOddsScale, |q| <= kMaxLogOddsQ; kUnknownQ marks
-/// a cell never observed. 1/1024 is far below any log-odds step (eq. (24)) and the range is +-31.
+/// a cell never observed. 1/1024 is far below any log-odds step (eq. (24)) and the range is +-15.
 constexpr float kLogOddsScale = 1024.0f;
-constexpr int kMaxLogOddsQ = 32000;
+constexpr int kMaxLogOddsQ = 15 * 1024;
 constexpr std::int16_t kUnknownQ = std::numeric_limits<std::int16_t>::min();
+/// A cell observed but never hit (only free-space updates) stores q - kNeverHitOffsetQ, below any
+/// matching threshold: whether a cell is an obstacle is then one comparison (IsObstacle).
+constexpr int kNeverHitOffsetQ = 16384;
 
 /// l as fixed point (rounded, clamped to the representable range).
 inline int QuantiseLogOdds(double l) {
@@ -43,39 +46,53 @@ inline int QuantiseLogOdds(double l) {
 /// One cell: log-odds, and (as GMapping keeps) the mean position of the returns that hit it, in
 /// 1/256 of the cell from its lower-left corner, so matching is not limited to cell centres.
 struct GridCell {
-  std::int16_t log_odds = kUnknownQ;
+  std::int16_t log_odds = kUnknownQ;  ///< q; q - kNeverHitOffsetQ if never hit; kUnknownQ
   std::uint8_t hit_x = 128;
   std::uint8_t hit_y = 128;
-  /// Returns averaged into hit_x / hit_y, saturating at kMaxHitCount (then a moving average).
-  std::uint8_t hits = 0;
 };
-constexpr int kMaxHitCount = 32;
 
-/// Whether scan matching treats `c` as an obstacle: hit at least once, and log-odds above
-/// `threshold_q` (fixed point). A threshold below 0 keeps a wall that beams also crossed more often
-/// than they hit it (seen at a grazing angle, where neighbouring beams pass through its cells), as
-/// GMapping's hit-ratio test does; for a threshold >= 0 the hit condition is implied.
-inline bool IsObstacle(const GridCell& c, int threshold_q) {
-  return c.log_odds > threshold_q && c.hits > 0;
+/// True when the cell has had a positive (hit) update: stored q >= -kMaxLogOddsQ; a cell never
+/// hit stores at most -kNeverHitOffsetQ, and kUnknownQ is lower still.
+inline bool WasHit(const GridCell& c) { return c.log_odds > -kNeverHitOffsetQ; }
+static_assert(kMaxLogOddsQ < kNeverHitOffsetQ && -kNeverHitOffsetQ - kMaxLogOddsQ > kUnknownQ,
+              "the hit, never-hit and unknown ranges of GridCell::log_odds must not overlap");
+
+/// The cell's q, whether hit or not; kUnknownQ if never observed.
+inline int LogOddsQ(const GridCell& c) {
+  if (c.log_odds == kUnknownQ) return kUnknownQ;
+  return WasHit(c) ? c.log_odds : c.log_odds + kNeverHitOffsetQ;
 }
 
-/// 16 x 16 cells, row-major (index = local_y * kTileSize + local_x), 1.5 KB: small tiles keep the
+/// Whether scan matching treats `c` as an obstacle: hit at least once, and log-odds above
+/// `threshold_q` (fixed point, > -kMaxLogOddsQ). A threshold below 0 keeps a wall that beams also
+/// crossed more often than they hit it (seen at a grazing angle, where neighbouring beams pass
+/// through its cells), as GMapping's hit-ratio test does; for a threshold >= 0 the hit condition is
+/// implied.
+inline bool IsObstacle(const GridCell& c, int threshold_q) { return c.log_odds > threshold_q; }
+
+/// 16 x 16 cells, row-major (index = local_y * kTileSize + local_x), 1.25 KB: small tiles keep the
 /// copy made by the first write after a resampling small.
 struct GridTile {
   std::array<GridCell, kTileCells> cells{};
+  /// Returns averaged into hit_x / hit_y, saturating at kMaxHitCount (then a moving average).
+  std::array<std::uint8_t, kTileCells> hits{};
 };
+constexpr int kMaxHitCount = 32;
 
-/// Eq. (24) with l_0 = 0 (eq. (25)), fixed point: unobserved starts at 0; clamped to +-clamp_q.
+/// Eq. (24) with l_0 = 0 (eq. (25)), fixed point: unobserved starts at 0; clamped to +-clamp_q
+/// (<= kMaxLogOddsQ). A positive delta (a return) marks the cell as hit.
 inline void UpdateLogOdds(GridCell& c, int delta_q, int clamp_q) {
-  const int v = (c.log_odds == kUnknownQ ? 0 : c.log_odds) + delta_q;
-  c.log_odds = static_cast<std::int16_t>(v > clamp_q ? clamp_q : (v < -clamp_q ? -clamp_q : v));
+  const bool hit = delta_q > 0 || WasHit(c);
+  const int v = (c.log_odds == kUnknownQ ? 0 : LogOddsQ(c)) + delta_q;
+  const int q = v > clamp_q ? clamp_q : (v < -clamp_q ? -clamp_q : v);
+  c.log_odds = static_cast<std::int16_t>(hit ? q : q - kNeverHitOffsetQ);
 }
 
 /// Adds a return at fraction (fx, fy) in [0, 1) of cell `i` to the cell's mean hit position.
 inline void AddHit(GridTile& t, int i, double fx, double fy) {
+  const int n = t.hits[i] < kMaxHitCount ? t.hits[i] + 1 : kMaxHitCount;
+  t.hits[i] = static_cast<std::uint8_t>(n);
   GridCell& c = t.cells[i];
-  const int n = c.hits < kMaxHitCount ? c.hits + 1 : kMaxHitCount;
-  c.hits = static_cast<std::uint8_t>(n);
   auto mean = [n](std::uint8_t m, double f) {
     const double v = m + (f * 256.0 - m) / n;  // running mean in 1/256 of the cell
     const long r = std::lround(v);
@@ -105,7 +122,7 @@ class TiledGrid {
   float Get(int cx, int cy) const {
     const GridTile* t = FindTile(TileOf(cx), TileOf(cy));
     if (!t) return std::numeric_limits<float>::quiet_NaN();
-    const std::int16_t q = t->cells[(cy & kTileMask) * kTileSize + (cx & kTileMask)].log_odds;
+    const int q = LogOddsQ(t->cells[(cy & kTileMask) * kTileSize + (cx & kTileMask)]);
     return q == kUnknownQ ? std::numeric_limits<float>::quiet_NaN() : q / kLogOddsScale;
   }
 

@@ -83,7 +83,7 @@ TEST(TiledGrid, HitMeanAveragesTheReturns) {
   AddHit(t, 5, 0.6, 0.1);
   EXPECT_NEAR(t.cells[5].hit_x / 256.0, 0.4, 1.0 / 256);
   EXPECT_NEAR(t.cells[5].hit_y / 256.0, 0.5, 1.0 / 256);
-  EXPECT_EQ(t.cells[5].hits, 2);
+  EXPECT_EQ(t.hits[5], 2);
 }
 
 }  // namespace
