@@ -33,7 +33,7 @@ struct RbpfOptions {
                                  ///< a no-return is often a dark or glass surface, not open space
   double log_odds_occupied = 0.85;  ///< delta_l of the end cell (eq. (24)), > 0
   double log_odds_free = -0.4;      ///< delta_l of the cells before it (eq. (24)), < 0
-  double log_odds_clamp = 5.0;      ///< |l| is clamped to this (keeps the map adaptable)
+  double log_odds_clamp = 5.0;      ///< |l| is clamped to this, <= 15 (keeps the map adaptable)
   /// Matching treats a cell as an obstacle when it was hit at least once and its l is above this.
   /// Below 0 a wall stays an obstacle though beams crossed it more often than they hit it (at a
   /// grazing angle neighbouring beams cross its cells), as GMapping's hit-ratio test keeps it.
