@@ -140,6 +140,8 @@ ScanMatcher::ScanMatcher(const MatcherOptions& options)
     : options_(options),
       threshold_q_(QuantiseLogOdds(options.occupied_log_odds)),
       likelihood_factor_(-0.5 / (options.likelihood_sigma * options.likelihood_sigma)) {
+  // IsObstacle tells a never-hit cell from a hit one only above -kMaxLogOddsQ.
+  assert(threshold_q_ > -kMaxLogOddsQ);
   FillScoreTable(options.resolution, options.score_sigma, &fine_table_);
   coarse_table_ = fine_table_;
   if (options.coarse_score_sigma > 0.0) {
