@@ -21,18 +21,17 @@ class TileWriter {
     return *tile_;
   }
   void Add(int cx, int cy, int delta_q, int clamp_q) {
-    UpdateLogOdds(Tile(cx, cy).cells[Index(cx, cy)], delta_q, clamp_q);
+    UpdateLogOdds(Tile(cx, cy).cells[CellIndex(cx, cy)], delta_q, clamp_q);
   }
   // A return at (x, y) in cell units: occupied update plus the cell's mean hit position.
   void AddReturn(double x, double y, int delta_q, int clamp_q) {
     const int cx = FloorToInt(x), cy = FloorToInt(y);
     GridTile& t = Tile(cx, cy);
-    UpdateLogOdds(t.cells[Index(cx, cy)], delta_q, clamp_q);
-    AddHit(t, Index(cx, cy), x - cx, y - cy);
+    UpdateLogOdds(t.cells[CellIndex(cx, cy)], delta_q, clamp_q);
+    AddHit(t, CellIndex(cx, cy), x - cx, y - cy);
   }
 
  private:
-  static int Index(int cx, int cy) { return (cy & kTileMask) * kTileSize + (cx & kTileMask); }
   TiledGrid& grid_;
   GridTile* tile_ = nullptr;
   int tx_ = 0, ty_ = 0;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "slam/tiled_grid.hpp"
+
 namespace testbed::slam {
 
 namespace {
@@ -63,10 +65,13 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
   for (const auto& f : positive) {
     if (!finite_positive(f.value)) return Bad(f.name, "> 0", f.value);
   }
-  if (o.log_odds_clamp > 15.0) return Bad("log_odds_clamp", "<= 15", o.log_odds_clamp);
+  // The grid stores log-odds in fixed point up to kMaxLogOddsQ (slam/tiled_grid.hpp).
+  constexpr double kMaxLogOdds = kMaxLogOddsQ / kLogOddsScale;
+  static_assert(kMaxLogOdds == 15.0, "the messages below say 15");
+  if (o.log_odds_clamp > kMaxLogOdds) return Bad("log_odds_clamp", "<= 15", o.log_odds_clamp);
   if (!(std::isfinite(o.log_odds_free) && o.log_odds_free < 0.0))
     return Bad("log_odds_free", "< 0", o.log_odds_free);
-  if (!(std::abs(o.occupied_log_odds) < 15.0))
+  if (!(std::abs(o.occupied_log_odds) < kMaxLogOdds))
     return Bad("occupied_log_odds", "in (-15, 15)", o.occupied_log_odds);
   if (!(std::isfinite(o.likelihood_temperature) && o.likelihood_temperature >= 1.0))
     return Bad("likelihood_temperature", ">= 1", o.likelihood_temperature);

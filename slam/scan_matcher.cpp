@@ -30,9 +30,10 @@ class TileReader {
 };
 
 // Squared distance (cells^2) from (fu, fv), relative to the lower-left corner of the cell at window
-// offset (i, j), to that cell's mean hit, if the cell is an obstacle.
-// Branch-free (the distance is computed for every cell and selected): which cells of a window are
-// obstacles is unpredictable, and mispredicted branches cost more than the arithmetic.
+// offset (i, j), to that cell's mean hit, kept in *best if smaller and the cell is an obstacle that
+// `counts` (the free-cell check passed). Branch-free (the distance is computed for every cell and
+// selected): which cells of a window are obstacles is unpredictable, and mispredicted branches cost
+// more than the arithmetic.
 inline void Consider(const GridCell& cell, bool counts, int threshold_q, float fu, float fv,
                      float* best) {
   constexpr float kHit = 1.0f / 256.0f;
@@ -72,13 +73,13 @@ inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int
   const GridCell unknown{};
   auto cell_at = [&](int x, int y) -> const GridCell& {
     const GridTile* t = reader.Tile(TileOf(x), TileOf(y));
-    return t ? t->cells[(y & kTileMask) * kTileSize + (x & kTileMask)] : unknown;
+    return t ? t->cells[CellIndex(x, y)] : unknown;
   };
   for (int j = -1; j <= 1; ++j) {
     for (int i = -1; i <= 1; ++i) {
       const int x = cx + i, y = cy + j;
       const GridCell& cell = cell_at(x, y);
-      if (!IsObstacle(cell, threshold_q)) continue;
+      if (!IsObstacle(cell, threshold_q)) continue;  // before looking up its front cell
       consider(cell, kFrontCheck ? &cell_at(x + ox, y + oy) : nullptr, i, j);
     }
   }

@@ -58,14 +58,13 @@ GridTile* TiledGrid::MutableTile(int tx, int ty) {
 
 void TiledGrid::AddLogOdds(int cx, int cy, double delta, double clamp) {
   GridTile* t = MutableTile(TileOf(cx), TileOf(cy));
-  UpdateLogOdds(t->cells[(cy & kTileMask) * kTileSize + (cx & kTileMask)], QuantiseLogOdds(delta),
-                QuantiseLogOdds(clamp));
+  UpdateLogOdds(t->cells[CellIndex(cx, cy)], QuantiseLogOdds(delta), QuantiseLogOdds(clamp));
 }
 
 void TiledGrid::AddReturn(int cx, int cy, double delta, double clamp) {
-  AddLogOdds(cx, cy, delta, clamp);
-  AddHit(*MutableTile(TileOf(cx), TileOf(cy)), (cy & kTileMask) * kTileSize + (cx & kTileMask), 0.5,
-         0.5);
+  GridTile* t = MutableTile(TileOf(cx), TileOf(cy));
+  UpdateLogOdds(t->cells[CellIndex(cx, cy)], QuantiseLogOdds(delta), QuantiseLogOdds(clamp));
+  AddHit(*t, CellIndex(cx, cy), 0.5, 0.5);
 }
 
 bool TiledGrid::SharesTileWith(const TiledGrid& other, int tx, int ty) const {

@@ -27,6 +27,9 @@ inline int FloorToInt(double v) {
 /// floor(c / kTileSize) for any int c, without relying on the sign behaviour of >>.
 inline int TileOf(int c) { return c >= 0 ? (c >> kTileBits) : ~((~c) >> kTileBits); }
 
+/// Index of cell (cx, cy) within its tile (GridTile::cells, row-major).
+inline int CellIndex(int cx, int cy) { return (cy & kTileMask) * kTileSize + (cx & kTileMask); }
+
 /// Log-odds are stored in fixed point: l = q / kLogOddsScale, |q| <= kMaxLogOddsQ; kUnknownQ marks
 /// a cell never observed. 1/1024 is far below any log-odds step (eq. (24)) and the range is +-15.
 constexpr float kLogOddsScale = 1024.0f;
@@ -122,7 +125,7 @@ class TiledGrid {
   float Get(int cx, int cy) const {
     const GridTile* t = FindTile(TileOf(cx), TileOf(cy));
     if (!t) return std::numeric_limits<float>::quiet_NaN();
-    const int q = LogOddsQ(t->cells[(cy & kTileMask) * kTileSize + (cx & kTileMask)]);
+    const int q = LogOddsQ(t->cells[CellIndex(cx, cy)]);
     return q == kUnknownQ ? std::numeric_limits<float>::quiet_NaN() : q / kLogOddsScale;
   }
 

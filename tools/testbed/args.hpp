@@ -26,9 +26,8 @@ class Args {
   void AddPositional(const std::string& name, const std::string& help);
 
   /// Parses argv[1..argc) (argv[0] is the subcommand name). Returns false on error or after
-  /// printing
-  /// --help; `exit_code()` then says what the subcommand should return (0 for --help, 2 for
-  /// errors).
+  /// printing --help; `exit_code()` then says what the subcommand should return (0 for --help, 2
+  /// for errors).
   bool Parse(int argc, char** argv);
   int exit_code() const { return exit_code_; }
 
