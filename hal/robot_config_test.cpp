@@ -1,11 +1,14 @@
 // Robot files: a complete file, overrides, and every kind of error naming the file, the line and
-// the key; the shipped robots/*.yaml parse.
+// the key; the shipped robots/*.yaml parse, and the Xtion + Kobuki ones share one SLAM profile.
 #include "hal/robot_config.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <map>
 #include <string>
+
+#include "slam/rbpf_options_fields.hpp"
 
 namespace testbed::hal {
 namespace {
@@ -156,8 +159,8 @@ TEST(RobotConfig, ReplayNeedsAFileAndMakesGeometryOptional) {
 TEST(RobotConfig, ShippedRobotFilesParse) {
   const char* root = std::getenv("TESTBED_SOURCE_DIR");
   const std::string dir = std::string(root ? root : ".") + "/robots/";
-  for (const char* name :
-       {"sim-restaurant.yaml", "xtion-kobuki.yaml", "sim-kobuki.yaml", "replay.yaml"}) {
+  for (const char* name : {"sim-restaurant.yaml", "xtion-kobuki.yaml", "sim-kobuki.yaml",
+                           "replay.yaml", "replay-lidar.yaml"}) {
     RobotConfig c;
     std::string error;
     EXPECT_TRUE(LoadRobotConfig(dir + name, {}, &c, &error)) << error;
@@ -166,6 +169,30 @@ TEST(RobotConfig, ShippedRobotFilesParse) {
   std::string error;
   EXPECT_FALSE(LoadRobotConfig(dir + "no-such-robot.yaml", {}, &c, &error));
   EXPECT_NE(error.find("no-such-robot.yaml: cannot open"), std::string::npos) << error;
+}
+
+// The real robot, its simulation and the replay of its recordings see the same sensor and base, so
+// a filter tuned on one must run unchanged on the others: their slam sections must agree, key by
+// key (a profile edited in one file only would silently switch the real robot to other options).
+TEST(RobotConfig, XtionKobukiRobotFilesShareOneSlamProfile) {
+  const char* root = std::getenv("TESTBED_SOURCE_DIR");
+  const std::string dir = std::string(root ? root : ".") + "/robots/";
+  auto values = [&](const char* name) {
+    RobotConfig c;
+    std::string error;
+    EXPECT_TRUE(LoadRobotConfig(dir + name, {}, &c, &error)) << error;
+    std::map<std::string, double> out;
+    slam::VisitRbpfOptions(
+        c.slam, [&](const char* key, auto& field) { out[key] = static_cast<double>(field); });
+    return out;
+  };
+  const std::map<std::string, double> reference = values("sim-restaurant.yaml");
+  EXPECT_NE(reference.at("match_prior_weight"), slam::RbpfOptions{}.match_prior_weight);
+  for (const char* name : {"xtion-kobuki.yaml", "sim-kobuki.yaml", "replay.yaml"}) {
+    const std::map<std::string, double> other = values(name);
+    for (const auto& [key, value] : reference)
+      EXPECT_EQ(other.at(key), value) << name << ": " << key;
+  }
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
-# Replay: a testbed recording (`testbed record`) or a CARMEN log, chosen by replay.file (recognised by
-# content: a recording starts with its magic, anything else is read as CARMEN). The recording's geometry
-# and intrinsics are used unless a geometry section is added here. Replays run as fast as they can.
+# Replay of a testbed recording of the Xtion + Kobuki robot (`testbed record`), with the robot's SLAM
+# profile. replay.file is recognised by content (a recording starts with its magic, anything else is
+# read as CARMEN), but a CARMEN lidar log wants the lidar defaults: robots/replay-lidar.yaml. The
+# recording's geometry and intrinsics are used unless a geometry section is added here. Replays run
+# as fast as they can.
 #   testbed map --robot robots/replay.yaml --set replay.file=out/run.tbrec --out out/replay
-#   testbed map --robot robots/replay.yaml --set replay.file=tests/data/intel-slice.log
 name: replay
 camera: {backend: replay}   # depth frames (recording) or laser scans (CARMEN)
 base: {backend: replay}     # encoder samples (recording) or odometry (CARMEN)
@@ -18,8 +19,20 @@ scan:
 odometry:
   use_gyro: true
 slam:
+  # The same profile as the simulated robot (robots/sim-restaurant.yaml: gyro-fused odometry noise,
+  # matching that keeps the odometry prior and does not sweep headings on a narrow 58-degree scan);
+  # the slam sections of the Xtion + Kobuki robot files are kept identical (robot_config_test checks
+  # it). The library's own defaults are tuned for a 180-degree lidar: a recording of the default
+  # simulated run (`testbed record --robot robots/sim-restaurant.yaml`) mapped with
+  # robots/replay.yaml scored ATE 0.311 / 0.293 m (seeds 1, 2) with them, 0.047 / 0.034 m with this
+  # profile; odometry alone 0.060 m. Re-measure the motion noise on a recording of your own base.
   particles: 30
   linear_update: 0.25
   angular_update: 0.2
   max_range: 4.0
   max_usable_range: 3.5
+  alpha_rot_from_rot: 0.01      # rad/rad
+  alpha_rot_from_trans: 0.005   # rad/m
+  alpha_trans_from_trans: 0.02  # m/m
+  match_prior_weight: 3
+  match_sweep_max: 0            # rad

@@ -30,11 +30,11 @@ std::string Dir(const std::string& name) {
 
 TEST(MapCli, ReplaysACarmenLogWithGroundTruth) {
   const std::string dir = Dir("carmen");
-  const Result r = RunTestbed("map --robot " + kSource + "/robots/replay.yaml --out " + dir +
+  const Result r = RunTestbed("map --robot " + kSource + "/robots/replay-lidar.yaml --out " + dir +
                               " --set replay.file=" + kSource + "/tests/data/intel-300/log" +
                               " --set replay.ground_truth=" + kSource +
                               "/tests/data/intel-300/groundtruth.txt --set particles=5 "
-                              "--set max_range=80 --set max_usable_range=30 --duration 200");
+                              "--duration 200");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f :
        {"trajectory.txt", "odometry.txt", "groundtruth.txt", "map.pgm", "map.yaml", "metrics.json"})
