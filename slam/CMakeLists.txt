@@ -9,6 +9,7 @@ add_library(testbed_slam
   rbpf.cpp
   rbpf_options.cpp
   resampling.cpp
+  scan_consistency.cpp
   scan_matcher.cpp
   thread_pool.cpp
   tiled_grid.cpp
@@ -28,6 +29,7 @@ testbed_add_test(slam_tests
           proposal_test.cpp
           rbpf_test.cpp
           resampling_test.cpp
+          scan_consistency_test.cpp
           scan_matcher_test.cpp
           thread_pool_test.cpp
           tiled_grid_test.cpp

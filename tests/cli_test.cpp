@@ -104,4 +104,39 @@ TEST(CliErrors, EvalMissingOrMalformedTrajectory) {
   EXPECT_EQ(r.exit_code, 2);
 }
 
+// The slice's corrected poses against its corrupted odometry (the log's own pose triples): the
+// scans contradict the odometry's relative headings far more (measured on every third pair, 68 of
+// 100 used: 0.454 against 4.229 degrees RMS; the corruption's heading noise alone is about 0.05
+// rad/rad of turn and 0.02 rad/m of travel per step).
+TEST(Cli, ConsistencyRanksCorrectedPosesAboveCorruptedOdometry) {
+  const std::string json = ::testing::TempDir() + "/cli_test_consistency.json";
+  Result r = RunTestbed("consistency " + kSlice + "/log --traj " + kSlice +
+                        "/groundtruth.txt --log-poses --stride 3 --out " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string text = ReadAll(json);
+  auto value_after = [&](const std::string& key, std::size_t from) {
+    const std::size_t at = text.find(key, from);
+    EXPECT_NE(at, std::string::npos) << key << " in " << text;
+    return at == std::string::npos ? 0.0 : std::stod(text.substr(at + key.size()));
+  };
+  const std::size_t second = text.find("(its pose triples)");
+  ASSERT_NE(second, std::string::npos) << text;
+  EXPECT_GT(value_after("\"pairs_used\": ", 0), 30);
+  const double corrected = value_after("\"rms_rot_deg\": ", 0);
+  const double odometry = value_after("\"rms_rot_deg\": ", second);
+  EXPECT_LT(corrected, 1.0);
+  EXPECT_GT(odometry, 3.0 * corrected);
+}
+
+TEST(CliErrors, ConsistencyNeedsOnePosePerScan) {
+  const std::string bad = ::testing::TempDir() + "/cli_error_short_trajectory.txt";
+  std::ofstream(bad) << "0 0 0 0\n1 0.1 0 0\n";
+  Result r = RunTestbed("consistency " + kSlice + "/log --traj " + bad);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find(bad + ": 2 poses for the 300 scans"), std::string::npos) << r.output;
+  r = RunTestbed("consistency " + kSlice + "/log");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("give --traj FILE and/or --log-poses"), std::string::npos) << r.output;
+}
+
 }  // namespace

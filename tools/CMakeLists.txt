@@ -10,6 +10,7 @@ add_executable(testbed
   testbed/cmd_replay.cpp
   testbed/cmd_corrupt.cpp
   testbed/cmd_eval.cpp
+  testbed/cmd_consistency.cpp
   testbed/cmd_map.cpp
   testbed/cmd_record.cpp
   testbed/robot_factory.cpp

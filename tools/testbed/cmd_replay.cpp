@@ -78,12 +78,7 @@ int RunReplay(int argc, char** argv) {
     return 1;
   }
   const double read_s = Seconds(Clock::now() - read_start);
-  const std::size_t shown = std::min<std::size_t>(log.warnings.size(), 10);
-  for (std::size_t i = 0; i < shown; ++i)
-    std::fprintf(stderr, "warning: %s\n", log.warnings[i].c_str());
-  if (log.warnings.size() > shown)
-    std::fprintf(stderr, "warning: ... and %zu more malformed lines\n",
-                 log.warnings.size() - shown);
+  PrintLogWarnings(log.warnings);
   if (log.scans.empty()) {
     args.PrintError(log_path + ": no laser scans (FLASER or ROBOTLASER1) in " +
                     std::to_string(log.lines) + " lines");

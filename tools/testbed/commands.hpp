@@ -14,6 +14,7 @@ struct Command {
 int RunReplay(int argc, char** argv);
 int RunCorrupt(int argc, char** argv);
 int RunEval(int argc, char** argv);
+int RunConsistency(int argc, char** argv);
 int RunMap(int argc, char** argv);
 int RunRecord(int argc, char** argv);
 int RunKobukiEmulator(int argc, char** argv);

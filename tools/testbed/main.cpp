@@ -13,6 +13,8 @@ constexpr Command kCommands[] = {
      RunCorrupt},
     {"eval", "score a trajectory against ground truth (ATE after SE(2) alignment, relative errors)",
      RunEval},
+    {"consistency", "how consistent trajectories are with a log's own scans (no ground truth)",
+     RunConsistency},
     {"map", "map live from the devices a robot file names (simulation, real robot, recording)",
      RunMap},
     {"record", "record a robot's sensor streams to a testbed recording", RunRecord},

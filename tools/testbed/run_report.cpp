@@ -14,6 +14,14 @@ double PeakResidentMegabytes() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // Linux: ru_maxrss in kilobytes
 }
 
+void PrintLogWarnings(const std::vector<std::string>& warnings) {
+  const std::size_t shown = std::min<std::size_t>(warnings.size(), 10);
+  for (std::size_t i = 0; i < shown; ++i)
+    std::fprintf(stderr, "warning: %s\n", warnings[i].c_str());
+  if (warnings.size() > shown)
+    std::fprintf(stderr, "warning: ... and %zu more malformed lines\n", warnings.size() - shown);
+}
+
 double Percentile(std::vector<double> values, double q) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
