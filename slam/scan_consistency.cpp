@@ -14,9 +14,7 @@ ScanConsistency MeasureScanConsistency(const std::vector<LaserScan>& scans,
                                        const std::vector<std::vector<Pose2>>& trajectories,
                                        const ScanConsistencyOptions& options) {
   if (options.gap < 1 || options.stride < 1 || options.resolution <= 0.0 || options.sigma <= 0.0) {
-    throw std::invalid_argument(
-        "scan consistency: gap and stride must be >= 1, resolution and "
-        "sigma > 0");
+    throw std::invalid_argument("scan consistency: gap, stride >= 1 and resolution, sigma > 0");
   }
   for (std::size_t t = 0; t < trajectories.size(); ++t) {
     if (trajectories[t].size() != scans.size()) {
