@@ -64,16 +64,24 @@ void IntegrateScan(TiledGrid& grid, const Pose2& pose, const PreparedScan& scan,
     const int sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
     int err = dx + dy, x = x0, y = y0;
     while (x != x1 || y != y1) {
-      writer.Add(x, y, free_q, clamp_q);
-      const int e2 = 2 * err;
-      if (e2 >= dy) {
-        err += dy;
-        x += sx;
-      }
-      if (e2 <= dx) {
-        err += dx;
-        y += sy;
-      }
+      // One tile lookup per tile the beam enters; inside it, cells are indexed directly.
+      GridTile& tile = writer.Tile(x, y);
+      int lx = x & kTileMask, ly = y & kTileMask;
+      do {
+        UpdateLogOdds(tile.cells[ly * kTileSize + lx], free_q, clamp_q);
+        const int e2 = 2 * err;
+        if (e2 >= dy) {
+          err += dy;
+          x += sx;
+          lx += sx;
+        }
+        if (e2 <= dx) {
+          err += dx;
+          y += sy;
+          ly += sy;
+        }
+      } while ((x != x1 || y != y1) && static_cast<unsigned>(lx) < kTileSize &&
+               static_cast<unsigned>(ly) < kTileSize);
     }
     // A free-only beam also clears its last cell: nothing was seen there either.
     if (!beam.hit) writer.Add(x1, y1, free_q, clamp_q);
