@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 
 namespace testbed::slam {
 
@@ -89,18 +90,27 @@ inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int
 // The sum over the points at `pose` of f(d2), d2 the squared nearest-obstacle distance (cells^2),
 // in point order (the sum is a local, so it stays in a register); with `front_check`, the front
 // cell is found sqrt(2) cells back along the beam (so that it is never the end point's own cell, as
-// GMapping's freeCellRatio).
+// GMapping's freeCellRatio). With f <= max_f, the sum stops early, returning the partial sum, once
+// even max_f for every point left (plus a margin for float rounding) stays below `stop_below`: the
+// caller only needs to know that the pose loses.
 template <class F>
 float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
                        const std::vector<MatchPoint>& points, int threshold_q, bool front_check,
-                       F&& f) {
+                       F&& f, float stop_below = -std::numeric_limits<float>::infinity(),
+                       float max_f = 0.0f) {
+  constexpr float kRoundingMargin = 0.01f;  // far above the rounding of a few hundred additions
   float sum = 0.0f;
   TileReader reader(grid);
   const double inv = grid.inv_resolution();
   const double cr = std::cos(pose.theta), sr = std::sin(pose.theta);
   const double c = cr * inv, s = sr * inv;
   const double px = pose.x * inv, py = pose.y * inv;
-  for (const MatchPoint& p : points) {
+  const std::size_t n = points.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    if ((k & 7) == 0 && sum + static_cast<float>(n - k) * max_f + kRoundingMargin < stop_below) {
+      return sum;
+    }
+    const MatchPoint& p = points[k];
     const double u = px + c * p.x - s * p.y, v = py + s * p.x + c * p.y;
     if (!front_check) {
       sum += f(Nearest<false>(reader, u, v, 0, 0, threshold_q));
@@ -151,13 +161,20 @@ ScanMatcher::ScanMatcher(const MatcherOptions& options)
 }
 
 double ScanMatcher::ScoreWith(const ScoreTable& table, const TiledGrid& grid, const Pose2& pose,
-                              const std::vector<MatchPoint>& points) const {
+                              const std::vector<MatchPoint>& points, double stop_below) const {
   assert(grid.resolution() == options_.resolution);
   constexpr float kToIndex = kScoreTableSize / kNoMatch;
-  // A return with no obstacle in its window adds 0 (exactly: the sum is unchanged).
-  return SumOverDistances(grid, pose, points, threshold_q_, options_.front_check, [&](float d2) {
-    return d2 < kNoMatch ? table[static_cast<std::size_t>(d2 * kToIndex)] : 0.0f;
-  });
+  // A return with no obstacle in its window adds 0 (exactly: the sum is unchanged). The table
+  // falls with d2, so its first entry bounds every term.
+  const float stop = stop_below < -std::numeric_limits<float>::max()
+                         ? -std::numeric_limits<float>::infinity()
+                         : static_cast<float>(stop_below);
+  return SumOverDistances(
+      grid, pose, points, threshold_q_, options_.front_check,
+      [&](float d2) {
+        return d2 < kNoMatch ? table[static_cast<std::size_t>(d2 * kToIndex)] : 0.0f;
+      },
+      stop, table[0]);
 }
 
 double ScanMatcher::LogLikelihood(const TiledGrid& grid, const Pose2& pose,
@@ -196,8 +213,10 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
     double sweep_objective = with_prior(ws, start, scale * ScoreWith(*table, grid, start, sparse));
     for (double d = -heading_sweep; d <= heading_sweep; d += step) {
       const Pose2 candidate{centre.x, centre.y, NormalizeAngle(centre.theta + d)};
-      const double o =
-          with_prior(ws, candidate, scale * ScoreWith(*table, grid, candidate, sparse));
+      const double prior_term = ws > 0.0 ? ws * prior->LogLikelihood(candidate) : 0.0;
+      const double stop = scale > 0.0 ? (sweep_objective - prior_term) / scale
+                                      : -std::numeric_limits<double>::infinity();
+      const double o = scale * ScoreWith(*table, grid, candidate, sparse, stop) + prior_term;
       ++best.evaluations;
       if (o > sweep_objective) {
         sweep_best = candidate;
@@ -235,8 +254,10 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
       const Pose2& m = moves[k];
       const Pose2 candidate{best.pose.x + m.x, best.pose.y + m.y,
                             NormalizeAngle(best.pose.theta + m.theta)};
-      const double s = ScoreWith(*table, grid, candidate, points);
-      const double o = objective(candidate, s);
+      // A candidate that cannot beat the step's best is not scored to the end.
+      const double prior_term = w > 0.0 ? w * prior->LogLikelihood(candidate) : 0.0;
+      const double s = ScoreWith(*table, grid, candidate, points, step_objective - prior_term);
+      const double o = s + prior_term;
       ++best.evaluations;
       if (o > step_objective) {
         step_objective = o;

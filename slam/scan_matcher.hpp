@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "slam/motion_model.hpp"
@@ -82,8 +83,10 @@ class ScanMatcher {
  private:
   static constexpr int kScoreTableSize = 1024;
   using ScoreTable = std::array<float, kScoreTableSize>;  // per-return score by squared distance
+  // The score; with `stop_below`, possibly a partial sum below it once the score cannot reach it.
   double ScoreWith(const ScoreTable& table, const TiledGrid& grid, const Pose2& pose,
-                   const std::vector<MatchPoint>& points) const;
+                   const std::vector<MatchPoint>& points,
+                   double stop_below = -std::numeric_limits<double>::infinity()) const;
   MatcherOptions options_;
   int threshold_q_;           // occupied_log_odds in fixed point
   double likelihood_factor_;  // -1 / (2 likelihood_sigma^2)
