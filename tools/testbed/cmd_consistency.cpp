@@ -25,7 +25,9 @@ int RunConsistency(int argc, char** argv) {
             "left out. Each trajectory holds one pose\nper scan (`t x y theta`, as `testbed "
             "replay --every-scan` and `testbed corrupt` write).");
   args.AddPositional("LOG", "CARMEN log (FLASER or ROBOTLASER1 scans)");
-  args.AddRepeated("traj", "trajectory file, one pose per scan (repeatable)");
+  args.AddRepeated("traj",
+                   "trajectory file, one pose per scan; the first one starts the matches and "
+                   "decides which pairs the scans fix (put a ground truth first)");
   args.AddFlag("log-poses", "also score the log's own pose triples (a corrected log's poses)");
   args.AddOption("gap", "pairs (i, i + K)", "1");
   args.AddOption("stride", "a pair every S-th scan", "1");
