@@ -187,9 +187,12 @@ double ScanMatcher::LogLikelihood(const TiledGrid& grid, const Pose2& pose,
 MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
                                const std::vector<MatchPoint>& points, const MotionPrior* prior,
                                double heading_sweep) const {
-  // Score + weight * log p(x | x_(k-1), u); the climb's weight is prior_weight.
+  // The objective is Score + weight * log p(x | x_(k-1), u); the climb's weight is prior_weight.
+  auto prior_term = [&](double weight, const Pose2& x) {
+    return weight > 0.0 ? weight * prior->LogLikelihood(x) : 0.0;
+  };
   auto with_prior = [&](double weight, const Pose2& x, double score) {
-    return weight > 0.0 ? score + weight * prior->LogLikelihood(x) : score;
+    return score + prior_term(weight, x);
   };
   const double w = prior ? options_.prior_weight : 0.0;
   auto objective = [&](const Pose2& x, double score) { return with_prior(w, x, score); };
@@ -213,10 +216,10 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
     double sweep_objective = with_prior(ws, start, scale * ScoreWith(*table, grid, start, sparse));
     for (double d = -heading_sweep; d <= heading_sweep; d += step) {
       const Pose2 candidate{centre.x, centre.y, NormalizeAngle(centre.theta + d)};
-      const double prior_term = ws > 0.0 ? ws * prior->LogLikelihood(candidate) : 0.0;
-      const double stop = scale > 0.0 ? (sweep_objective - prior_term) / scale
-                                      : -std::numeric_limits<double>::infinity();
-      const double o = scale * ScoreWith(*table, grid, candidate, sparse, stop) + prior_term;
+      const double p = prior_term(ws, candidate);
+      const double stop =
+          scale > 0.0 ? (sweep_objective - p) / scale : -std::numeric_limits<double>::infinity();
+      const double o = scale * ScoreWith(*table, grid, candidate, sparse, stop) + p;
       ++best.evaluations;
       if (o > sweep_objective) {
         sweep_best = candidate;
@@ -224,9 +227,10 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
       }
     }
     const double s = ScoreWith(*table, grid, sweep_best, points);
-    if (objective(sweep_best, s) > best_objective) {
+    const double o = objective(sweep_best, s);
+    if (o > best_objective) {
       best = {sweep_best, s, best.evaluations + 1};
-      best_objective = objective(sweep_best, s);
+      best_objective = o;
     }
   }
   auto to_fine = [&] {
@@ -255,9 +259,9 @@ MatchResult ScanMatcher::Match(const TiledGrid& grid, const Pose2& start,
       const Pose2 candidate{best.pose.x + m.x, best.pose.y + m.y,
                             NormalizeAngle(best.pose.theta + m.theta)};
       // A candidate that cannot beat the step's best is not scored to the end.
-      const double prior_term = w > 0.0 ? w * prior->LogLikelihood(candidate) : 0.0;
-      const double s = ScoreWith(*table, grid, candidate, points, step_objective - prior_term);
-      const double o = s + prior_term;
+      const double p = prior_term(w, candidate);
+      const double s = ScoreWith(*table, grid, candidate, points, step_objective - p);
+      const double o = s + p;
       ++best.evaluations;
       if (o > step_objective) {
         step_objective = o;
