@@ -8,8 +8,8 @@
 namespace testbed::hal {
 
 /// Pinhole intrinsics of a depth (and registered color) image, in pixels. Optical frame: +z
-/// forward, +x right, +y down; pixel (u, v) has column u, row v, and the ray (u - cx) / fx, (v -
-/// cy) / fy, 1.
+/// forward, +x right, +y down; pixel (u, v) has column u, row v, and the ray
+/// ((u - cx) / fx, (v - cy) / fy, 1).
 struct CameraIntrinsics {
   int width = 0;
   int height = 0;
