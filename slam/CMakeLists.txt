@@ -1,6 +1,7 @@
 # testbed::slam — the RBPF library. Links Eigen (and threads) only: no MuJoCo, OpenCV, OpenNI2, YAML.
 add_library(testbed_slam
   pose2.cpp
+  correlative_search.cpp
   grid_render.cpp
   map_update.cpp
   motion_model.cpp

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <unordered_set>
 
+#include "slam/correlative_search.hpp"
 #include "slam/grid_render.hpp"
 #include "slam/map_update.hpp"
 #include "slam/motion_model.hpp"
@@ -77,12 +78,14 @@ struct RbpfSlam::Impl {
         log_odds{o.log_odds_occupied, o.log_odds_free, o.log_odds_clamp},
         // eq. (15) approximates an integral over poses by a sum over the lattice: its cell volume.
         log_lattice_volume(
-            std::log(o.proposal_step_linear * o.proposal_step_linear * o.proposal_step_angular)) {}
+            std::log(o.proposal_step_linear * o.proposal_step_linear * o.proposal_step_angular)),
+        threshold_q(QuantiseLogOdds(o.occupied_log_odds)) {}
 
   void Initialise(const LaserScan& scan, const OdometryReading& odom);
   void Update(const LaserScan& scan, const OdometryDelta& u);
   void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
-                      std::int64_t stamp);
+                      const Pose2* correction, std::int64_t stamp);
+  bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction) const;
   double HeadingSweep(const OdometryDelta& u) const;
   void NormaliseAndResample();
 
@@ -94,6 +97,7 @@ struct RbpfSlam::Impl {
   const PrepareOptions prepare;
   const LogOddsUpdate log_odds;
   const double log_lattice_volume;
+  const int threshold_q;  // occupied_log_odds in fixed point, for the search's field
 
   std::vector<Particle> particles;
   std::vector<double> weights;  // normalised, eq. (18)
@@ -127,8 +131,43 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   processed = 1;
 }
 
+bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDelta& u,
+                                      Pose2* correction) const {
+  if (options.search_sigma <= 0.0 || scan.match_points.empty()) return false;
+  const Particle& ref = particles[static_cast<std::size_t>(best)];
+  const MotionPrior prior = motion.Prior(ref.pose, u);
+  const Pose2 centre = prior.Mean();
+  // The window: the step's motion uncertainty, widened to what the climb cannot reach alone.
+  const Eigen::Matrix3d cov = motion.RelativeCovariance(u);
+  CorrelativeWindow w;
+  const double k = options.search_window_sigmas;
+  w.linear = std::clamp(k * std::sqrt(std::max(cov(0, 0), cov(1, 1))), options.search_min_linear,
+                        options.search_max_linear);
+  w.angular =
+      std::clamp(k * std::sqrt(cov(2, 2)), options.search_min_angular, options.search_max_angular);
+  w.step_linear = options.search_step_linear;
+  // A heading step that moves the far returns (90th percentile of range) by one kernel width.
+  std::vector<double> ranges;
+  ranges.reserve(scan.match_points.size());
+  for (const MatchPoint& p : scan.match_points) ranges.push_back(std::hypot(p.x, p.y));
+  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() * 9 / 10, ranges.end());
+  const double far = std::max(ranges[ranges.size() * 9 / 10], 1.0);
+  w.step_angular = std::clamp(options.search_sigma / far, 0.002, 0.05);
+  double reach = 0.0;
+  for (const double r : ranges) reach = std::max(reach, r);
+  reach += w.linear + 3.0 * options.search_sigma;
+  const LikelihoodField field =
+      BuildLikelihoodField(ref.map, threshold_q, centre.x - reach, centre.y - reach,
+                           centre.x + reach, centre.y + reach, options.search_sigma);
+  const CorrelativeResult r =
+      CorrelativeSearch(field, scan.match_points, centre, w, prior, options.search_prior_weight);
+  *correction = Between(ref.pose, r.pose);
+  return true;
+}
+
 void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u,
-                                    double heading_sweep, std::int64_t stamp) {
+                                    double heading_sweep, const Pose2* correction,
+                                    std::int64_t stamp) {
   RandomStream rng(DeriveStreamSeed(seed, update_index, static_cast<std::uint64_t>(i)));
   Particle& p = particles[static_cast<std::size_t>(i)];
   const Pose2 previous = p.pose;
@@ -137,8 +176,19 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
   Pose2 x = predicted;
   double log_eta = 0.0;
   const MotionPrior prior = motion.Prior(previous, u);
+  Pose2 start = predicted;
+  if (correction) {
+    // The wide search's correction applied to this particle: climb from it when it scores better
+    // on the particle's own map than the motion-model sample (same objective as the search).
+    const Pose2 corrected = Compose(previous, *correction);
+    auto objective = [&](const Pose2& x) {
+      return matcher.Score(p.map, x, scan.match_points) +
+             options.search_prior_weight * prior.LogLikelihood(x);
+    };
+    if (objective(corrected) > objective(predicted)) start = corrected;
+  }
   const MatchResult match =
-      matcher.Match(p.map, predicted, scan.match_points, &prior, heading_sweep);  // eq. (11)
+      matcher.Match(p.map, start, scan.match_points, &prior, heading_sweep);  // eq. (11)
   if (scan.match_points.empty() || match.score < options.min_score) {
     // Poor match: the motion model is the proposal, and the weight is the likelihood at the sample.
     log_eta = matcher.LogLikelihood(p.map, predicted, scan.likelihood_points);
@@ -225,7 +275,11 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   const PreparedScan prepared = PrepareScan(scan, prepare);
   const int n = static_cast<int>(particles.size());
   const double sweep = HeadingSweep(u);
-  pool.ParallelFor(n, [&](int i) { UpdateParticle(i, prepared, u, sweep, scan.stamp_ns); });
+  Pose2 correction;
+  const bool searched = SearchCorrection(prepared, u, &correction);
+  pool.ParallelFor(n, [&](int i) {
+    UpdateParticle(i, prepared, u, sweep, searched ? &correction : nullptr, scan.stamp_ns);
+  });
   for (char f : fell_back) fallbacks += f;
   NormaliseAndResample();
   ++update_index;

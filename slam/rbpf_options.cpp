@@ -41,6 +41,11 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
                       {"match_sweep_below_trans", o.match_sweep_below_trans},
                       {"match_sweep_max", o.match_sweep_max},
                       {"match_sweep_prior_weight", o.match_sweep_prior_weight},
+                      {"search_sigma", o.search_sigma},
+                      {"search_window_sigmas", o.search_window_sigmas},
+                      {"search_min_linear", o.search_min_linear},
+                      {"search_min_angular", o.search_min_angular},
+                      {"search_prior_weight", o.search_prior_weight},
                       {"proposal_min_sigma_linear", o.proposal_min_sigma_linear},
                       {"proposal_min_sigma_angular", o.proposal_min_sigma_angular}};
   for (const auto& f : non_negative) {
@@ -60,6 +65,9 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
                   {"match_step_linear", o.match_step_linear},
                   {"match_step_angular", o.match_step_angular},
                   {"likelihood_sigma", o.likelihood_sigma},
+                  {"search_max_linear", o.search_max_linear},
+                  {"search_max_angular", o.search_max_angular},
+                  {"search_step_linear", o.search_step_linear},
                   {"proposal_step_linear", o.proposal_step_linear},
                   {"proposal_step_angular", o.proposal_step_angular}};
   for (const auto& f : positive) {

@@ -15,22 +15,27 @@ struct RbpfOptions {
   double linear_update = 1.0;      ///< metres travelled before the next update (GMapping default)
   double angular_update = 0.5;     ///< radians turned before the next update (GMapping default)
   bool update_every_scan = false;  ///< ignore the two distances above and process every scan
-  // --- odometry motion model, eq. (1)-(4); GMapping names in brackets. Standard deviations:
+  // --- odometry motion model, eq. (1)-(4). Standard deviations:
   //     sigma_rot = rot_from_rot |rot| + rot_from_trans |trans|,
   //     sigma_trans = trans_from_trans |trans| + trans_from_rot (|rot1| + |rot2|).
-  //     The defaults match the noise of the real-log benchmark (../shared/datasets/README.md). ---
-  double alpha_rot_from_rot = 0.05;       ///< [stt] rad/rad
-  double alpha_rot_from_trans = 0.02;     ///< [str] rad/m
-  double alpha_trans_from_trans = 0.05;   ///< [srr] m/m
-  double alpha_trans_from_rot = 0.01;     ///< [srt] m/rad
+  //     The defaults are what ROS slam_gmapping's defaults (srr 0.1, srt 0.2, str 0.1, stt 0.2)
+  //     do in GMapping's motion model (gridfastslam/motionmodel.cpp: heading noise stt |dtheta| +
+  //     srt |d|, translation noise srr |d| + str |dtheta|): a deliberately wide model of real wheel
+  //     odometry, which also absorbs laser-odometry latency in turns. ---
+  double alpha_rot_from_rot = 0.2;        ///< rad/rad (GMapping's stt)
+  double alpha_rot_from_trans = 0.2;      ///< rad/m (GMapping's srt as its code uses it)
+  double alpha_trans_from_trans = 0.1;    ///< m/m (GMapping's srr)
+  double alpha_trans_from_rot = 0.1;      ///< m/rad (GMapping's str as its code uses it)
   double motion_min_sigma_rot = 0.002;    ///< radians: floor of each rotation sigma
   double motion_min_sigma_trans = 0.005;  ///< metres: floor of the translation sigma
   // --- map, eq. (21)-(26) ---
   double resolution = 0.05;        ///< metres per cell
   double max_range = 80.0;         ///< metres: finite returns beyond are ignored
   double max_usable_range = 30.0;  ///< metres: longer beams and no-returns clear free space to here
-  double no_return_range = 0.0;  ///< metres: no-returns clear only this far (0 = max_usable_range);
-                                 ///< a no-return is often a dark or glass surface, not open space
+  /// Metres: no-returns clear free space only this far (0 = max_usable_range). Indoors a
+  /// no-return is as often glass, a dark surface or a specular reflection as open space, and
+  /// clearing 30 m along it erases walls; 5 m is Cartographer's missing_data_ray_length.
+  double no_return_range = 5.0;
   double log_odds_occupied = 0.85;  ///< delta_l of the end cell (eq. (24)), > 0
   double log_odds_free = -0.4;      ///< delta_l of the cells before it (eq. (24)), < 0
   double log_odds_clamp = 5.0;      ///< |l| is clamped to this, <= 15 (keeps the map adaptable)
@@ -60,6 +65,17 @@ struct RbpfOptions {
   double match_sweep_below_trans = 0.1;   ///< metres: below, sweep headings as if rot1 were +-pi
   double match_sweep_max = 0.6;           ///< radians: widest heading sweep before the climb
   double match_sweep_prior_weight = 0.0;  ///< weight of log p(x | x_(k-1), u) in the sweep only
+  // --- wide-basin search before the climb (slam/correlative_search.hpp), once per update on the
+  //     best particle's map; each particle then climbs from the better of its motion-model sample
+  //     and its own previous pose moved by the correction found ---
+  double search_sigma = 0.1;         ///< metres: likelihood-field kernel (0 = no search)
+  double search_window_sigmas = 3;   ///< half-width of the window in the step's motion sigmas
+  double search_min_linear = 0.1;    ///< metres: the window is at least this wide (half-width)
+  double search_max_linear = 1.0;    ///< metres: and at most this
+  double search_min_angular = 0.1;   ///< radians
+  double search_max_angular = 1.0;   ///< radians
+  double search_step_linear = 0.05;  ///< metres: lattice step in x and y
+  double search_prior_weight = 1.0;  ///< weight of log p(x | x_(k-1), u) in the search
   // --- likelihood p(z | m, x), eq. (13)-(15), (17) ---
   int likelihood_beams = 180;       ///< returns used for the likelihood, evenly spread (0 = all)
   double likelihood_sigma = 0.075;  ///< metres: per-return Gaussian of the obstacle distance

@@ -45,6 +45,14 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("match_sweep_below_trans", o.match_sweep_below_trans);
   visit("match_sweep_max", o.match_sweep_max);
   visit("match_sweep_prior_weight", o.match_sweep_prior_weight);
+  visit("search_sigma", o.search_sigma);
+  visit("search_window_sigmas", o.search_window_sigmas);
+  visit("search_min_linear", o.search_min_linear);
+  visit("search_max_linear", o.search_max_linear);
+  visit("search_min_angular", o.search_min_angular);
+  visit("search_max_angular", o.search_max_angular);
+  visit("search_step_linear", o.search_step_linear);
+  visit("search_prior_weight", o.search_prior_weight);
   visit("likelihood_beams", o.likelihood_beams);
   visit("likelihood_sigma", o.likelihood_sigma);
   visit("likelihood_temperature", o.likelihood_temperature);
@@ -54,11 +62,13 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("proposal_min_sigma_linear", o.proposal_min_sigma_linear);
   visit("proposal_min_sigma_angular", o.proposal_min_sigma_angular);
   // GMapping aliases.
-  // As the ROS gmapping wiki defines them: srr translation from translation, srt translation from
-  // rotation, str rotation from translation, stt rotation from rotation.
+  // As GMapping's code applies them (gridfastslam/motionmodel.cpp), so that a GMapping
+  // configuration means here what it does there: srr translation from translation, str translation
+  // from rotation, srt rotation from translation, stt rotation from rotation. (The ROS wiki swaps
+  // the descriptions of srt and str; the code decides what the numbers do.)
   visit("srr", o.alpha_trans_from_trans);
-  visit("srt", o.alpha_trans_from_rot);
-  visit("str", o.alpha_rot_from_trans);
+  visit("str", o.alpha_trans_from_rot);
+  visit("srt", o.alpha_rot_from_trans);
   visit("stt", o.alpha_rot_from_rot);
   visit("minimumScore", o.min_score);
   visit("linearUpdate", o.linear_update);

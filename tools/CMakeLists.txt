@@ -37,3 +37,19 @@ testbed_add_test(corrupt_log_tests
   SOURCES testbed/corrupt_log_test.cpp testbed/corrupt_log.cpp
   LIBS testbed::slam)
 target_include_directories(corrupt_log_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+# The GMapping peer (tools/peers/): only when a GMapping built outside the tree by
+# tools/peers/build-gmapping is named, -DTESTBED_GMAPPING_ROOT=DIR (DIR/include, DIR/libgmapping.a).
+set(TESTBED_GMAPPING_ROOT "" CACHE PATH "GMapping built by tools/peers/build-gmapping (optional)")
+if(TESTBED_GMAPPING_ROOT)
+  if(NOT EXISTS "${TESTBED_GMAPPING_ROOT}/libgmapping.a")
+    message(FATAL_ERROR "TESTBED_GMAPPING_ROOT=${TESTBED_GMAPPING_ROOT} has no libgmapping.a: "
+                        "run tools/peers/build-gmapping first")
+  endif()
+  add_executable(gmapping-carmen peers/gmapping_carmen.cpp)
+  # GMapping's headers are not ours: included as system headers so that their warnings stay theirs.
+  target_include_directories(gmapping-carmen SYSTEM PRIVATE "${TESTBED_GMAPPING_ROOT}/include"
+                                                            "${TESTBED_GMAPPING_ROOT}/export")
+  target_link_libraries(gmapping-carmen PRIVATE "${TESTBED_GMAPPING_ROOT}/libgmapping.a"
+                                                testbed::hal testbed::slam)
+endif()

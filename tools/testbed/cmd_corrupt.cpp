@@ -33,12 +33,29 @@ int RunCorrupt(int argc, char** argv) {
   args.AddOption("crop-fov", "degrees kept by --crop (a depth camera's field of view)", "58");
   args.AddOption("crop-range", "metres kept by --crop; longer ranges become no return", "4");
   args.AddOption("max-scans", "keep only the first N scans (0: all)", "0");
+  args.AddOption("every", "keep every N-th scan (update spacing)", "1");
+  args.AddOption("min-distance", "metres: keep a scan only once the truth moved this far", "0");
+  args.AddOption("min-angle", "degrees: ... or turned this far (with --min-distance: either)", "0");
+  args.AddFlag("noise-per-scan",
+               "corrupt each step of the full log, then thin it (default: corrupt the steps "
+               "between kept scans, as odometry read at each kept scan)");
   if (!args.Parse(argc, argv)) return args.exit_code();
 
   CorruptOptions options;
   unsigned long long seed = 0;
   double fov_deg = 0, crop_range = 0;
   int max_scans = 0;
+  ScanSpacing spacing;
+  double min_angle_deg = 0;
+  if (!args.GetInt("every", &spacing.every) ||
+      !args.GetDouble("min-distance", &spacing.min_distance) ||
+      !args.GetDouble("min-angle", &min_angle_deg))
+    return 2;
+  spacing.min_angle = min_angle_deg * M_PI / 180.0;
+  if (spacing.every < 1 || !(spacing.min_distance >= 0) || !(min_angle_deg >= 0)) {
+    args.PrintError("--every must be >= 1, --min-distance and --min-angle >= 0");
+    return 2;
+  }
   if (!args.GetUint64("seed", &seed) || !args.GetDouble("a1", &options.a1) ||
       !args.GetDouble("a2", &options.a2) || !args.GetDouble("a3", &options.a3) ||
       !args.GetDouble("a4", &options.a4) || !args.GetDouble("trans-scale", &options.trans_scale) ||
@@ -72,17 +89,27 @@ int RunCorrupt(int argc, char** argv) {
     return 1;
   }
 
-  const std::vector<slam::Pose2> odometry = CorruptOdometry(log.scan_poses, options, seed);
+  const std::vector<std::size_t> kept = KeptScans(log.scan_poses, spacing);
+  std::vector<slam::Pose2> kept_truth;
+  for (const std::size_t i : kept) kept_truth.push_back(log.scan_poses[i]);
+  std::vector<slam::Pose2> odometry;
+  if (args.Flag("noise-per-scan")) {
+    const std::vector<slam::Pose2> full = CorruptOdometry(log.scan_poses, options, seed);
+    for (const std::size_t i : kept) odometry.push_back(full[i]);
+  } else {
+    odometry = CorruptOdometry(kept_truth, options, seed);
+  }
   hal::CarmenLog corrupted;
   std::vector<slam::StampedPose> truth, odom;
-  for (std::size_t i = 0; i < log.scans.size(); ++i) {
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    const std::size_t i = kept[k];
     slam::LaserScan scan = log.scans[i];
     if (args.Flag("crop")) scan = CropScan(scan, fov_deg * M_PI / 180.0, crop_range);
     corrupted.scans.push_back(scan);
-    corrupted.scan_odometry.push_back({scan.stamp_ns, odometry[i]});
-    corrupted.scan_poses.push_back(odometry[i]);
+    corrupted.scan_odometry.push_back({scan.stamp_ns, odometry[k]});
+    corrupted.scan_poses.push_back(odometry[k]);
     truth.push_back({scan.stamp_ns, log.scan_poses[i]});
-    odom.push_back({scan.stamp_ns, odometry[i]});
+    odom.push_back({scan.stamp_ns, odometry[k]});
   }
   if (!hal::MakeDirectories(out, &error) || !hal::WriteCarmenLog(out + "/log", corrupted, &error) ||
       !hal::WriteTrajectory(out + "/groundtruth.txt", truth, &error) ||
@@ -91,9 +118,9 @@ int RunCorrupt(int argc, char** argv) {
     return 1;
   }
   std::fprintf(stderr,
-               "testbed corrupt: %zu scans (%zu beams each%s), seed %llu -> %s/{log,"
+               "testbed corrupt: %zu of %zu scans (%zu beams each%s), seed %llu -> %s/{log,"
                "groundtruth.txt,odometry.txt}\n",
-               corrupted.scans.size(), corrupted.scans[0].ranges.size(),
+               corrupted.scans.size(), log.scans.size(), corrupted.scans[0].ranges.size(),
                args.Flag("crop") ? ", cropped" : "", seed, out.c_str());
   return 0;
 }

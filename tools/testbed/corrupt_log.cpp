@@ -46,6 +46,29 @@ std::vector<slam::Pose2> CorruptOdometry(const std::vector<slam::Pose2>& truth,
   return odometry;
 }
 
+std::vector<std::size_t> KeptScans(const std::vector<slam::Pose2>& truth,
+                                   const ScanSpacing& spacing) {
+  std::vector<std::size_t> kept;
+  const bool by_motion = spacing.min_distance > 0.0 || spacing.min_angle > 0.0;
+  double travelled = 0.0, turned = 0.0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    if (i > 0) {
+      // Motion summed scan by scan (as an update policy sees it), not the chord to the last kept.
+      const slam::Pose2 step = slam::Between(truth[i - 1], truth[i]);
+      travelled += std::hypot(step.x, step.y);
+      turned += std::fabs(step.theta);
+    }
+    if (i % static_cast<std::size_t>(spacing.every) != 0) continue;
+    const bool moved = (spacing.min_distance > 0.0 && travelled >= spacing.min_distance) ||
+                       (spacing.min_angle > 0.0 && turned >= spacing.min_angle);
+    if (i == 0 || !by_motion || moved) {
+      kept.push_back(i);
+      travelled = turned = 0.0;
+    }
+  }
+  return kept;
+}
+
 slam::LaserScan CropScan(const slam::LaserScan& scan, double fov, double max_range) {
   slam::LaserScan out = scan;
   out.ranges.clear();

@@ -43,6 +43,20 @@ slam::Pose2 ApplyMotion(const slam::Pose2& a, const MotionDecomposition& m);
 std::vector<slam::Pose2> CorruptOdometry(const std::vector<slam::Pose2>& truth,
                                          const CorruptOptions& options, std::uint64_t seed);
 
+/// Which scans a case keeps: every `every`-th scan (1 = all), and of those only a scan after which
+/// the ground truth has moved at least `min_distance` metres or turned `min_angle` radians since
+/// the last kept one (0 and 0: no distance rule), as an update policy such as GMapping's 1 m / 0.5
+/// rad would thin a log. The first scan is always kept.
+struct ScanSpacing {
+  int every = 1;
+  double min_distance = 0.0;  ///< metres
+  double min_angle = 0.0;     ///< radians
+};
+
+/// Indices into `truth` of the scans kept by `spacing`, increasing.
+std::vector<std::size_t> KeptScans(const std::vector<slam::Pose2>& truth,
+                                   const ScanSpacing& spacing);
+
 /// Keeps the beams within +-fov/2 of the sensor's +x axis, and turns ranges >= max_range into
 /// no return (+inf); range_max becomes max_range.
 slam::LaserScan CropScan(const slam::LaserScan& scan, double fov, double max_range);

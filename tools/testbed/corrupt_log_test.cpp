@@ -106,5 +106,23 @@ TEST(CorruptLog, CropKeepsTheCentralBeamsAndRange) {
   EXPECT_TRUE(std::isinf(c.ranges[29]));  // beam 90 (0 deg) had no return
 }
 
+TEST(CorruptLog, KeptScansEveryNth) {
+  const std::vector<slam::Pose2> truth(7);
+  ScanSpacing s;
+  s.every = 3;
+  EXPECT_EQ(KeptScans(truth, s), (std::vector<std::size_t>{0, 3, 6}));
+}
+
+TEST(CorruptLog, KeptScansByDistanceOrAngleSummedStepByStep) {
+  // 0.4 m forward per scan, then three turns of 0.3 rad on the spot.
+  const std::vector<slam::Pose2> truth = {{0, 0, 0},   {0.4, 0, 0},   {0.8, 0, 0},  {1.2, 0, 0},
+                                          {1.2, 0, 0.3}, {1.2, 0, 0.6}, {1.2, 0, 0.9}};
+  ScanSpacing s;
+  s.min_distance = 1.0;
+  s.min_angle = 0.5;
+  // 1.2 m reached at scan 3; 0.6 rad at scan 5; scan 6 has turned only 0.3 since.
+  EXPECT_EQ(KeptScans(truth, s), (std::vector<std::size_t>{0, 3, 5}));
+}
+
 }  // namespace
 }  // namespace testbed::cli

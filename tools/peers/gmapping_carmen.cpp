@@ -1,0 +1,150 @@
+// gmapping-carmen: runs OpenSLAM GMapping (built outside the tree by tools/peers/build-gmapping) on
+// a CARMEN log the way ROS slam_gmapping runs it on a laser topic, so that the benchmark can put
+// GMapping's figures beside ours in the same run. Our code; GMapping is only linked.
+//
+//   gmapping-carmen LOG SEED OUT_TRAJECTORY [--particles N] [--every-scan | --updates LIN ANG]
+//
+// Parameters are slam_gmapping's defaults (gmapping/src/slam_gmapping.cpp): 30 particles, sigma
+// 0.05, kernelSize 1, lstep = astep = 0.05, 5 iterations, lsigma 0.075, ogain 3, lskip 0,
+// minimumScore 0, srr 0.1, srt 0.2, str 0.1, stt 0.2, resampleThreshold 0.5, delta 0.05, the
+// llsample/lasample ranges and steps, and by default every scan (linear/angular update 0, as the
+// benchmark runs both filters). maxRange and maxUrange follow the sensor as slam_gmapping derives
+// them from the scan's range_max: a FLASER (SICK, 80 m) gets maxUrange 80 and maxRange 81, a
+// cropped 4 m scan maxUrange = 4 and maxRange 5. A no-return is a max-range reading (free space to
+// maxUrange, as GMapping's own CARMEN reader passes it). The output is the best particle's path,
+// `t x y theta` per processed scan with t = the scan's stamp as `testbed replay` writes it.
+#include <gmapping/gridfastslam/gridslamprocessor.h>
+#include <gmapping/sensor/sensor_range/rangereading.h>
+#include <gmapping/sensor/sensor_range/rangesensor.h>
+#include <gmapping/utils/stat.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "hal/carmen_log.hpp"
+#include "hal/trajectory_io.hpp"
+
+namespace {
+
+int Fail(const std::string& message) {
+  std::fprintf(stderr, "gmapping-carmen: %s\n", message.c_str());
+  return 1;
+}
+
+bool ParseNumber(const char* text, double* out) {
+  char* end = nullptr;
+  *out = std::strtod(text, &end);
+  return end != text && *end == '\0' && std::isfinite(*out);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr,
+                 "usage: gmapping-carmen LOG SEED OUT_TRAJECTORY [--particles N] "
+                 "[--updates LINEAR_M ANGULAR_RAD]\n");
+    return 2;
+  }
+  double seed_value = 0, particles_value = 30, linear_update = 0, angular_update = 0;
+  if (!ParseNumber(argv[2], &seed_value) || seed_value < 0) return Fail("SEED must be >= 0");
+  for (int i = 4; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--particles" && i + 1 < argc && ParseNumber(argv[i + 1], &particles_value)) {
+      ++i;
+    } else if (flag == "--updates" && i + 2 < argc && ParseNumber(argv[i + 1], &linear_update) &&
+               ParseNumber(argv[i + 2], &angular_update)) {
+      i += 2;
+    } else if (flag != "--every-scan") {
+      return Fail("unknown or incomplete option " + flag);
+    }
+  }
+  if (particles_value < 1) return Fail("--particles must be >= 1");
+
+  testbed::hal::CarmenLog log;
+  std::string error;
+  if (!testbed::hal::ReadCarmenLog(argv[1], &log, &error)) return Fail(error);
+  if (log.scans.empty()) return Fail(std::string(argv[1]) + ": no laser scans");
+  const testbed::slam::LaserScan& first = log.scans.front();
+  const unsigned beams = static_cast<unsigned>(first.ranges.size());
+
+  const double max_urange = std::min(80.0, first.range_max);
+  const double max_range = first.range_max + 1.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::ostream quiet(nullptr);
+  GMapping::GridSlamProcessor gsp(quiet);
+  const GMapping::OrientedPoint sensor_pose(first.sensor_pose.x, first.sensor_pose.y,
+                                            first.sensor_pose.theta);
+  auto* laser = new GMapping::RangeSensor("FLASER", beams, first.angle_increment, sensor_pose, 0.0,
+                                          max_range);
+  for (unsigned i = 0; i < beams; ++i) {
+    laser->beams()[i].pose.theta = first.angle_min + i * first.angle_increment;
+  }
+  laser->updateBeamsLookup();
+  GMapping::SensorMap sensors;
+  sensors.insert({laser->getName(), laser});
+  gsp.setSensorMap(sensors);
+  gsp.setMatchingParameters(max_urange, max_range, 0.05, 1, 0.05, 0.05, 5, 0.075, 3.0, 0);
+  gsp.setMotionModelParameters(0.1, 0.2, 0.1, 0.2);
+  gsp.setUpdateDistances(linear_update, angular_update, 0.5);
+  gsp.setUpdatePeriod(-1.0);
+  gsp.setgenerateMap(false);
+  const testbed::slam::Pose2& start = log.scan_odometry.front().pose;
+  gsp.GridSlamProcessor::init(static_cast<unsigned>(particles_value), -100, -100, 100, 100, 0.05,
+                              GMapping::OrientedPoint(start.x, start.y, start.theta));
+  gsp.setllsamplerange(0.01);
+  gsp.setllsamplestep(0.01);
+  gsp.setlasamplerange(0.005);
+  gsp.setlasamplestep(0.005);
+  gsp.setminimumScore(0.0);
+  GMapping::sampleGaussian(1, static_cast<unsigned long>(seed_value));  // seeds GMapping's RNG
+
+  // GMapping reports progress on std::cout: silence it while it runs, our summary follows.
+  std::streambuf* const cout_buffer = std::cout.rdbuf(nullptr);
+  std::vector<double> ranges(beams);
+  int processed = 0, skipped = 0;
+  for (std::size_t k = 0; k < log.scans.size(); ++k) {
+    const testbed::slam::LaserScan& scan = log.scans[k];
+    if (scan.ranges.size() != beams) {
+      ++skipped;
+      continue;
+    }
+    for (unsigned i = 0; i < beams; ++i) {
+      const double r = scan.ranges[i];
+      ranges[i] = std::isfinite(r) && r < max_urange ? r : max_range;
+    }
+    // GMapping's time is a double in seconds; the stamp is written back from the index below.
+    GMapping::RangeReading reading(beams, ranges.data(), laser, static_cast<double>(k));
+    const testbed::slam::Pose2& o = log.scan_odometry[k].pose;
+    reading.setPose(GMapping::OrientedPoint(o.x, o.y, o.theta));
+    if (gsp.processScan(reading)) ++processed;
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout.rdbuf(cout_buffer);
+
+  const auto& particles = gsp.getParticles();
+  const auto& best = particles[static_cast<std::size_t>(gsp.getBestParticleIndex())];
+  std::vector<testbed::slam::StampedPose> path;
+  for (const GMapping::GridSlamProcessor::TNode* n = best.node; n; n = n->parent) {
+    if (!n->reading) continue;
+    const auto index = static_cast<std::size_t>(n->reading->getTime());
+    path.push_back({log.scans[index].stamp_ns, {n->pose.x, n->pose.y, n->pose.theta}});
+  }
+  std::reverse(path.begin(), path.end());
+  if (!testbed::hal::WriteTrajectory(argv[3], path, &error)) return Fail(error);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf(
+      "{\"scans_read\": %zu, \"scans_processed\": %d, \"size_mismatch\": %d, \"poses\": %zu, "
+      "\"wall_seconds\": %.3f, \"peak_rss_mb\": %.1f}\n",
+      log.scans.size(), processed, skipped, path.size(), wall_s, usage.ru_maxrss / 1024.0);
+  return 0;
+}
