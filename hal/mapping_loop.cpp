@@ -207,6 +207,7 @@ bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
       }
       if (updated) {
         result->update_ms.push_back(1e3 * Seconds(SteadyClock::now() - t0));
+        if (slam.ProcessedScans() > 1) result->updates.push_back(slam.LastUpdate());
         result->odometry.push_back({scan.stamp_ns, odometry.pose});
         slam::Pose2 truth;
         if (source->GroundTruthAt(scan.stamp_ns, &truth))

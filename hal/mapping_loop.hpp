@@ -138,7 +138,8 @@ struct MappingResult {
   double sensor_seconds = 0.0;      ///< first to last scan stamp
   std::int64_t images_skipped = 0;  ///< frames read without image (ScanSource::ImagesSkipped)
   std::vector<double> update_ms;    ///< wall ms of every filter update
-  bool stopped = false;             ///< ended by should_stop or the duration, not the stream's end
+  std::vector<slam::UpdateReport> updates;  ///< the filter's report of every update but the first
+  bool stopped = false;  ///< ended by should_stop or the duration, not the stream's end
 };
 
 /// Maps from `source` until it ends, `duration_s` of sensor time passed, or `should_stop` (may be

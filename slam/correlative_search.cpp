@@ -7,10 +7,12 @@
 namespace testbed::slam {
 
 LikelihoodField BuildLikelihoodField(const TiledGrid& grid, int threshold_q, double min_x,
-                                     double min_y, double max_x, double max_y, double sigma) {
+                                     double min_y, double max_x, double max_y, double sigma,
+                                     int factor) {
+  assert(factor >= 1);
   LikelihoodField f;
-  f.resolution = grid.resolution();
-  const double inv = grid.inv_resolution();
+  f.resolution = grid.resolution() * factor;
+  const double inv = 1.0 / f.resolution;
   f.min_cx = FloorToInt(min_x * inv);
   f.min_cy = FloorToInt(min_y * inv);
   f.width = std::max(1, FloorToInt(max_x * inv) - f.min_cx + 1);
@@ -28,9 +30,9 @@ LikelihoodField BuildLikelihoodField(const TiledGrid& grid, int threshold_q, dou
           static_cast<float>(std::exp(k * (i * i + j * j)));
     }
   }
-  // Obstacles up to r cells outside the rectangle still shape it.
-  const int x0 = f.min_cx - r, y0 = f.min_cy - r;
-  const int x1 = f.min_cx + f.width + r, y1 = f.min_cy + f.height + r;
+  // Obstacles up to r field cells outside the rectangle still shape it (bounds in map cells).
+  const int x0 = (f.min_cx - r) * factor, y0 = (f.min_cy - r) * factor;
+  const int x1 = (f.min_cx + f.width + r) * factor, y1 = (f.min_cy + f.height + r) * factor;
   for (int ty = TileOf(y0); ty <= TileOf(y1 - 1); ++ty) {
     for (int tx = TileOf(x0); tx <= TileOf(x1 - 1); ++tx) {
       const GridTile* t = grid.FindTile(tx, ty);
@@ -38,7 +40,11 @@ LikelihoodField BuildLikelihoodField(const TiledGrid& grid, int threshold_q, dou
       for (int ly = 0; ly < kTileSize; ++ly) {
         for (int lx = 0; lx < kTileSize; ++lx) {
           if (!IsObstacle(t->cells[ly * kTileSize + lx], threshold_q)) continue;
-          const int cx = tx * kTileSize + lx - f.min_cx, cy = ty * kTileSize + ly - f.min_cy;
+          // Field cell of the map cell (floor division: map cells may be negative).
+          const int mx = tx * kTileSize + lx, my = ty * kTileSize + ly;
+          const int cx = (mx >= 0 ? mx / factor : -((-mx + factor - 1) / factor)) - f.min_cx;
+          const int cy = (my >= 0 ? my / factor : -((-my + factor - 1) / factor)) - f.min_cy;
+          if (cx < -r || cy < -r || cx >= f.width + r || cy >= f.height + r) continue;
           const int i0 = std::max(-r, -cx), i1 = std::min(r, f.width - 1 - cx);
           const int j0 = std::max(-r, -cy), j1 = std::min(r, f.height - 1 - cy);
           for (int j = j0; j <= j1; ++j) {
@@ -94,6 +100,68 @@ CorrelativeResult CorrelativeSearch(const LikelihoodField& field,
     }
   }
   return best;
+}
+
+Pose2 SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2& previous,
+                             const MotionPrior& prior, const Eigen::Matrix3d& step_covariance,
+                             const std::vector<MatchPoint>& match_points,
+                             const SearchOptions& options) {
+  const Pose2 centre = prior.Mean();
+  // The returns within options.range (all of them if fewer than 10 are): near structure fixes the
+  // pose, and a small field is cheap to build.
+  std::vector<MatchPoint> points;
+  double far = 0.0;
+  for (const MatchPoint& p : match_points) {
+    const double r = std::hypot(p.x, p.y);
+    if (r <= options.range) {
+      points.push_back(p);
+      far = std::max(far, r);
+    }
+  }
+  if (points.size() < 10) {
+    points = match_points;
+    for (const MatchPoint& p : points) far = std::max(far, std::hypot(p.x, p.y));
+  }
+  far = std::max(far, 1.0);
+  // Level 1: the step's motion uncertainty (widened to what the climb cannot reach alone) on a
+  // field of twice the cell size and twice the kernel; level 2: one coarse step around its best.
+  const double resolution = map.resolution();
+  const double k = options.window_sigmas;
+  const double sigma_coarse = 2.0 * options.kernel_sigma;
+  CorrelativeWindow coarse;
+  coarse.linear = std::clamp(k * std::sqrt(std::max(step_covariance(0, 0), step_covariance(1, 1))),
+                             options.min_linear, options.max_linear);
+  coarse.angular =
+      std::clamp(k * std::sqrt(step_covariance(2, 2)), options.min_angular, options.max_angular);
+  coarse.step_linear = 2.0 * resolution;
+  // A heading step that moves the farthest return used by half a kernel width.
+  coarse.step_angular = std::min(0.5 * sigma_coarse / far, 0.05);
+  const double reach = far + coarse.linear + 3.0 * sigma_coarse;
+  const LikelihoodField coarse_field =
+      BuildLikelihoodField(map, threshold_q, centre.x - reach, centre.y - reach, centre.x + reach,
+                           centre.y + reach, sigma_coarse, 2);
+  // The coarse level scores at most kCoarsePoints returns, evenly spread: its wide kernel needs
+  // no more to find the basin, and its window is the large one.
+  constexpr std::size_t kCoarsePoints = 64;
+  std::vector<MatchPoint> sparse;
+  const std::size_t stride = (points.size() + kCoarsePoints - 1) / kCoarsePoints;
+  for (std::size_t i = 0; i < points.size(); i += stride) sparse.push_back(points[i]);
+  // The field score sums over the returns: scaled to all of them, the prior keeps its weight.
+  const double scale = static_cast<double>(points.size()) / static_cast<double>(sparse.size());
+  const CorrelativeResult r1 =
+      CorrelativeSearch(coarse_field, sparse, centre, coarse, prior, options.prior_weight / scale);
+  CorrelativeWindow fine;
+  fine.linear = coarse.step_linear;
+  fine.angular = coarse.step_angular;
+  fine.step_linear = resolution;
+  fine.step_angular = std::min(0.5 * options.kernel_sigma / far, 0.5 * coarse.step_angular);
+  const double fine_reach = far + fine.linear + 3.0 * options.kernel_sigma;
+  const LikelihoodField fine_field =
+      BuildLikelihoodField(map, threshold_q, r1.pose.x - fine_reach, r1.pose.y - fine_reach,
+                           r1.pose.x + fine_reach, r1.pose.y + fine_reach, options.kernel_sigma);
+  const CorrelativeResult r2 =
+      CorrelativeSearch(fine_field, points, r1.pose, fine, prior, options.prior_weight);
+  return Between(previous, r2.pose);
 }
 
 }  // namespace testbed::slam

@@ -6,6 +6,7 @@
 // that.
 #pragma once
 
+#include <Eigen/Core>
 #include <vector>
 
 #include "slam/motion_model.hpp"
@@ -15,19 +16,23 @@
 
 namespace testbed::slam {
 
-/// exp(-d^2 / (2 sigma^2)) of the distance d from each cell centre to the nearest obstacle cell
-/// centre (IsObstacle), over a rectangle of cells; 0 where no obstacle lies within 3 sigma.
+/// exp(-d^2 / (2 sigma^2)) of the distance d from each field cell's centre to the nearest obstacle
+/// (IsObstacle) field cell's centre, over a rectangle of field cells; 0 where no obstacle lies
+/// within 3 sigma. A field cell is `factor` x `factor` map cells (a coarser field for the first,
+/// wide level of the search).
 struct LikelihoodField {
-  int min_cx = 0, min_cy = 0;  ///< cell coordinates of field cell (0, 0)
-  int width = 0, height = 0;   ///< cells
-  double resolution = 0.05;    ///< metres per cell (the map's)
+  int min_cx = 0, min_cy = 0;  ///< field-cell coordinates of field cell (0, 0)
+  int width = 0, height = 0;   ///< field cells
+  double resolution = 0.05;    ///< metres per field cell (the map's times factor)
   std::vector<float> value;    ///< row-major, in [0, 1]
 };
 
 /// The field of `grid`'s obstacles (log-odds above `threshold_q`) within the world rectangle
-/// [min_x, max_x] x [min_y, max_y] (metres), with kernel width `sigma` (metres).
+/// [min_x, max_x] x [min_y, max_y] (metres), kernel width `sigma` (metres), field cells of
+/// `factor` map cells (>= 1).
 LikelihoodField BuildLikelihoodField(const TiledGrid& grid, int threshold_q, double min_x,
-                                     double min_y, double max_x, double max_y, double sigma);
+                                     double min_y, double max_x, double max_y, double sigma,
+                                     int factor = 1);
 
 struct CorrelativeWindow {
   double linear = 0.3;         ///< metres: x and y searched within +-linear of the centre
@@ -49,5 +54,27 @@ CorrelativeResult CorrelativeSearch(const LikelihoodField& field,
                                     const std::vector<MatchPoint>& points, const Pose2& centre,
                                     const CorrelativeWindow& window, const MotionPrior& prior,
                                     double prior_weight);
+
+/// Options of SearchMotionCorrection (RbpfOptions::search_*; see there for the defaults).
+struct SearchOptions {
+  double kernel_sigma = 0.1;   ///< metres: fine field kernel; the coarse level uses twice this
+  double window_sigmas = 3.0;  ///< window half-width in the step's motion standard deviations
+  double min_linear = 0.1;     ///< metres: bounds of the window's half-width in x and y
+  double max_linear = 1.0;     ///< metres
+  double min_angular = 0.1;    ///< radians: bounds of its half-width in heading
+  double max_angular = 1.0;    ///< radians
+  double range = 10.0;         ///< metres: the returns searched (all if fewer than 10 are)
+  double prior_weight = 1.0;   ///< weight of log p(x | x_(k-1), u) beside the field score
+};
+
+/// Eq. (11) over a wide window, coarse to fine: level 1 searches the window the step's motion
+/// covariance `step_covariance` (relative pose, frame of `previous`) gives, on a field of cells of
+/// twice `map`'s size and twice the kernel; level 2 searches one coarse step around its best at the
+/// map's resolution. Returns the best pose as a motion from `previous` (map frame of `map`):
+/// the correction any particle can apply to its own previous pose.
+Pose2 SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2& previous,
+                             const MotionPrior& prior, const Eigen::Matrix3d& step_covariance,
+                             const std::vector<MatchPoint>& match_points,
+                             const SearchOptions& options);
 
 }  // namespace testbed::slam

@@ -79,7 +79,10 @@ struct RbpfSlam::Impl {
         // eq. (15) approximates an integral over poses by a sum over the lattice: its cell volume.
         log_lattice_volume(
             std::log(o.proposal_step_linear * o.proposal_step_linear * o.proposal_step_angular)),
-        threshold_q(QuantiseLogOdds(o.occupied_log_odds)) {}
+        threshold_q(QuantiseLogOdds(o.occupied_log_odds)),
+        search{o.search_sigma,      o.search_window_sigmas, o.search_min_linear,
+               o.search_max_linear, o.search_min_angular,   o.search_max_angular,
+               o.search_range,      o.search_prior_weight} {}
 
   void Initialise(const LaserScan& scan, const OdometryReading& odom);
   void Update(const LaserScan& scan, const OdometryDelta& u);
@@ -88,6 +91,7 @@ struct RbpfSlam::Impl {
   bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction) const;
   double HeadingSweep(const OdometryDelta& u) const;
   void NormaliseAndResample();
+  Pose2 WeightedMean() const;
 
   const RbpfOptions options;
   const std::uint64_t seed;
@@ -98,10 +102,15 @@ struct RbpfSlam::Impl {
   const LogOddsUpdate log_odds;
   const double log_lattice_volume;
   const int threshold_q;  // occupied_log_odds in fixed point, for the search's field
+  const SearchOptions search;
 
   std::vector<Particle> particles;
-  std::vector<double> weights;  // normalised, eq. (18)
-  std::vector<char> fell_back;  // per particle, last update used the motion model
+  std::vector<double> weights;         // normalised, eq. (18)
+  std::vector<char> fell_back;         // per particle, last update used the motion model
+  std::vector<double> disagreement;    // per particle, Mahalanobis distance to the prediction
+  std::vector<double> score_fraction;  // per particle, match score per matched return
+  UpdateReport report;
+  double best_disagreement = 0.0, best_score_fraction = 0.0;  // of the best, before resampling
   bool initialised = false;
   Pose2 last_odom;    // odometry of the previous scan
   Pose2 update_odom;  // odometry of the last processed scan
@@ -125,6 +134,8 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   particles.assign(static_cast<std::size_t>(n), first);
   weights.assign(static_cast<std::size_t>(n), 1.0 / n);
   fell_back.assign(static_cast<std::size_t>(n), 0);
+  disagreement.assign(static_cast<std::size_t>(n), 0.0);
+  score_fraction.assign(static_cast<std::size_t>(n), 0.0);
   n_eff = n;
   last_odom = update_odom = odom.pose;
   initialised = true;
@@ -133,35 +144,10 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
 
 bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDelta& u,
                                       Pose2* correction) const {
-  if (options.search_sigma <= 0.0 || scan.match_points.empty()) return false;
+  if (search.kernel_sigma <= 0.0 || scan.match_points.empty()) return false;
   const Particle& ref = particles[static_cast<std::size_t>(best)];
-  const MotionPrior prior = motion.Prior(ref.pose, u);
-  const Pose2 centre = prior.Mean();
-  // The window: the step's motion uncertainty, widened to what the climb cannot reach alone.
-  const Eigen::Matrix3d cov = motion.RelativeCovariance(u);
-  CorrelativeWindow w;
-  const double k = options.search_window_sigmas;
-  w.linear = std::clamp(k * std::sqrt(std::max(cov(0, 0), cov(1, 1))), options.search_min_linear,
-                        options.search_max_linear);
-  w.angular =
-      std::clamp(k * std::sqrt(cov(2, 2)), options.search_min_angular, options.search_max_angular);
-  w.step_linear = options.search_step_linear;
-  // A heading step that moves the far returns (90th percentile of range) by one kernel width.
-  std::vector<double> ranges;
-  ranges.reserve(scan.match_points.size());
-  for (const MatchPoint& p : scan.match_points) ranges.push_back(std::hypot(p.x, p.y));
-  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() * 9 / 10, ranges.end());
-  const double far = std::max(ranges[ranges.size() * 9 / 10], 1.0);
-  w.step_angular = std::clamp(options.search_sigma / far, 0.002, 0.05);
-  double reach = 0.0;
-  for (const double r : ranges) reach = std::max(reach, r);
-  reach += w.linear + 3.0 * options.search_sigma;
-  const LikelihoodField field =
-      BuildLikelihoodField(ref.map, threshold_q, centre.x - reach, centre.y - reach,
-                           centre.x + reach, centre.y + reach, options.search_sigma);
-  const CorrelativeResult r =
-      CorrelativeSearch(field, scan.match_points, centre, w, prior, options.search_prior_weight);
-  *correction = Between(ref.pose, r.pose);
+  *correction = SearchMotionCorrection(ref.map, threshold_q, ref.pose, motion.Prior(ref.pose, u),
+                                       motion.RelativeCovariance(u), scan.match_points, search);
   return true;
 }
 
@@ -183,7 +169,7 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
     const Pose2 corrected = Compose(previous, *correction);
     auto objective = [&](const Pose2& x) {
       return matcher.Score(p.map, x, scan.match_points) +
-             options.search_prior_weight * prior.LogLikelihood(x);
+             search.prior_weight * prior.LogLikelihood(x);
     };
     if (objective(corrected) > objective(predicted)) start = corrected;
   }
@@ -214,6 +200,12 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
   // weighting particles against each other: the weight uses eta^(1 / likelihood_temperature).
   p.log_weight += log_eta / options.likelihood_temperature;
   p.pose = x;
+  // Report: the Mahalanobis distance of the new pose from the prediction, log p = -d^2/2 + c.
+  const double log_peak = prior.LogLikelihood(prior.Mean());
+  disagreement[static_cast<std::size_t>(i)] =
+      std::sqrt(std::max(0.0, 2.0 * (log_peak - prior.LogLikelihood(x))));
+  score_fraction[static_cast<std::size_t>(i)] =
+      scan.match_points.empty() ? 0.0 : match.score / static_cast<double>(scan.match_points.size());
   IntegrateScan(p.map, x, scan, log_odds);  // eq. (21)-(26)
   p.path = std::make_shared<PathNode>(StampedPose{stamp, x}, std::move(p.path));
 }
@@ -226,6 +218,8 @@ void RbpfSlam::Impl::NormaliseAndResample() {
   weights = NormalizeLogWeights(log_w);        // eq. (18)
   n_eff = slam::EffectiveSampleSize(weights);  // eq. (19)
   best = static_cast<int>(std::max_element(weights.begin(), weights.end()) - weights.begin());
+  best_disagreement = disagreement[static_cast<std::size_t>(best)];
+  best_score_fraction = score_fraction[static_cast<std::size_t>(best)];
   for (int i = 0; i < n; ++i) {
     particles[static_cast<std::size_t>(i)].log_weight =
         std::log(weights[static_cast<std::size_t>(i)]);
@@ -280,8 +274,30 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   pool.ParallelFor(n, [&](int i) {
     UpdateParticle(i, prepared, u, sweep, searched ? &correction : nullptr, scan.stamp_ns);
   });
-  for (char f : fell_back) fallbacks += f;
+  int fell = 0;
+  for (char f : fell_back) fell += f;
+  fallbacks += fell;
+  const int resamplings_before = resamplings;
   NormaliseAndResample();
+  // Report (weights are normalised now; `best` indexes the resampled set, so the per-particle
+  // figures are taken through the pose it kept).
+  report = UpdateReport{};
+  report.stamp_ns = scan.stamp_ns;
+  report.n_eff = n_eff;
+  report.resampled = resamplings != resamplings_before;
+  report.fallbacks = fell;
+  const Pose2 mean = WeightedMean();
+  double var_xy = 0.0, var_theta = 0.0;
+  for (std::size_t k = 0; k < particles.size(); ++k) {
+    const Pose2& q = particles[k].pose;
+    var_xy += weights[k] * ((q.x - mean.x) * (q.x - mean.x) + (q.y - mean.y) * (q.y - mean.y));
+    const double dt = NormalizeAngle(q.theta - mean.theta);
+    var_theta += weights[k] * dt * dt;
+  }
+  report.spread_xy = std::sqrt(var_xy);
+  report.spread_theta = std::sqrt(var_theta);
+  report.odometry_disagreement_sigma = best_disagreement;
+  report.match_score_fraction = best_score_fraction;
   ++update_index;
   ++processed;
 }
@@ -312,20 +328,21 @@ bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
   return true;
 }
 
-Pose2 RbpfSlam::Estimate() const {
-  const Impl& m = *impl_;
-  if (m.particles.empty()) return {};
+Pose2 RbpfSlam::Impl::WeightedMean() const {
+  if (particles.empty()) return {};
   // Eq. (20); the heading is averaged as a unit vector (a plain mean breaks across +-pi).
   double x = 0.0, y = 0.0, c = 0.0, s = 0.0;
-  for (std::size_t i = 0; i < m.particles.size(); ++i) {
-    const Pose2& p = m.particles[i].pose;
-    x += m.weights[i] * p.x;
-    y += m.weights[i] * p.y;
-    c += m.weights[i] * std::cos(p.theta);
-    s += m.weights[i] * std::sin(p.theta);
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const Pose2& p = particles[i].pose;
+    x += weights[i] * p.x;
+    y += weights[i] * p.y;
+    c += weights[i] * std::cos(p.theta);
+    s += weights[i] * std::sin(p.theta);
   }
   return {x, y, std::atan2(s, c)};
 }
+
+Pose2 RbpfSlam::Estimate() const { return impl_->WeightedMean(); }
 
 std::vector<StampedPose> RbpfSlam::BestTrajectory() const {
   const Impl& m = *impl_;
@@ -342,6 +359,7 @@ ProbabilityGrid RbpfSlam::BestMap() const {
 }
 
 double RbpfSlam::EffectiveSampleSize() const { return impl_->n_eff; }
+const UpdateReport& RbpfSlam::LastUpdate() const { return impl_->report; }
 int RbpfSlam::ProcessedScans() const { return impl_->processed; }
 int RbpfSlam::Resamplings() const { return impl_->resamplings; }
 long long RbpfSlam::MotionModelFallbacks() const { return impl_->fallbacks; }

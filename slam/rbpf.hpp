@@ -31,6 +31,25 @@ struct ProbabilityGrid {
   std::vector<float> probability;
 };
 
+/// What one filter update saw, to tell a healthy run from a lost one (testbed writes these per
+/// update and summarises them in metrics.json).
+struct UpdateReport {
+  std::int64_t stamp_ns = 0;  ///< the scan's stamp
+  double n_eff = 0.0;         ///< eq. (19) after the update, before any resampling, in [1, N]
+  bool resampled = false;     ///< Algorithm 1 ran
+  /// How far the best particle's new pose lies from its odometry prediction, in standard deviations
+  /// of the motion model for the step (Mahalanobis distance): large values mean the scan and the
+  /// odometry disagree (a slip, a bump, a wrong match).
+  double odometry_disagreement_sigma = 0.0;
+  /// The best particle's match score per return used, in [0, 1]: how much of the scan the map
+  /// explains there.
+  double match_score_fraction = 0.0;
+  /// Weighted standard deviation of the particles' positions (metres) and headings (radians).
+  double spread_xy = 0.0;
+  double spread_theta = 0.0;
+  int fallbacks = 0;  ///< particles that used the motion model (poor match) this update
+};
+
 class RbpfSlam {
  public:
   /// `seed` derives one random stream per particle; `threads` >= 1 is the size of the worker pool.
@@ -60,6 +79,9 @@ class RbpfSlam {
 
   /// Number of scans that updated the filter so far.
   int ProcessedScans() const;
+
+  /// The last update's report (all zero before the second scan).
+  const UpdateReport& LastUpdate() const;
 
   /// Number of resampling steps so far.
   int Resamplings() const;

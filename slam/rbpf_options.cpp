@@ -67,7 +67,7 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
                   {"likelihood_sigma", o.likelihood_sigma},
                   {"search_max_linear", o.search_max_linear},
                   {"search_max_angular", o.search_max_angular},
-                  {"search_step_linear", o.search_step_linear},
+                  {"search_range", o.search_range},
                   {"proposal_step_linear", o.proposal_step_linear},
                   {"proposal_step_angular", o.proposal_step_angular}};
   for (const auto& f : positive) {

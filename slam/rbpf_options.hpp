@@ -48,7 +48,7 @@ struct RbpfOptions {
   // --- scan matching, eq. (11) ---
   double min_score = 0.0;  ///< [minimumScore] below this match score use the motion model;
                            ///< the score sums exp(-d^2/(2 match_sigma^2)) over match_beams
-  int match_beams = 90;    ///< returns used for matching, evenly spread (0 = all)
+  int match_beams = 180;   ///< returns used for matching, evenly spread (0 = all)
   /// Metres: width of the per-return score. Measured (tools/bench-replay --crop full, mean ATE in
   /// m, seeds 1-16; freiburg-079 seeds 1-3) at 0.05 / 0.075: intel 0.063 / 0.059, aces 0.245 /
   /// 0.256, freiburg-079 0.072 / 0.070.
@@ -68,13 +68,15 @@ struct RbpfOptions {
   // --- wide-basin search before the climb (slam/correlative_search.hpp), once per update on the
   //     best particle's map; each particle then climbs from the better of its motion-model sample
   //     and its own previous pose moved by the correction found ---
-  double search_sigma = 0.1;         ///< metres: likelihood-field kernel (0 = no search)
+  /// Metres: likelihood-field kernel of the fine level (0 = no search); the coarse level uses
+  /// twice this on cells of twice the resolution, with a lattice step of one such cell.
+  double search_sigma = 0.1;
   double search_window_sigmas = 3;   ///< half-width of the window in the step's motion sigmas
   double search_min_linear = 0.1;    ///< metres: the window is at least this wide (half-width)
   double search_max_linear = 1.0;    ///< metres: and at most this
   double search_min_angular = 0.1;   ///< radians
   double search_max_angular = 1.0;   ///< radians
-  double search_step_linear = 0.05;  ///< metres: lattice step in x and y
+  double search_range = 10.0;        ///< metres: the returns searched (all if fewer than 10 are)
   double search_prior_weight = 1.0;  ///< weight of log p(x | x_(k-1), u) in the search
   // --- likelihood p(z | m, x), eq. (13)-(15), (17) ---
   int likelihood_beams = 180;       ///< returns used for the likelihood, evenly spread (0 = all)

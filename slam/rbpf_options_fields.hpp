@@ -51,7 +51,7 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("search_max_linear", o.search_max_linear);
   visit("search_min_angular", o.search_min_angular);
   visit("search_max_angular", o.search_max_angular);
-  visit("search_step_linear", o.search_step_linear);
+  visit("search_range", o.search_range);
   visit("search_prior_weight", o.search_prior_weight);
   visit("likelihood_beams", o.likelihood_beams);
   visit("likelihood_sigma", o.likelihood_sigma);

@@ -6,6 +6,7 @@ target_link_libraries(testbed_cli_args PRIVATE testbed::flags)
 add_executable(testbed
   testbed/main.cpp
   testbed/run_report.cpp
+  testbed/update_reports.cpp
   testbed/stop_signals.cpp
   testbed/cmd_replay.cpp
   testbed/cmd_corrupt.cpp

@@ -23,6 +23,7 @@
 #include "tools/testbed/robot_factory.hpp"
 #include "tools/testbed/run_report.hpp"
 #include "tools/testbed/stop_signals.hpp"
+#include "tools/testbed/update_reports.hpp"
 
 namespace testbed::cli {
 namespace {
@@ -147,8 +148,8 @@ int RunMap(int argc, char** argv) {
                         ",\n  \"update_ms_p95\": " + FormatDouble(p95_ms) +
                         ",\n  \"peak_rss_mb\": " + FormatDouble(PeakResidentMegabytes()) +
                         ",\n  \"resamplings\": " + std::to_string(result.resamplings) +
-                        ",\n  \"final_n_eff\": " + FormatDouble(result.final_n_eff) +
-                        ",\n  \"ended\": " +
+                        ",\n  \"final_n_eff\": " + FormatDouble(result.final_n_eff) + ",\n  " +
+                        UpdateReportsJson(result.updates) + ",\n  \"ended\": " +
                         JsonString(!ok              ? "error"
                                    : interrupted    ? "interrupted"
                                    : result.stopped ? "duration"
@@ -169,6 +170,8 @@ int RunMap(int argc, char** argv) {
       (!result.ground_truth.empty() &&
        !hal::WriteTrajectory(out + "/groundtruth.txt", result.ground_truth, &write_error)) ||
       !hal::WriteGridMap(out + "/map.pgm", out + "/map.yaml", result.map, &write_error) ||
+      !hal::WriteFileAtomically(out + "/updates.csv", UpdateReportsCsv(result.updates),
+                                &write_error) ||
       !hal::WriteFileAtomically(out + "/metrics.json", metrics, &write_error)) {
     args.PrintError(write_error);
     return 1;

@@ -18,6 +18,7 @@
 #include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
 #include "tools/testbed/run_report.hpp"
+#include "tools/testbed/update_reports.hpp"
 
 namespace testbed::cli {
 namespace {
@@ -93,6 +94,7 @@ int RunReplay(int argc, char** argv) {
   // filter adds is peak_rss_mb minus this.
   const double baseline_mb = PeakResidentMegabytes();
   std::vector<double> update_ms;
+  std::vector<slam::UpdateReport> reports;
   std::vector<slam::StampedPose> trajectory;
   slam::ProbabilityGrid map;
   double run_s = 0.0, n_eff = 0.0;
@@ -105,6 +107,7 @@ int RunReplay(int argc, char** argv) {
       const Clock::time_point t0 = Clock::now();
       const bool updated = slam.AddScan(log.scans[i], log.scan_odometry[i]);
       if (updated) update_ms.push_back(1e3 * Seconds(Clock::now() - t0));
+      if (updated && slam.ProcessedScans() > 1) reports.push_back(slam.LastUpdate());
       if ((i + 1) % step == 0 || i + 1 == log.scans.size()) {
         std::fprintf(stderr, "testbed replay: %zu / %zu scans, %d updates, N_eff %.1f\n", i + 1,
                      log.scans.size(), slam.ProcessedScans(), slam.EffectiveSampleSize());
@@ -142,17 +145,20 @@ int RunReplay(int argc, char** argv) {
       ",\n  \"peak_rss_mb\": " + FormatDouble(peak_mb) +
       ",\n  \"baseline_rss_mb\": " + FormatDouble(baseline_mb) +
       ",\n  \"resamplings\": " + std::to_string(resamplings) +
-      ",\n  \"final_n_eff\": " + FormatDouble(n_eff) + "\n}\n";
+      ",\n  \"final_n_eff\": " + FormatDouble(n_eff) + ",\n  " + UpdateReportsJson(reports) +
+      "\n}\n";
   if (!hal::WriteTrajectory(out + "/trajectory.txt", trajectory, &error) ||
       !hal::WriteGridMap(out + "/map.pgm", out + "/map.yaml", map, &error) ||
+      !hal::WriteFileAtomically(out + "/updates.csv", UpdateReportsCsv(reports), &error) ||
       !hal::WriteFileAtomically(out + "/metrics.json", metrics, &error)) {
     args.PrintError(error);
     return 1;
   }
-  std::fprintf(stderr,
-               "testbed replay: %d of %zu scans processed in %.2f s (%.2f ms mean, %.2f ms p95 per "
-               "update), peak %.0f MB -> %s/{trajectory.txt,map.pgm,map.yaml,metrics.json}\n",
-               processed, log.scans.size(), run_s, mean_ms, p95_ms, peak_mb, out.c_str());
+  std::fprintf(
+      stderr,
+      "testbed replay: %d of %zu scans processed in %.2f s (%.2f ms mean, %.2f ms p95 per "
+      "update), peak %.0f MB -> %s/{trajectory.txt,map.pgm,map.yaml,updates.csv,metrics.json}\n",
+      processed, log.scans.size(), run_s, mean_ms, p95_ms, peak_mb, out.c_str());
   return 0;
 }
 

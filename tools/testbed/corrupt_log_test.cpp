@@ -115,7 +115,7 @@ TEST(CorruptLog, KeptScansEveryNth) {
 
 TEST(CorruptLog, KeptScansByDistanceOrAngleSummedStepByStep) {
   // 0.4 m forward per scan, then three turns of 0.3 rad on the spot.
-  const std::vector<slam::Pose2> truth = {{0, 0, 0},   {0.4, 0, 0},   {0.8, 0, 0},  {1.2, 0, 0},
+  const std::vector<slam::Pose2> truth = {{0, 0, 0},     {0.4, 0, 0},   {0.8, 0, 0},  {1.2, 0, 0},
                                           {1.2, 0, 0.3}, {1.2, 0, 0.6}, {1.2, 0, 0.9}};
   ScanSpacing s;
   s.min_distance = 1.0;

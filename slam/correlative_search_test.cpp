@@ -1,0 +1,108 @@
+#include "slam/correlative_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "slam/map_update.hpp"
+#include "slam/scan_matcher.hpp"
+#include "slam/synthetic_room.hpp"
+
+namespace testbed::slam {
+namespace {
+
+constexpr double kResolution = 0.05;
+
+// One obstacle cell at (10, 20): the field is 1 at its centre's cell and exp(-d^2 / (2 sigma^2))
+// at the others, d the distance between cell centres; 0 beyond 3 sigma.
+TEST(LikelihoodField, IsTheKernelOfTheNearestObstacle) {
+  TiledGrid grid(kResolution);
+  grid.AddReturn(10, 20, 0.85, 5.0);
+  const double sigma = 0.1;
+  const LikelihoodField f =
+      BuildLikelihoodField(grid, QuantiseLogOdds(-2.5), 0.0, 0.0, 1.0, 1.5, sigma);
+  auto at = [&](int cx, int cy) {
+    return f.value[static_cast<std::size_t>(cy - f.min_cy) * f.width + (cx - f.min_cx)];
+  };
+  EXPECT_FLOAT_EQ(at(10, 20), 1.0f);
+  const double d1 = kResolution, d2 = std::hypot(2 * kResolution, kResolution);
+  EXPECT_NEAR(at(11, 20), std::exp(-d1 * d1 / (2 * sigma * sigma)), 1e-6);
+  EXPECT_NEAR(at(8, 21), std::exp(-d2 * d2 / (2 * sigma * sigma)), 1e-6);
+  EXPECT_EQ(at(18, 20), 0.0f);  // 8 cells = 0.4 m: beyond the kernel (3 sigma, rounded up)
+}
+
+// A coarse field (factor 2): the obstacle's map cell (10, 20) lies in field cell (5, 10).
+TEST(LikelihoodField, CoarseCellsCoverFactorSquaredMapCells) {
+  TiledGrid grid(kResolution);
+  grid.AddReturn(11, 21, 0.85, 5.0);
+  const LikelihoodField f =
+      BuildLikelihoodField(grid, QuantiseLogOdds(-2.5), 0.0, 0.0, 1.0, 1.5, 0.2, 2);
+  EXPECT_DOUBLE_EQ(f.resolution, 2 * kResolution);
+  EXPECT_FLOAT_EQ(f.value[static_cast<std::size_t>(10 - f.min_cy) * f.width + (5 - f.min_cx)],
+                  1.0f);
+}
+
+// The map of the synthetic room seen from `truth`; its scan from there.
+struct RoomCase {
+  TiledGrid grid{kResolution};
+  PreparedScan scan;
+};
+RoomCase MakeRoomCase(const Pose2& truth) {
+  RoomCase c;
+  PrepareOptions prep;
+  prep.match_beams = 180;
+  const SyntheticRoom room = SyntheticRoom::Default();
+  IntegrateScan(c.grid, truth, PrepareScan(room.Scan(truth, 361, M_PI, 30.0, 0), prep),
+                {0.85, -0.4, 5.0});
+  c.scan = PrepareScan(room.Scan(truth, 181, M_PI, 30.0, 0), prep);
+  return c;
+}
+
+// Odometry 0.5 m and 0.35 rad off (several times the hill climb's reach): with a window sized for
+// that error, the search lands within a fine step of the truth: one cell in x and y, and in heading
+// the fine lattice step (half a kernel over the farthest return searched, <= 10 m) plus the half
+// cell the cell centres are off the walls over the ~2 m mean range.
+TEST(SearchMotionCorrection, RecoversAnOffsetBeyondTheClimbsReach) {
+  const Pose2 previous{3.0, 4.0, 0.0};
+  const Pose2 truth{4.0, 4.0, 0.3};
+  const RoomCase c = MakeRoomCase(truth);
+  // Odometry that says the robot went to (4.5, 3.8, -0.05): a wide prior around that.
+  const Pose2 odometry_end{4.5, 3.8, -0.05};
+  const Pose2 relative = Between(previous, odometry_end);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov.diagonal() << 0.2 * 0.2, 0.2 * 0.2, 0.15 * 0.15;  // 3 sigma: 0.6 m, 0.45 rad
+  const MotionPrior prior(previous, relative, cov);
+  SearchOptions options;
+  const Pose2 correction = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior,
+                                                  cov, c.scan.match_points, options);
+  const Pose2 found = Compose(previous, correction);
+  EXPECT_NEAR(found.x, truth.x, kResolution);
+  EXPECT_NEAR(found.y, truth.y, kResolution);
+  EXPECT_NEAR(found.theta, truth.theta, 0.5 * options.kernel_sigma / 10.0 + 0.5 * kResolution / 2);
+  // The plain climb from the odometry stays in a wrong basin: the search is what recovers it.
+  const ScanMatcher matcher{MatcherOptions{}};
+  const MatchResult climb = matcher.Match(c.grid, odometry_end, c.scan.match_points);
+  EXPECT_GT(std::hypot(climb.pose.x - truth.x, climb.pose.y - truth.y), 0.2);
+}
+
+// With a window too small to reach the truth, the search returns a pose inside its window: it never
+// jumps further than the motion model allows.
+TEST(SearchMotionCorrection, StaysInsideItsWindow) {
+  const Pose2 previous{3.0, 4.0, 0.0};
+  const Pose2 truth{4.0, 4.0, 0.3};
+  const RoomCase c = MakeRoomCase(truth);
+  const Pose2 odometry_end{4.5, 3.8, -0.05};
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov.diagonal() << 0.01 * 0.01, 0.01 * 0.01, 0.01 * 0.01;
+  const MotionPrior prior(previous, Between(previous, odometry_end), cov);
+  SearchOptions options;  // window clamped to its minimum: 0.1 m, 0.1 rad (plus one coarse step)
+  const Pose2 found =
+      Compose(previous, SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior, cov,
+                                               c.scan.match_points, options));
+  EXPECT_LE(std::abs(found.x - odometry_end.x), options.min_linear + 2 * kResolution + 1e-9);
+  EXPECT_LE(std::abs(found.y - odometry_end.y), options.min_linear + 2 * kResolution + 1e-9);
+  EXPECT_LE(std::abs(NormalizeAngle(found.theta - odometry_end.theta)), options.min_angular + 0.05);
+}
+
+}  // namespace
+}  // namespace testbed::slam

@@ -1,0 +1,54 @@
+#include "tools/testbed/update_reports.hpp"
+
+#include <algorithm>
+
+#include "hal/text_number.hpp"
+
+namespace testbed::cli {
+
+std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
+  using hal::FormatDouble;
+  std::string out =
+      "t,n_eff,resampled,odometry_disagreement_sigma,match_score_fraction,spread_xy_m,"
+      "spread_theta_rad,fallbacks\n";
+  for (const slam::UpdateReport& r : reports) {
+    out += FormatDouble(static_cast<double>(r.stamp_ns) * 1e-9) + ',' + FormatDouble(r.n_eff) +
+           ',' + (r.resampled ? "1" : "0") + ',' + FormatDouble(r.odometry_disagreement_sigma) +
+           ',' + FormatDouble(r.match_score_fraction) + ',' + FormatDouble(r.spread_xy) + ',' +
+           FormatDouble(r.spread_theta) + ',' + std::to_string(r.fallbacks) + '\n';
+  }
+  return out;
+}
+
+std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports) {
+  using hal::FormatDouble;
+  double n_eff_sum = 0.0, n_eff_min = reports.empty() ? 0.0 : reports.front().n_eff;
+  double score_sum = 0.0, score_min = reports.empty() ? 0.0 : reports.front().match_score_fraction;
+  double disagreement_max = 0.0, spread_xy_max = 0.0, spread_theta_max = 0.0;
+  int disagreements = 0, fallback_updates = 0;
+  for (const slam::UpdateReport& r : reports) {
+    n_eff_sum += r.n_eff;
+    n_eff_min = std::min(n_eff_min, r.n_eff);
+    score_sum += r.match_score_fraction;
+    score_min = std::min(score_min, r.match_score_fraction);
+    disagreement_max = std::max(disagreement_max, r.odometry_disagreement_sigma);
+    disagreements += r.odometry_disagreement_sigma > kDisagreementSigma;
+    spread_xy_max = std::max(spread_xy_max, r.spread_xy);
+    spread_theta_max = std::max(spread_theta_max, r.spread_theta);
+    fallback_updates += r.fallbacks > 0;
+  }
+  const double n = reports.empty() ? 1.0 : static_cast<double>(reports.size());
+  return "\"updates\": {\"count\": " + std::to_string(reports.size()) +
+         ", \"n_eff_mean\": " + FormatDouble(n_eff_sum / n) +
+         ", \"n_eff_min\": " + FormatDouble(n_eff_min) +
+         ", \"odometry_disagreements\": " + std::to_string(disagreements) +
+         ", \"disagreement_threshold_sigma\": " + FormatDouble(kDisagreementSigma) +
+         ", \"odometry_disagreement_max_sigma\": " + FormatDouble(disagreement_max) +
+         ", \"match_score_fraction_mean\": " + FormatDouble(score_sum / n) +
+         ", \"match_score_fraction_min\": " + FormatDouble(score_min) +
+         ", \"spread_xy_max_m\": " + FormatDouble(spread_xy_max) +
+         ", \"spread_theta_max_rad\": " + FormatDouble(spread_theta_max) +
+         ", \"fallback_updates\": " + std::to_string(fallback_updates) + "}";
+}
+
+}  // namespace testbed::cli
