@@ -1,5 +1,6 @@
 #include "hal/carmen_log.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <fstream>
@@ -8,6 +9,7 @@
 #include <string_view>
 
 #include "hal/atomic_file.hpp"
+#include "hal/replay_devices.hpp"  // InterpolatePose
 #include "hal/text_number.hpp"
 
 namespace testbed::hal {
@@ -187,6 +189,23 @@ void AppendPose(const slam::Pose2& p, std::string* out) {
   *out += ' ' + FormatDouble(p.x) + ' ' + FormatDouble(p.y) + ' ' + FormatDouble(p.theta);
 }
 
+// The ODOM messages (in stamp order) interpolated to each scan's stamp where two at most
+// `max_gap_s` apart bracket it; the laser message's own triple elsewhere.
+void InterpolateScanOdometry(double max_gap_s, CarmenLog* log) {
+  if (max_gap_s <= 0.0 || log->odometry.size() < 2) return;
+  std::vector<slam::StampedPose> odom;
+  for (const slam::OdometryReading& o : log->odometry) odom.push_back({o.stamp_ns, o.pose});
+  std::stable_sort(odom.begin(), odom.end(),
+                   [](const slam::StampedPose& a, const slam::StampedPose& b) {
+                     return a.stamp_ns < b.stamp_ns;
+                   });
+  const auto max_gap_ns = static_cast<std::int64_t>(max_gap_s * 1e9);
+  for (slam::OdometryReading& r : log->scan_odometry) {
+    slam::Pose2 pose;
+    if (InterpolatePose(odom, r.stamp_ns, max_gap_ns, &pose)) r.pose = pose;
+  }
+}
+
 }  // namespace
 
 double FlaserAngleIncrement(int n) { return n % 2 == 1 ? M_PI / (n - 1) : M_PI / n; }
@@ -211,6 +230,7 @@ CarmenLog ParseCarmenLog(std::istream& in, const std::string& name,
     }
     if (!ok) log.warnings.push_back(name + ":" + std::to_string(log.lines) + ": " + what);
   }
+  InterpolateScanOdometry(options.odom_interpolation_max_gap_s, &log);
   return log;
 }
 

@@ -34,13 +34,18 @@ namespace testbed::hal {
 struct CarmenReadOptions {
   double flaser_max_range =
       80.0;  ///< metres: FLASER ranges at or above this are "no return" (SICK)
+  /// Seconds: where two ODOM messages at most this far apart bracket a scan's stamp, the scan's
+  /// odometry is theirs interpolated to that stamp, not the laser message's triple (which is the
+  /// odometry the logger last had: laser-odometry latency). 0 = always the triple.
+  double odom_interpolation_max_gap_s = 0.5;
 };
 
 /// What a CARMEN log holds, in file order. scans, scan_odometry and scan_poses have one entry per
 /// laser message (FLASER or ROBOTLASER1).
 struct CarmenLog {
   std::vector<slam::LaserScan> scans;
-  /// The odometry at each scan (FLASER odom triple, ROBOTLASER1 robot pose), stamp = the scan's.
+  /// The odometry at each scan, stamp = the scan's: ODOM messages interpolated to it where they
+  /// bracket it (CarmenReadOptions), else the FLASER odom triple or ROBOTLASER1 robot pose.
   std::vector<slam::OdometryReading> scan_odometry;
   /// The message's first pose triple (FLASER x y theta, ROBOTLASER1 laser pose); in a
   /// *-corrected.log these are the corrected poses, i.e. the ground truth.

@@ -50,6 +50,30 @@ TEST(CarmenLog, ParsesFlaserGeometryRangesPosesAndStamp) {
   EXPECT_EQ(log.scan_odometry[0].stamp_ns, s.stamp_ns);
 }
 
+// ODOM x y theta tv rv accel timestamp hostname logger_timestamp.
+std::string Odom(const std::string& pose, const std::string& stamp) {
+  return "ODOM " + pose + " 0 0 0 " + stamp + " host 0\n";
+}
+
+// The scan at t = 10.25 lies between ODOM messages at 10.0 and 10.5: its odometry is theirs
+// interpolated (x 1 -> 2, theta 0 -> 0.5), not the laser message's stale triple; a scan that no two
+// ODOM messages bracket keeps its triple, and so does every scan with interpolation off.
+TEST(CarmenLog, InterpolatesOdomMessagesToTheScanStamp) {
+  const std::string text =
+      Odom("1 0 0", "10.0") + Flaser({"1.5", "2"}, "0 0 0 7 7 7 10.25 host 0") +
+      Odom("2 0 0.5", "10.5") + Flaser({"1.5", "2"}, "0 0 0 8 8 8 11.0 host 0");
+  const CarmenLog log = Parse(text);
+  ASSERT_EQ(log.scan_odometry.size(), 2u);
+  EXPECT_NEAR(log.scan_odometry[0].pose.x, 1.5, 1e-9);
+  EXPECT_NEAR(log.scan_odometry[0].pose.y, 0.0, 1e-9);
+  EXPECT_NEAR(log.scan_odometry[0].pose.theta, 0.25, 1e-9);
+  EXPECT_EQ(log.scan_odometry[1].pose.x, 8.0);  // after the last ODOM: the triple
+  std::istringstream in(text);
+  CarmenReadOptions off;
+  off.odom_interpolation_max_gap_s = 0.0;
+  EXPECT_EQ(ParseCarmenLog(in, "t.log", off).scan_odometry[0].pose.x, 7.0);
+}
+
 TEST(CarmenLog, OddBeamCountIncludesBothEnds) {
   EXPECT_DOUBLE_EQ(FlaserAngleIncrement(361), M_PI / 360);
   EXPECT_DOUBLE_EQ(FlaserAngleIncrement(181), M_PI / 180);

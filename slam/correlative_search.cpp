@@ -140,16 +140,8 @@ Pose2 SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2&
   const LikelihoodField coarse_field =
       BuildLikelihoodField(map, threshold_q, centre.x - reach, centre.y - reach, centre.x + reach,
                            centre.y + reach, sigma_coarse, 2);
-  // The coarse level scores at most kCoarsePoints returns, evenly spread: its wide kernel needs
-  // no more to find the basin, and its window is the large one.
-  constexpr std::size_t kCoarsePoints = 64;
-  std::vector<MatchPoint> sparse;
-  const std::size_t stride = (points.size() + kCoarsePoints - 1) / kCoarsePoints;
-  for (std::size_t i = 0; i < points.size(); i += stride) sparse.push_back(points[i]);
-  // The field score sums over the returns: scaled to all of them, the prior keeps its weight.
-  const double scale = static_cast<double>(points.size()) / static_cast<double>(sparse.size());
   const CorrelativeResult r1 =
-      CorrelativeSearch(coarse_field, sparse, centre, coarse, prior, options.prior_weight / scale);
+      CorrelativeSearch(coarse_field, points, centre, coarse, prior, options.prior_weight);
   CorrelativeWindow fine;
   fine.linear = coarse.step_linear;
   fine.angular = coarse.step_angular;
