@@ -279,8 +279,8 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   fallbacks += fell;
   const int resamplings_before = resamplings;
   NormaliseAndResample();
-  // Report (weights are normalised now; `best` indexes the resampled set, so the per-particle
-  // figures are taken through the pose it kept).
+  // Report: weights are normalised now, and the best particle's own figures were taken before
+  // resampling moved it (NormaliseAndResample).
   report = UpdateReport{};
   report.stamp_ns = scan.stamp_ns;
   report.n_eff = n_eff;
