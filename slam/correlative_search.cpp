@@ -110,9 +110,10 @@ Pose2 SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2&
   // The returns within options.range (all of them if fewer than 10 are): near structure fixes the
   // pose, and a small field is cheap to build.
   std::vector<MatchPoint> points;
-  double far = 0.0;
+  double far = 0.0, far_all = 0.0;  // farthest return searched, farthest of all
   for (const MatchPoint& p : match_points) {
     const double r = std::hypot(p.x, p.y);
+    far_all = std::max(far_all, r);
     if (r <= options.range) {
       points.push_back(p);
       far = std::max(far, r);
@@ -120,7 +121,7 @@ Pose2 SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2&
   }
   if (points.size() < 10) {
     points = match_points;
-    for (const MatchPoint& p : points) far = std::max(far, std::hypot(p.x, p.y));
+    far = far_all;
   }
   far = std::max(far, 1.0);
   // Level 1: the step's motion uncertainty (widened to what the climb cannot reach alone) on a
