@@ -102,11 +102,29 @@ CorrelativeResult CorrelativeSearch(const LikelihoodField& field,
   return best;
 }
 
-Pose2 SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2& previous,
-                             const MotionPrior& prior, const Eigen::Matrix3d& step_covariance,
-                             const std::vector<MatchPoint>& match_points,
-                             const SearchOptions& options) {
-  const Pose2 centre = prior.Mean();
+namespace {
+
+// One level of the search: a field of `factor` map cells and kernel `sigma` over the reach of
+// `points` from the window around `centre`, then the exhaustive search of the window on it.
+CorrelativeResult SearchLevel(const TiledGrid& map, int threshold_q,
+                              const std::vector<MatchPoint>& points, double far,
+                              const Pose2& centre, const CorrelativeWindow& window, double sigma,
+                              int factor, const MotionPrior& prior, double prior_weight) {
+  const double reach = far + window.linear + 3.0 * sigma;
+  const LikelihoodField field =
+      BuildLikelihoodField(map, threshold_q, centre.x - reach, centre.y - reach, centre.x + reach,
+                           centre.y + reach, sigma, factor);
+  return CorrelativeSearch(field, points, centre, window, prior, prior_weight);
+}
+
+}  // namespace
+
+SearchResult SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2& previous,
+                                    const MotionPrior& prior,
+                                    const Eigen::Matrix3d& step_covariance,
+                                    const std::vector<MatchPoint>& match_points,
+                                    const SearchOptions& options, bool whole_circle) {
+  Pose2 centre = prior.Mean();
   // The returns within options.range (all of them if fewer than 10 are): near structure fixes the
   // pose, and a small field is cheap to build.
   std::vector<MatchPoint> points;
@@ -124,11 +142,12 @@ Pose2 SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2&
     far = far_all;
   }
   far = std::max(far, 1.0);
-  // Level 1: the step's motion uncertainty (widened to what the climb cannot reach alone) on a
-  // field of twice the cell size and twice the kernel; level 2: one coarse step around its best.
+  SearchResult result;
   const double resolution = map.resolution();
   const double k = options.window_sigmas;
   const double sigma_coarse = 2.0 * options.kernel_sigma;
+  // Level 1: the step's motion uncertainty (widened to what the climb cannot reach alone) on a
+  // field of twice the cell size and twice the kernel; level 2: one coarse step around its best.
   CorrelativeWindow coarse;
   coarse.linear = std::clamp(k * std::sqrt(std::max(step_covariance(0, 0), step_covariance(1, 1))),
                              options.min_linear, options.max_linear);
@@ -137,24 +156,36 @@ Pose2 SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2&
   coarse.step_linear = 2.0 * resolution;
   // A heading step that moves the farthest return used by half a kernel width.
   coarse.step_angular = std::min(0.5 * sigma_coarse / far, 0.05);
-  const double reach = far + coarse.linear + 3.0 * sigma_coarse;
-  const LikelihoodField coarse_field =
-      BuildLikelihoodField(map, threshold_q, centre.x - reach, centre.y - reach, centre.x + reach,
-                           centre.y + reach, sigma_coarse, 2);
-  const CorrelativeResult r1 =
-      CorrelativeSearch(coarse_field, points, centre, coarse, prior, options.prior_weight);
+  if (whole_circle) {
+    // Level 0: every heading, on a field of four times the cells and kernel.
+    const double sigma_wide = 4.0 * options.kernel_sigma;
+    CorrelativeWindow wide;
+    wide.step_linear = 4.0 * resolution;
+    wide.step_angular = std::min(0.5 * sigma_wide / far, 0.05);
+    wide.linear = std::max(coarse.linear, options.recover_linear);
+    wide.angular = M_PI;
+    const CorrelativeResult r0 = SearchLevel(map, threshold_q, points, far, centre, wide,
+                                             sigma_wide, 4, prior, options.prior_weight);
+    result.evaluated += r0.evaluated;
+    centre = r0.pose;
+    coarse.linear = wide.step_linear;
+    coarse.angular = wide.step_angular;
+  }
+  const CorrelativeResult r1 = SearchLevel(map, threshold_q, points, far, centre, coarse,
+                                           sigma_coarse, 2, prior, options.prior_weight);
   CorrelativeWindow fine;
   fine.linear = coarse.step_linear;
   fine.angular = coarse.step_angular;
   fine.step_linear = resolution;
   fine.step_angular = std::min(0.5 * options.kernel_sigma / far, 0.5 * coarse.step_angular);
-  const double fine_reach = far + fine.linear + 3.0 * options.kernel_sigma;
-  const LikelihoodField fine_field =
-      BuildLikelihoodField(map, threshold_q, r1.pose.x - fine_reach, r1.pose.y - fine_reach,
-                           r1.pose.x + fine_reach, r1.pose.y + fine_reach, options.kernel_sigma);
-  const CorrelativeResult r2 =
-      CorrelativeSearch(fine_field, points, r1.pose, fine, prior, options.prior_weight);
-  return Between(previous, r2.pose);
+  const CorrelativeResult r2 = SearchLevel(map, threshold_q, points, far, r1.pose, fine,
+                                           options.kernel_sigma, 1, prior, options.prior_weight);
+  result.evaluated += r1.evaluated + r2.evaluated;
+  result.correction = Between(previous, r2.pose);
+  const double prior_part =
+      options.prior_weight > 0.0 ? options.prior_weight * prior.LogLikelihood(r2.pose) : 0.0;
+  result.score_fraction = (r2.objective - prior_part) / static_cast<double>(points.size());
+  return result;
 }
 
 }  // namespace testbed::slam

@@ -57,24 +57,37 @@ CorrelativeResult CorrelativeSearch(const LikelihoodField& field,
 
 /// Options of SearchMotionCorrection (RbpfOptions::search_*; see there for the defaults).
 struct SearchOptions {
-  double kernel_sigma = 0.1;   ///< metres: fine field kernel; the coarse level uses twice this
-  double window_sigmas = 3.0;  ///< window half-width in the step's motion standard deviations
-  double min_linear = 0.1;     ///< metres: bounds of the window's half-width in x and y
-  double max_linear = 1.0;     ///< metres
-  double min_angular = 0.1;    ///< radians: bounds of its half-width in heading
-  double max_angular = 1.0;    ///< radians
-  double range = 10.0;         ///< metres: the returns searched (all if fewer than 10 are)
-  double prior_weight = 1.0;   ///< weight of log p(x | x_(k-1), u) beside the field score
+  double kernel_sigma = 0.1;    ///< metres: fine field kernel; the coarse level uses twice this
+  double window_sigmas = 3.0;   ///< window half-width in the step's motion standard deviations
+  double min_linear = 0.1;      ///< metres: bounds of the window's half-width in x and y
+  double max_linear = 1.0;      ///< metres
+  double min_angular = 0.1;     ///< radians: bounds of its half-width in heading
+  double max_angular = 1.0;     ///< radians
+  double range = 10.0;          ///< metres: the returns searched (all if fewer than 10 are)
+  double prior_weight = 1.0;    ///< weight of log p(x | x_(k-1), u) beside the field score
+  double recover_linear = 1.5;  ///< metres: half-width in x and y of the whole-circle search
+};
+
+struct SearchResult {
+  Pose2 correction;  ///< the best pose as a motion from `previous` (frame of `previous`)
+  /// Fine field score per return searched at that pose, in [0, 1]: how much of the scan the map
+  /// explains there (1: every return on an obstacle cell's centre).
+  double score_fraction = 0.0;
+  int evaluated = 0;  ///< poses scored over all levels
 };
 
 /// Eq. (11) over a wide window, coarse to fine: level 1 searches the window the step's motion
 /// covariance `step_covariance` (relative pose, frame of `previous`) gives, on a field of cells of
 /// twice `map`'s size and twice the kernel; level 2 searches one coarse step around its best at the
-/// map's resolution. Returns the best pose as a motion from `previous` (map frame of `map`):
-/// the correction any particle can apply to its own previous pose.
-Pose2 SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2& previous,
-                             const MotionPrior& prior, const Eigen::Matrix3d& step_covariance,
-                             const std::vector<MatchPoint>& match_points,
-                             const SearchOptions& options);
+/// map's resolution. With `whole_circle`, a level 0 first searches every heading and
+/// +-recover_linear in x and y on a field of four times the cell size and kernel, and level 1
+/// searches one level-0 step around its best: the search of a filter that has lost its heading.
+/// The result's correction is a motion from `previous` (map frame of `map`) that any particle can
+/// apply to its own previous pose.
+SearchResult SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2& previous,
+                                    const MotionPrior& prior,
+                                    const Eigen::Matrix3d& step_covariance,
+                                    const std::vector<MatchPoint>& match_points,
+                                    const SearchOptions& options, bool whole_circle = false);
 
 }  // namespace testbed::slam

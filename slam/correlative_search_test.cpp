@@ -74,7 +74,8 @@ TEST(SearchMotionCorrection, RecoversAnOffsetBeyondTheClimbsReach) {
   const MotionPrior prior(previous, relative, cov);
   SearchOptions options;
   const Pose2 correction = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior,
-                                                  cov, c.scan.match_points, options);
+                                                  cov, c.scan.match_points, options)
+                               .correction;
   const Pose2 found = Compose(previous, correction);
   EXPECT_NEAR(found.x, truth.x, kResolution);
   EXPECT_NEAR(found.y, truth.y, kResolution);
@@ -98,10 +99,39 @@ TEST(SearchMotionCorrection, StaysInsideItsWindow) {
   SearchOptions options;  // window clamped to its minimum: 0.1 m, 0.1 rad (plus one coarse step)
   const Pose2 found =
       Compose(previous, SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior, cov,
-                                               c.scan.match_points, options));
+                                               c.scan.match_points, options)
+                            .correction);
   EXPECT_LE(std::abs(found.x - odometry_end.x), options.min_linear + 2 * kResolution + 1e-9);
   EXPECT_LE(std::abs(found.y - odometry_end.y), options.min_linear + 2 * kResolution + 1e-9);
   EXPECT_LE(std::abs(NormalizeAngle(found.theta - odometry_end.theta)), options.min_angular + 0.05);
+}
+
+// A filter that lost its heading: odometry 1.6 rad off, more than the window (clamped to 1 rad)
+// reaches. The normal search's best pose explains little of the scan; the whole-circle search
+// finds the truth (within the tolerances above) and explains most of it.
+TEST(SearchMotionCorrection, TheWholeCircleFindsALostHeading) {
+  const Pose2 previous{3.0, 4.0, 0.0};
+  const Pose2 truth{4.0, 4.0, 0.3};
+  const RoomCase c = MakeRoomCase(truth);
+  const Pose2 odometry_end{4.1, 3.9, 0.3 + 1.6};
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  cov.diagonal() << 0.1 * 0.1, 0.1 * 0.1, 0.8 * 0.8;
+  const MotionPrior prior(previous, Between(previous, odometry_end), cov);
+  SearchOptions options;
+  const SearchResult normal = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior,
+                                                     cov, c.scan.match_points, options);
+  const SearchResult wide = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior,
+                                                   cov, c.scan.match_points, options, true);
+  const Pose2 lost = Compose(previous, normal.correction);
+  EXPECT_GT(std::abs(NormalizeAngle(lost.theta - truth.theta)), 0.5);
+  const Pose2 found = Compose(previous, wide.correction);
+  EXPECT_NEAR(found.x, truth.x, kResolution);
+  EXPECT_NEAR(found.y, truth.y, kResolution);
+  EXPECT_NEAR(found.theta, truth.theta, 0.5 * options.kernel_sigma / 10.0 + 0.5 * kResolution / 2);
+  // At the truth most returns lie within a cell of a wall: the fine kernel there is >= exp(-1/8).
+  EXPECT_GT(wide.score_fraction, 0.8);
+  EXPECT_LT(normal.score_fraction, 0.5 * wide.score_fraction);
+  EXPECT_GT(wide.evaluated, normal.evaluated);
 }
 
 }  // namespace

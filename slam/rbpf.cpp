@@ -82,13 +82,13 @@ struct RbpfSlam::Impl {
         threshold_q(QuantiseLogOdds(o.occupied_log_odds)),
         search{o.search_sigma,      o.search_window_sigmas, o.search_min_linear,
                o.search_max_linear, o.search_min_angular,   o.search_max_angular,
-               o.search_range,      o.search_prior_weight} {}
+               o.search_range,      o.search_prior_weight,  o.search_recover_linear} {}
 
   void Initialise(const LaserScan& scan, const OdometryReading& odom);
   void Update(const LaserScan& scan, const OdometryDelta& u);
   void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
                       const Pose2* correction, std::int64_t stamp);
-  bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction) const;
+  bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction);
   double HeadingSweep(const OdometryDelta& u) const;
   void NormaliseAndResample();
   Pose2 WeightedMean() const;
@@ -110,6 +110,12 @@ struct RbpfSlam::Impl {
   std::vector<double> disagreement;    // per particle, Mahalanobis distance to the prediction
   std::vector<double> score_fraction;  // per particle, match score per matched return
   UpdateReport report;
+  double search_average = 0.0;   // moving average of the search's score per return
+  double search_fraction = 0.0;  // this update's
+  double search_judged = 0.0;    // the average this update was judged against
+  bool recovery_searched = false, recovered = false;  // this update's
+  double recovery_fraction = 0.0;                     // this update's
+  int recoveries = 0;
   double best_disagreement = 0.0, best_score_fraction = 0.0;  // of the best, before resampling
   bool initialised = false;
   Pose2 last_odom;    // odometry of the previous scan
@@ -143,11 +149,37 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
 }
 
 bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDelta& u,
-                                      Pose2* correction) const {
+                                      Pose2* correction) {
+  search_fraction = recovery_fraction = 0.0;
+  recovery_searched = recovered = false;
   if (search.kernel_sigma <= 0.0 || scan.match_points.empty()) return false;
   const Particle& ref = particles[static_cast<std::size_t>(best)];
-  *correction = SearchMotionCorrection(ref.map, threshold_q, ref.pose, motion.Prior(ref.pose, u),
-                                       motion.RelativeCovariance(u), scan.match_points, search);
+  const MotionPrior prior = motion.Prior(ref.pose, u);
+  const Eigen::Matrix3d cov = motion.RelativeCovariance(u);
+  SearchResult r =
+      SearchMotionCorrection(ref.map, threshold_q, ref.pose, prior, cov, scan.match_points, search);
+  search_fraction = r.score_fraction;
+  // Lost: the map explains far less of this scan at the best pose of the step's window than it
+  // explained of the scans before. Search every heading and a wider area; take that pose only
+  // where it explains as much as a normal update would.
+  search_judged = search_average;
+  const double floor = options.search_recover_ratio * search_average;
+  if (floor > 0.0 && r.score_fraction < floor) {
+    recovery_searched = true;
+    const SearchResult wide = SearchMotionCorrection(ref.map, threshold_q, ref.pose, prior, cov,
+                                                     scan.match_points, search, true);
+    recovery_fraction = wide.score_fraction;
+    if (wide.score_fraction >= floor && wide.score_fraction > r.score_fraction) {
+      r = wide;
+      recovered = true;
+      ++recoveries;
+    }
+  }
+  *correction = r.correction;
+  // An average over about the last ten updates: it follows the scene (a cropped scan explains
+  // less than a full one) but not one bad update.
+  search_average =
+      search_average > 0.0 ? 0.9 * search_average + 0.1 * r.score_fraction : r.score_fraction;
   return true;
 }
 
@@ -298,6 +330,11 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   report.spread_theta = std::sqrt(var_theta);
   report.odometry_disagreement_sigma = best_disagreement;
   report.match_score_fraction = best_score_fraction;
+  report.search_score_fraction = search_fraction;
+  report.search_score_average = search_judged;
+  report.recovery_searched = recovery_searched;
+  report.recovered = recovered;
+  report.recovery_score_fraction = recovery_fraction;
   ++update_index;
   ++processed;
 }

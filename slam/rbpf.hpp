@@ -48,6 +48,13 @@ struct UpdateReport {
   double spread_xy = 0.0;
   double spread_theta = 0.0;
   int fallbacks = 0;  ///< particles that used the motion model (poor match) this update
+  /// The wide search's fine score per return at its best pose, in [0, 1] (0 when it did not run),
+  /// and the moving average of the previous updates' it is judged against.
+  double search_score_fraction = 0.0;
+  double search_score_average = 0.0;
+  bool recovery_searched = false;        ///< the search scored too low: the whole-circle search ran
+  double recovery_score_fraction = 0.0;  ///< that search's score per return (0 when it did not run)
+  bool recovered = false;                ///< and its pose replaced the first search's
 };
 
 class RbpfSlam {

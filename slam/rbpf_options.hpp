@@ -78,6 +78,13 @@ struct RbpfOptions {
   double search_max_angular = 1.0;   ///< radians
   double search_range = 10.0;        ///< metres: the returns searched (all if fewer than 10 are)
   double search_prior_weight = 1.0;  ///< weight of log p(x | x_(k-1), u) in the search
+  /// Lost-filter recovery: when the search's best pose explains less than this fraction of what
+  /// the scans of the previous updates explained (its score per return against their moving
+  /// average), the filter is taken to have lost its pose, and the search runs again over every
+  /// heading and +-search_recover_linear; its result replaces the first when it explains at least
+  /// that fraction of the average. 0 = never.
+  double search_recover_ratio = 0.5;
+  double search_recover_linear = 1.5;  ///< metres: x, y half-width of the recovery search
   // --- likelihood p(z | m, x), eq. (13)-(15), (17) ---
   int likelihood_beams = 180;       ///< returns used for the likelihood, evenly spread (0 = all)
   double likelihood_sigma = 0.075;  ///< metres: per-return Gaussian of the obstacle distance

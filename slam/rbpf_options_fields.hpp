@@ -53,6 +53,8 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("search_max_angular", o.search_max_angular);
   visit("search_range", o.search_range);
   visit("search_prior_weight", o.search_prior_weight);
+  visit("search_recover_ratio", o.search_recover_ratio);
+  visit("search_recover_linear", o.search_recover_linear);
   visit("likelihood_beams", o.likelihood_beams);
   visit("likelihood_sigma", o.likelihood_sigma);
   visit("likelihood_temperature", o.likelihood_temperature);

@@ -10,12 +10,16 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
   using hal::FormatDouble;
   std::string out =
       "t,n_eff,resampled,odometry_disagreement_sigma,match_score_fraction,spread_xy_m,"
-      "spread_theta_rad,fallbacks\n";
+      "spread_theta_rad,fallbacks,search_score_fraction,search_score_average,recovery_searched,"
+      "recovery_score_fraction,recovered\n";
   for (const slam::UpdateReport& r : reports) {
     out += FormatDouble(static_cast<double>(r.stamp_ns) * 1e-9) + ',' + FormatDouble(r.n_eff) +
            ',' + (r.resampled ? "1" : "0") + ',' + FormatDouble(r.odometry_disagreement_sigma) +
            ',' + FormatDouble(r.match_score_fraction) + ',' + FormatDouble(r.spread_xy) + ',' +
-           FormatDouble(r.spread_theta) + ',' + std::to_string(r.fallbacks) + '\n';
+           FormatDouble(r.spread_theta) + ',' + std::to_string(r.fallbacks) + ',' +
+           FormatDouble(r.search_score_fraction) + ',' + FormatDouble(r.search_score_average) +
+           ',' + (r.recovery_searched ? "1" : "0") + ',' + FormatDouble(r.recovery_score_fraction) +
+           ',' + (r.recovered ? "1" : "0") + '\n';
   }
   return out;
 }
@@ -25,7 +29,7 @@ std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports) {
   double n_eff_sum = 0.0, n_eff_min = reports.empty() ? 0.0 : reports.front().n_eff;
   double score_sum = 0.0, score_min = reports.empty() ? 0.0 : reports.front().match_score_fraction;
   double disagreement_max = 0.0, spread_xy_max = 0.0, spread_theta_max = 0.0;
-  int disagreements = 0, fallback_updates = 0;
+  int disagreements = 0, fallback_updates = 0, recovery_searches = 0, recoveries = 0;
   for (const slam::UpdateReport& r : reports) {
     n_eff_sum += r.n_eff;
     n_eff_min = std::min(n_eff_min, r.n_eff);
@@ -36,6 +40,8 @@ std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports) {
     spread_xy_max = std::max(spread_xy_max, r.spread_xy);
     spread_theta_max = std::max(spread_theta_max, r.spread_theta);
     fallback_updates += r.fallbacks > 0;
+    recovery_searches += r.recovery_searched;
+    recoveries += r.recovered;
   }
   const double n = reports.empty() ? 1.0 : static_cast<double>(reports.size());
   return "\"updates\": {\"count\": " + std::to_string(reports.size()) +
@@ -48,7 +54,9 @@ std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports) {
          ", \"match_score_fraction_min\": " + FormatDouble(score_min) +
          ", \"spread_xy_max_m\": " + FormatDouble(spread_xy_max) +
          ", \"spread_theta_max_rad\": " + FormatDouble(spread_theta_max) +
-         ", \"fallback_updates\": " + std::to_string(fallback_updates) + "}";
+         ", \"fallback_updates\": " + std::to_string(fallback_updates) +
+         ", \"recovery_searches\": " + std::to_string(recovery_searches) +
+         ", \"recoveries\": " + std::to_string(recoveries) + "}";
 }
 
 }  // namespace testbed::cli
