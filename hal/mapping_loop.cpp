@@ -32,42 +32,31 @@ bool DeviceScanSource::GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) c
 void DeviceScanSource::SetUpdatePolicy(const slam::RbpfOptions& options) {
   mirror_ = UpdateMirror{};
   mirror_.enabled = !options.update_every_scan;
-  mirror_.linear_update = options.linear_update;
-  mirror_.angular_update = options.angular_update;
+  mirror_.gate =
+      slam::UpdateGate(options.linear_update, options.angular_update, options.update_every_scan);
 }
 
 bool DeviceScanSource::WantImage() const {
   const UpdateMirror& m = mirror_;
-  if (!m.enabled || !m.camera_stamps || !m.started || m.held) return true;
+  if (!m.enabled || !m.camera_stamps || !m.gate.started() || m.held) return true;
   // AddScan updates once either sum reaches its threshold; extrapolate by one frame step.
-  return !(m.travelled + std::max(m.step_linear[0], m.step_linear[1]) < m.linear_update &&
-           m.turned + std::max(m.step_angular[0], m.step_angular[1]) < m.angular_update);
+  return m.gate.WouldReachAfter(std::max(m.step_linear[0], m.step_linear[1]),
+                                std::max(m.step_angular[0], m.step_angular[1]));
 }
 
 bool DeviceScanSource::MirrorAccepts(const slam::Pose2& pose, bool commit) {
   UpdateMirror& m = mirror_;
-  if (!m.started) {  // AddScan's first call initialises the filter
-    if (commit) {
-      m.started = true;
-      m.last = pose;
-    }
-    return true;
-  }
-  // The same sums, in the same order, as RbpfSlam::AddScan (bit-identical decisions).
-  const slam::Pose2 step = slam::Between(m.last, pose);
-  const double step_linear = std::hypot(step.x, step.y), step_angular = std::abs(step.theta);
-  const double travelled = m.travelled + step_linear, turned = m.turned + step_angular;
-  const bool accepts = !(travelled < m.linear_update && turned < m.angular_update);
-  if (commit) {
-    m.last = pose;
+  if (!commit) return m.gate.WouldAccept(pose);
+  if (m.gate.started()) {
+    const slam::Pose2 step = slam::Between(m.last, pose);
     m.step_linear[1] = m.step_linear[0];
-    m.step_linear[0] = step_linear;
+    m.step_linear[0] = std::hypot(step.x, step.y);
     m.step_angular[1] = m.step_angular[0];
-    m.step_angular[0] = step_angular;
-    m.travelled = accepts ? 0.0 : travelled;
-    m.turned = accepts ? 0.0 : turned;
-    if (accepts) m.held = false;
+    m.step_angular[0] = std::abs(step.theta);
   }
+  m.last = pose;
+  const bool accepts = m.gate.Accept(pose);
+  if (accepts) m.held = false;
   return accepts;
 }
 

@@ -10,12 +10,12 @@
 //
 // Frames the filter will not use (RbpfSlam::AddScan skips scans until the robot moved linear_update
 // or turned angular_update) are read without their image when RunMapping has passed the update
-// policy (SetUpdatePolicy) and the camera reports image-less reads' stamps: the source mirrors
-// AddScan's travel/turn sums exactly and asks for frame k+1's image when the motion extrapolated by
-// one frame step (the larger of the last two) reaches a threshold. A frame without image is handed
-// out as a scan without ranges only when the mirror proves the filter will skip it; a frame the
-// filter would use but whose image was not asked for is held back instead, and the next frame (with
-// image) takes its place: a filter update may come one frame late, never lost.
+// policy (SetUpdatePolicy) and the camera reports image-less reads' stamps: the source runs the
+// filter's own slam::UpdateGate over the scans it hands out and asks for frame k+1's image when the
+// motion extrapolated by one frame step (the larger of the last two) reaches a threshold. A frame
+// without image is handed out as a scan without ranges only when the mirror proves the filter will
+// skip it; a frame the filter would use but whose image was not asked for is held back instead, and
+// the next frame (with image) takes its place: a filter update may come one frame late, never lost.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +30,7 @@
 #include "hal/odometry.hpp"
 #include "hal/robot_config.hpp"
 #include "slam/rbpf.hpp"
+#include "slam/update_gate.hpp"
 
 namespace testbed::hal {
 
@@ -81,14 +82,12 @@ class DeviceScanSource : public ScanSource {
   const WheelOdometry& odometry() const { return odometry_; }
 
  private:
-  // RbpfSlam::AddScan's update policy, mirrored over the scans handed out (same formulas).
+  // RbpfSlam::AddScan's update policy (the same slam::UpdateGate) over the scans handed out.
   struct UpdateMirror {
     bool enabled = false;        // SetUpdatePolicy with distances (not update_every_scan)
     bool camera_stamps = false;  // the camera reports image-less reads' stamps (LastStampNs)
-    double linear_update = 0.0, angular_update = 0.0;
-    bool started = false;  // the first scan (the filter's initialisation) was handed out
-    slam::Pose2 last;      // odometry of the last scan handed out
-    double travelled = 0.0, turned = 0.0;  // since the filter's last update
+    slam::UpdateGate gate{0.0, 0.0, true};
+    slam::Pose2 last;  // odometry of the last scan handed out
     // |step| to the last two scans handed out, newest first: frame and encoder rates beat (30 vs
     // 50 Hz: a frame step spans one or two encoder intervals), so the larger one extrapolates.
     double step_linear[2] = {0.0, 0.0}, step_angular[2] = {0.0, 0.0};

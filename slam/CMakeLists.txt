@@ -25,6 +25,7 @@ target_link_libraries(testbed_slam_synthetic PUBLIC testbed::slam PRIVATE testbe
 
 testbed_add_test(slam_tests
   SOURCES pose2_test.cpp
+          update_gate_test.cpp
           correlative_search_test.cpp
           map_update_test.cpp
           motion_model_test.cpp

@@ -17,6 +17,7 @@
 #include "slam/scan_matcher.hpp"
 #include "slam/thread_pool.hpp"
 #include "slam/tiled_grid.hpp"
+#include "slam/update_gate.hpp"
 
 namespace testbed::slam {
 
@@ -71,6 +72,7 @@ struct RbpfSlam::Impl {
       : options(Validated(o)),
         seed(s),
         pool(threads),
+        gate(o.linear_update, o.angular_update, o.update_every_scan),
         motion(NoiseFrom(o)),
         matcher(MatcherFrom(o)),
         prepare{o.max_range, o.max_usable_range, o.no_return_range, o.match_beams,
@@ -96,6 +98,7 @@ struct RbpfSlam::Impl {
   const RbpfOptions options;
   const std::uint64_t seed;
   ThreadPool pool;
+  UpdateGate gate;  // which scans are processed
   const MotionModel motion;
   const ScanMatcher matcher;
   const PrepareOptions prepare;
@@ -118,9 +121,7 @@ struct RbpfSlam::Impl {
   int recoveries = 0;
   double best_disagreement = 0.0, best_score_fraction = 0.0;  // of the best, before resampling
   bool initialised = false;
-  Pose2 last_odom;    // odometry of the previous scan
-  Pose2 update_odom;  // odometry of the last processed scan
-  double travelled = 0.0, turned = 0.0;
+  Pose2 update_odom;               // odometry of the last processed scan
   std::uint64_t update_index = 0;  // derives the random streams of each update
   int processed = 0;
   int resamplings = 0;
@@ -143,7 +144,7 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   disagreement.assign(static_cast<std::size_t>(n), 0.0);
   score_fraction.assign(static_cast<std::size_t>(n), 0.0);
   n_eff = n;
-  last_odom = update_odom = odom.pose;
+  update_odom = odom.pose;
   initialised = true;
   processed = 1;
 }
@@ -346,23 +347,19 @@ RbpfSlam::~RbpfSlam() = default;
 
 bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
   Impl& m = *impl_;
+  if (!m.gate.Accept(odom.pose)) return false;
   if (!m.initialised) {
     m.Initialise(scan, odom);
     return true;
   }
-  const Pose2 step = Between(m.last_odom, odom.pose);
-  m.travelled += std::hypot(step.x, step.y);
-  m.turned += std::abs(step.theta);
-  m.last_odom = odom.pose;
-  if (!m.options.update_every_scan && m.travelled < m.options.linear_update &&
-      m.turned < m.options.angular_update) {
-    return false;
-  }
   const OdometryDelta u = DecomposeMotion(m.update_odom, odom.pose);
   m.update_odom = odom.pose;
-  m.travelled = m.turned = 0.0;
   m.Update(scan, u);
   return true;
+}
+
+bool RbpfSlam::WouldUpdate(const Pose2& odometry) const {
+  return impl_->gate.WouldAccept(odometry);
 }
 
 Pose2 RbpfSlam::Impl::WeightedMean() const {

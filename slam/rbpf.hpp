@@ -71,6 +71,9 @@ class RbpfSlam {
   /// robot has not moved linear_update / angular_update since the last update (unless
   /// options.update_every_scan).
   bool AddScan(const LaserScan& scan, const OdometryReading& odom);
+  /// Whether AddScan would process a scan with odometry pose `odometry` now (slam::UpdateGate):
+  /// a caller may skip producing the ranges of the scans it would not.
+  bool WouldUpdate(const Pose2& odometry) const;
 
   /// Eq. (20): the weighted mean of the particles' current poses (map frame).
   Pose2 Estimate() const;

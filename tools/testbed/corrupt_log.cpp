@@ -4,6 +4,8 @@
 #include <limits>
 #include <random>
 
+#include "slam/update_gate.hpp"
+
 namespace testbed::cli {
 
 MotionDecomposition Decompose(const slam::Pose2& a, const slam::Pose2& b,
@@ -48,23 +50,14 @@ std::vector<slam::Pose2> CorruptOdometry(const std::vector<slam::Pose2>& truth,
 
 std::vector<std::size_t> KeptScans(const std::vector<slam::Pose2>& truth,
                                    const ScanSpacing& spacing) {
-  std::vector<std::size_t> kept;
+  constexpr double kOff = std::numeric_limits<double>::infinity();
+  // The distance rule is the filter's own update gate, over the scans `every` leaves.
   const bool by_motion = spacing.min_distance > 0.0 || spacing.min_angle > 0.0;
-  double travelled = 0.0, turned = 0.0;
-  for (std::size_t i = 0; i < truth.size(); ++i) {
-    if (i > 0) {
-      // Motion summed scan by scan (as an update policy sees it), not the chord to the last kept.
-      const slam::Pose2 step = slam::Between(truth[i - 1], truth[i]);
-      travelled += std::hypot(step.x, step.y);
-      turned += std::fabs(step.theta);
-    }
-    if (i % static_cast<std::size_t>(spacing.every) != 0) continue;
-    const bool moved = (spacing.min_distance > 0.0 && travelled >= spacing.min_distance) ||
-                       (spacing.min_angle > 0.0 && turned >= spacing.min_angle);
-    if (i == 0 || !by_motion || moved) {
-      kept.push_back(i);
-      travelled = turned = 0.0;
-    }
+  slam::UpdateGate gate(spacing.min_distance > 0.0 ? spacing.min_distance : kOff,
+                        spacing.min_angle > 0.0 ? spacing.min_angle : kOff, !by_motion);
+  std::vector<std::size_t> kept;
+  for (std::size_t i = 0; i < truth.size(); i += static_cast<std::size_t>(spacing.every)) {
+    if (gate.Accept(truth[i])) kept.push_back(i);
   }
   return kept;
 }

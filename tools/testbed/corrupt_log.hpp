@@ -45,8 +45,9 @@ std::vector<slam::Pose2> CorruptOdometry(const std::vector<slam::Pose2>& truth,
 
 /// Which scans a case keeps: every `every`-th scan (1 = all), and of those only a scan after which
 /// the ground truth has moved at least `min_distance` metres or turned `min_angle` radians since
-/// the last kept one (0 and 0: no distance rule), as an update policy such as GMapping's 1 m / 0.5
-/// rad would thin a log. The first scan is always kept.
+/// the last kept one (0 and 0: no distance rule), summed over the steps between those scans: the
+/// filter's own slam::UpdateGate, as GMapping's 1 m / 0.5 rad would thin a log. The first scan is
+/// always kept.
 struct ScanSpacing {
   int every = 1;
   double min_distance = 0.0;  ///< metres
