@@ -162,7 +162,7 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
   search_fraction = r.score_fraction;
   // Lost: the map explains far less of this scan at the best pose of the step's window than it
   // explained of the scans before. Search every heading and a wider area; take that pose only
-  // where it explains as much as a normal update would.
+  // where it explains as much of the scan as a normal update does.
   search_judged = search_average;
   const double floor = options.search_recover_ratio * search_average;
   if (floor > 0.0 && r.score_fraction < floor) {
@@ -170,7 +170,8 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
     const SearchResult wide = SearchMotionCorrection(ref.map, threshold_q, ref.pose, prior, cov,
                                                      scan.match_points, search, true);
     recovery_fraction = wide.score_fraction;
-    if (wide.score_fraction >= floor && wide.score_fraction > r.score_fraction) {
+    if (wide.score_fraction >= options.search_recover_accept * search_average &&
+        wide.score_fraction > r.score_fraction) {
       r = wide;
       recovered = true;
       ++recoveries;

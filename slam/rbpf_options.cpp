@@ -48,6 +48,7 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
                       {"search_prior_weight", o.search_prior_weight},
                       {"search_recover_ratio", o.search_recover_ratio},
                       {"search_recover_linear", o.search_recover_linear},
+                      {"search_recover_accept", o.search_recover_accept},
                       {"proposal_min_sigma_linear", o.proposal_min_sigma_linear},
                       {"proposal_min_sigma_angular", o.proposal_min_sigma_angular}};
   for (const auto& f : non_negative) {

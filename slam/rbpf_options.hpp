@@ -81,9 +81,12 @@ struct RbpfOptions {
   /// Lost-filter recovery: when the search's best pose explains less than this fraction of what
   /// the scans of the previous updates explained (its score per return against their moving
   /// average), the filter is taken to have lost its pose, and the search runs again over every
-  /// heading and +-search_recover_linear; its result replaces the first when it explains at least
-  /// that fraction of the average. 0 = never.
+  /// heading and +-search_recover_linear. 0 = never.
   double search_recover_ratio = 0.5;
+  /// The recovery's pose replaces the first search's only when it explains at least this fraction
+  /// of the average: as much as a normal update does (a wrong jump breaks the map for good, so it
+  /// must be as certain as a good match, not only better than a bad one).
+  double search_recover_accept = 0.8;
   double search_recover_linear = 1.5;  ///< metres: x, y half-width of the recovery search
   // --- likelihood p(z | m, x), eq. (13)-(15), (17) ---
   int likelihood_beams = 180;       ///< returns used for the likelihood, evenly spread (0 = all)

@@ -55,6 +55,7 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("search_prior_weight", o.search_prior_weight);
   visit("search_recover_ratio", o.search_recover_ratio);
   visit("search_recover_linear", o.search_recover_linear);
+  visit("search_recover_accept", o.search_recover_accept);
   visit("likelihood_beams", o.likelihood_beams);
   visit("likelihood_sigma", o.likelihood_sigma);
   visit("likelihood_temperature", o.likelihood_temperature);
