@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "hal/odometry.hpp"
 #include "hal/sensor_data.hpp"
 #include "sim/robot_profile.hpp"
 #include "slam/sensor_data.hpp"
@@ -18,9 +19,6 @@ std::vector<slam::StampedPose> IntegrateWheelOdometry(
     const std::vector<hal::WheelEncoderSample>& samples, const RobotProfile& profile,
     const slam::Pose2& start = {});
 
-/// Signed 16-bit counter difference b - a (the counters wrap at 2^16).
-inline int TickDelta(std::uint16_t a, std::uint16_t b) {
-  return static_cast<std::int16_t>(static_cast<std::uint16_t>(b - a));
-}
+using hal::TickDelta;  // the 16-bit wrap-safe counter difference, one definition (hal/odometry.hpp)
 
 }  // namespace testbed::sim
