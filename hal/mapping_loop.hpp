@@ -28,7 +28,7 @@
 #include "hal/depth_to_scan.hpp"
 #include "hal/devices.hpp"
 #include "hal/odometry.hpp"
-#include "hal/robot_config.hpp"
+#include "hal/robot_geometry.hpp"
 #include "slam/rbpf.hpp"
 #include "slam/update_gate.hpp"
 

@@ -35,15 +35,10 @@
 
 #include "hal/depth_to_scan.hpp"
 #include "hal/odometry.hpp"
+#include "hal/robot_geometry.hpp"
 #include "slam/rbpf_options.hpp"
 
 namespace testbed::hal {
-
-/// What the odometry and the scan conversion need to know about the robot's body.
-struct RobotGeometry {
-  WheelGeometry wheels;
-  CameraMount camera;
-};
 
 enum class Backend { kNone, kSim, kOpenNi2, kKobuki, kReplay };
 const char* BackendName(Backend backend);
