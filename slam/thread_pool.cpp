@@ -1,22 +1,36 @@
 #include "slam/thread_pool.hpp"
 
 #include <stdexcept>
+#include <string>
 
 namespace testbed::slam {
 
 ThreadPool::ThreadPool(int threads) {
-  if (threads < 1) throw std::invalid_argument("ThreadPool: threads must be >= 1");
+  if (threads < 1 || threads > kMaxThreads) {
+    throw std::invalid_argument("ThreadPool: threads must be in [1, " +
+                                std::to_string(kMaxThreads) + "], got " + std::to_string(threads));
+  }
   workers_.reserve(static_cast<std::size_t>(threads - 1));
-  for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { WorkerLoop(); });
+  try {
+    for (int t = 1; t < threads; ++t) workers_.emplace_back([this] { WorkerLoop(); });
+  } catch (...) {
+    // Thread creation failed part-way (e.g. a memory or process limit): the workers already
+    // started wait on wake_, which must outlive them: stop and join them before unwinding.
+    StopWorkers();
+    throw;
+  }
 }
 
-ThreadPool::~ThreadPool() {
+ThreadPool::~ThreadPool() { StopWorkers(); }
+
+void ThreadPool::StopWorkers() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
   }
   wake_.notify_all();
   for (std::thread& w : workers_) w.join();
+  workers_.clear();
 }
 
 void ThreadPool::RunIndices() {

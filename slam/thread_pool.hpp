@@ -16,7 +16,11 @@ namespace testbed::slam {
 
 class ThreadPool {
  public:
-  /// `threads` >= 1: the calling thread plus threads - 1 workers.
+  static constexpr int kMaxThreads = 256;  ///< more is a typo, not a machine
+
+  /// `threads` in [1, kMaxThreads]: the calling thread plus threads - 1 workers (else
+  /// std::invalid_argument). When creating a worker fails, the ones started are joined and the
+  /// error (std::system_error) propagates: no thread is left waiting on a destroyed pool.
   explicit ThreadPool(int threads);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;
@@ -31,6 +35,7 @@ class ThreadPool {
  private:
   void WorkerLoop();
   void RunIndices();
+  void StopWorkers();
 
   std::vector<std::thread> workers_;
   std::mutex mutex_;

@@ -1,9 +1,14 @@
 #include "slam/thread_pool.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
+#include <system_error>
 #include <vector>
 
 namespace testbed::slam {
@@ -34,7 +39,40 @@ TEST(ThreadPool, RethrowsAnExceptionFromABody) {
   EXPECT_EQ(ran.load(), 25);
 }
 
-TEST(ThreadPool, RefusesZeroThreads) { EXPECT_THROW(ThreadPool(0), std::invalid_argument); }
+TEST(ThreadPool, RefusesZeroThreadsAndAbsurdCounts) {
+  EXPECT_THROW(ThreadPool(0), std::invalid_argument);
+  EXPECT_THROW(ThreadPool(ThreadPool::kMaxThreads + 1), std::invalid_argument);
+}
+
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
+// Under an address-space limit that leaves room for a few thread stacks only, creating the pool
+// fails part-way: the constructor joins the workers it started and throws (before the fix the
+// started workers outlived the pool: std::terminate or a deadlock). Runs in a child process, so
+// the limit stays there. (Sanitizers reserve terabytes of shadow memory: not under them.)
+TEST(ThreadPoolDeathTest, ThreadCreationFailingPartWayThrowsAndLeavesNoThread) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(
+      {
+        alarm(20);  // a deadlock (the bug) ends the child by SIGALRM: a failure, not a hang
+        rlimit limit{};
+        getrlimit(RLIMIT_AS, &limit);
+        // Current mappings plus about 64 MiB: 8 MiB default stacks run out after a few threads.
+        std::FILE* f = std::fopen("/proc/self/statm", "r");
+        unsigned long pages = 0;
+        if (!f || std::fscanf(f, "%lu", &pages) != 1) std::_Exit(2);
+        std::fclose(f);
+        limit.rlim_cur = pages * static_cast<unsigned long>(sysconf(_SC_PAGESIZE)) + (64ul << 20);
+        if (setrlimit(RLIMIT_AS, &limit) != 0) std::_Exit(3);
+        try {
+          ThreadPool pool(ThreadPool::kMaxThreads);
+          std::_Exit(4);  // the limit did not bite: the test proves nothing
+        } catch (const std::system_error&) {
+          std::_Exit(0);
+        }
+      },
+      ::testing::ExitedWithCode(0), "");
+}
+#endif
 
 }  // namespace
 }  // namespace testbed::slam
