@@ -79,6 +79,16 @@ TEST(CliErrors, ReplayUnknownOptionKeyIsNamed) {
   EXPECT_NE(zero.output.find("particles"), std::string::npos) << zero.output;
 }
 
+// A second --log (or a flag twice) is an error, not "the last one wins" (issue 13 finding 5).
+TEST(CliErrors, AnOptionGivenTwiceIsAnError) {
+  const Result r = RunTestbed("replay --log a.log --log b.log");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("--log given twice"), std::string::npos) << r.output;
+  const Result flag = RunTestbed("replay --log a.log --every-scan --every-scan");
+  EXPECT_EQ(flag.exit_code, 2);
+  EXPECT_NE(flag.output.find("--every-scan given twice"), std::string::npos) << flag.output;
+}
+
 TEST(CliErrors, CorruptNeedsOutAndAReadableLog) {
   Result r = RunTestbed("corrupt --log x.log");
   EXPECT_EQ(r.exit_code, 2);

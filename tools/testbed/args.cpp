@@ -62,6 +62,11 @@ bool Args::Parse(int argc, char** argv) {
       exit_code_ = 2;
       return false;
     }
+    if (!it->second.repeated && values_.count(name)) {
+      PrintError("--" + name + " given twice (it takes one value: which one was meant?)");
+      exit_code_ = 2;
+      return false;
+    }
     if (it->second.flag) {
       if (has_inline_value) {
         PrintError("--" + name + " takes no value");

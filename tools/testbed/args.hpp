@@ -1,5 +1,6 @@
 // A small command-line parser shared by every `testbed` subcommand: declare options, parse, read.
-// Errors (unknown option, missing value, bad number) are reported as "testbed CMD: ..." and make
+// Errors (unknown option, missing value, bad number, an option or flag given twice that does not
+// repeat) are reported as "testbed CMD: ..." and make
 // Parse() return false, so the subcommand exits non-zero.
 #pragma once
 
