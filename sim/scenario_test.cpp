@@ -85,6 +85,16 @@ TEST(ScenarioParse, UnknownKeysNameFileLineAndKey) {
   EXPECT_NE(e.find("key 'scale' only applies to an encoder_slip fault"), std::string::npos) << e;
 }
 
+// yaml-cpp accepts a repeated key and reads the first: an error, with the second's line.
+TEST(ScenarioParse, ARepeatedKeyIsAnError) {
+  std::string e = ParseError("scene: a.xml\nduration_s: 30\nduration_s: 60\n");
+  EXPECT_NE(e.find("bad.yaml:3:"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'duration_s' given twice"), std::string::npos) << e;
+  e = ParseError("scene: a.xml\nroute:\n  waypoints: [[0, 0]]\n  speed: 0.4\n  speed: 0.5\n");
+  EXPECT_NE(e.find("bad.yaml:5:"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'speed' given twice"), std::string::npos) << e;
+}
+
 TEST(ScenarioParse, BadValuesAreErrors) {
   EXPECT_NE(ParseError("duration_s: 3\n").find("missing required key 'scene'"), std::string::npos);
   EXPECT_NE(ParseError("scene: a.xml\nduration_s: soon\n").find("expects a number, got 'soon'"),

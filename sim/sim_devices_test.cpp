@@ -309,6 +309,8 @@ gyro: {noise_density: 0.001, integrate_angle: false}
     EXPECT_NE(error.find(expected), std::string::npos) << error;
   };
   fails("scene: a.xml\nsede: 3\n", "robots/sim.yaml:2: simulation: unknown key 'sede'");
+  fails("scene: a.xml\nseed: 3\nseed: 4\n",
+        "robots/sim.yaml:3: simulation: key 'seed' given twice");
   fails("scene: a.xml\ncamera:\n  widht: 3\n",
         "robots/sim.yaml:3: simulation camera: unknown key 'widht'");
   fails("scene: a.xml\ngyro: {noise_density: -1}\n", "key 'noise_density' must not be negative");

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace testbed::sim {
@@ -46,6 +47,16 @@ YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string whe
     : node_(node), file_(std::move(file)), where_(std::move(where)) {
   if (!node_.IsMap()) {
     error_ = YamlLocation(file_, node_) + where_ + ": expected a mapping of keys to values";
+    return;
+  }
+  // yaml-cpp keeps a repeated key and answers lookups with the first: which one the author meant
+  // is unknown, so it is an error (as in robot files).
+  std::set<std::string> keys;
+  for (const auto& item : node_) {
+    if (item.first.IsScalar() && !keys.insert(item.first.Scalar()).second) {
+      error_ = At(item.first) + where_ + ": key '" + item.first.Scalar() + "' given twice";
+      return;
+    }
   }
 }
 
