@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 #include <unordered_set>
 
 #include "slam/correlative_search.hpp"
@@ -87,6 +89,7 @@ struct RbpfSlam::Impl {
                o.search_range,      o.search_prior_weight,  o.search_recover_linear} {}
 
   void Initialise(const LaserScan& scan, const OdometryReading& odom);
+  void CheckExtent(const Pose2& odom) const;
   void Update(const LaserScan& scan, const OdometryDelta& u);
   void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
                       const Pose2* correction, std::int64_t stamp);
@@ -122,6 +125,7 @@ struct RbpfSlam::Impl {
   double best_disagreement = 0.0, best_score_fraction = 0.0;  // of the best, before resampling
   bool initialised = false;
   Pose2 update_odom;               // odometry of the last processed scan
+  Pose2 first_odom;                // odometry of the first scan: the centre of the allowed extent
   std::uint64_t update_index = 0;  // derives the random streams of each update
   int processed = 0;
   int resamplings = 0;
@@ -144,9 +148,27 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   disagreement.assign(static_cast<std::size_t>(n), 0.0);
   score_fraction.assign(static_cast<std::size_t>(n), 0.0);
   n_eff = n;
-  update_odom = odom.pose;
+  update_odom = first_odom = odom.pose;
   initialised = true;
   processed = 1;
+}
+
+void RbpfSlam::Impl::CheckExtent(const Pose2& odom) const {
+  auto text = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", v);
+    return std::string(buf);
+  };
+  const std::string pose = "(" + text(odom.x) + ", " + text(odom.y) + ", " + text(odom.theta) + ")";
+  if (!std::isfinite(odom.x) || !std::isfinite(odom.y) || !std::isfinite(odom.theta))
+    throw std::out_of_range("RbpfSlam: odometry pose " + pose + " is not finite");
+  const Pose2 origin = initialised ? first_odom : odom;
+  const double half = 0.5 * options.max_map_extent;
+  if (std::abs(odom.x - origin.x) > half || std::abs(odom.y - origin.y) > half) {
+    throw std::out_of_range("RbpfSlam: odometry pose " + pose + " lies more than " + text(half) +
+                            " m from the first scan's (max_map_extent " +
+                            text(options.max_map_extent) + " m): a corrupt odometry jump?");
+  }
 }
 
 bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDelta& u,
@@ -348,6 +370,7 @@ RbpfSlam::~RbpfSlam() = default;
 
 bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
   Impl& m = *impl_;
+  m.CheckExtent(odom.pose);
   if (!m.gate.Accept(odom.pose)) return false;
   if (!m.initialised) {
     m.Initialise(scan, odom);

@@ -69,7 +69,8 @@ class RbpfSlam {
   /// Processes one scan with the odometry at the scan's time. The first call initialises the
   /// filter. Returns true if the filter was updated, false if the scan was skipped because the
   /// robot has not moved linear_update / angular_update since the last update (unless
-  /// options.update_every_scan).
+  /// options.update_every_scan). Throws std::out_of_range when the odometry pose is not finite or
+  /// lies beyond max_map_extent / 2 of the first scan's in x or y (nothing is changed then).
   bool AddScan(const LaserScan& scan, const OdometryReading& odom);
   /// Whether AddScan would process a scan with odometry pose `odometry` now (slam::UpdateGate):
   /// a caller may skip producing the ranges of the scans it would not.

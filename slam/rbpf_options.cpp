@@ -60,6 +60,7 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
   } positive[] = {{"motion_min_sigma_rot", o.motion_min_sigma_rot},
                   {"motion_min_sigma_trans", o.motion_min_sigma_trans},
                   {"resolution", o.resolution},
+                  {"max_map_extent", o.max_map_extent},
                   {"max_range", o.max_range},
                   {"max_usable_range", o.max_usable_range},
                   {"log_odds_occupied", o.log_odds_occupied},

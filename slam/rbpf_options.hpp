@@ -15,6 +15,11 @@ struct RbpfOptions {
   double linear_update = 1.0;      ///< metres travelled before the next update (GMapping default)
   double angular_update = 0.5;     ///< radians turned before the next update (GMapping default)
   bool update_every_scan = false;  ///< ignore the two distances above and process every scan
+  /// Metres: odometry poses must lie within +-max_map_extent / 2 of the first in x and y (the map's
+  /// memory grows with its bounding box: a corrupt odometry jump of kilometres would take
+  /// gigabytes); AddScan throws std::out_of_range beyond, and on a non-finite pose. A building is
+  /// a few hundred metres.
+  double max_map_extent = 1000.0;
   // --- odometry motion model, eq. (1)-(4). Standard deviations:
   //     sigma_rot = rot_from_rot |rot| + rot_from_trans |trans|,
   //     sigma_trans = trans_from_trans |trans| + trans_from_rot (|rot1| + |rot2|).

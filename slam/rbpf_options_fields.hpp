@@ -16,6 +16,7 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("particles", o.particles);
   visit("resample_threshold", o.resample_threshold);
   visit("linear_update", o.linear_update);
+  visit("max_map_extent", o.max_map_extent);
   visit("angular_update", o.angular_update);
   visit("update_every_scan", o.update_every_scan);
   visit("alpha_rot_from_rot", o.alpha_rot_from_rot);

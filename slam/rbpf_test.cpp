@@ -98,6 +98,31 @@ TEST(RbpfSlam, SkipsScansUntilTheRobotHasMovedEnough) {
   EXPECT_EQ(static_cast<int>(slam.BestTrajectory().size()), updated);
 }
 
+// A corrupt odometry jump (1e9 m, or NaN) is refused with a message naming the pose and the bound,
+// before any cell coordinate is computed; the filter is unchanged and takes the next good scan.
+TEST(RbpfSlam, RefusesOdometryBeyondTheMapExtent) {
+  const SyntheticRun run = MakeSyntheticRun(3, 2);
+  RbpfSlam slam(EveryScan(4), 1, 1);
+  ASSERT_TRUE(slam.AddScan(run.scans[0], run.odometry[0]));
+  OdometryReading jump = run.odometry[1];
+  jump.pose.x += 1e9;
+  try {
+    slam.AddScan(run.scans[1], jump);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::out_of_range& e) {
+    EXPECT_NE(std::string(e.what()).find("max_map_extent 1000 m"), std::string::npos) << e.what();
+  }
+  OdometryReading nan = run.odometry[1];
+  nan.pose.y = std::nan("");
+  EXPECT_THROW(slam.AddScan(run.scans[1], nan), std::out_of_range);
+  EXPECT_EQ(slam.ProcessedScans(), 1);
+  EXPECT_TRUE(slam.AddScan(run.scans[1], run.odometry[1]));
+  EXPECT_EQ(slam.ProcessedScans(), 2);
+  RbpfOptions bad = EveryScan(4);
+  bad.max_map_extent = 0.0;
+  EXPECT_THROW(RbpfSlam(bad, 1, 1), std::invalid_argument);
+}
+
 TEST(RbpfSlam, RejectsImpossibleOptions) {
   RbpfOptions o;
   o.particles = 0;
