@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "slam/tiled_grid.hpp"
 
@@ -76,6 +77,10 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
                   {"proposal_step_angular", o.proposal_step_angular}};
   for (const auto& f : positive) {
     if (!finite_positive(f.value)) return Bad(f.name, "> 0", f.value);
+  }
+  if (o.max_usable_range > o.max_range) {
+    return "max_usable_range must be <= max_range (" + std::to_string(o.max_range) + "), got " +
+           std::to_string(o.max_usable_range);
   }
   // The grid stores log-odds in fixed point up to kMaxLogOddsQ (slam/tiled_grid.hpp).
   constexpr double kMaxLogOdds = kMaxLogOddsQ / kLogOddsScale;

@@ -119,6 +119,9 @@ TEST(RbpfSlam, RefusesOdometryBeyondTheMapExtent) {
   EXPECT_TRUE(slam.AddScan(run.scans[1], run.odometry[1]));
   EXPECT_EQ(slam.ProcessedScans(), 2);
   RbpfOptions bad = EveryScan(4);
+  bad.max_usable_range = bad.max_range + 1.0;  // issue 13 finding 5: was accepted
+  EXPECT_NE(RbpfOptionsError(bad).find("max_usable_range must be <= max_range"), std::string::npos);
+  bad = EveryScan(4);
   bad.max_map_extent = 0.0;
   EXPECT_THROW(RbpfSlam(bad, 1, 1), std::invalid_argument);
 }
