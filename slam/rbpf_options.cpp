@@ -22,7 +22,10 @@ std::string Bad(const char* name, const char* expected, T value) {
 std::string RbpfOptionsError(const RbpfOptions& o) {
   auto finite_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
   auto finite_non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  if (o.particles < 1) return Bad("particles", ">= 1", o.particles);
+  // Bounds that keep a typo from allocating without end (issue 13): each particle holds a map.
+  if (o.particles < 1 || o.particles > 10000) return Bad("particles", "in [1, 10000]", o.particles);
+  if (!(o.resolution >= 0.001 && o.resolution <= 10.0))
+    return Bad("resolution", "in [0.001, 10] metres", o.resolution);
   if (!(o.resample_threshold >= 0.0 && o.resample_threshold <= 1.0))
     return Bad("resample_threshold", "in [0, 1]", o.resample_threshold);
   if (!finite_non_negative(o.linear_update)) return Bad("linear_update", ">= 0", o.linear_update);

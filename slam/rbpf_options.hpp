@@ -9,7 +9,7 @@ namespace testbed::slam {
 
 struct RbpfOptions {
   // --- filter ---
-  int particles = 30;               ///< N, >= 1
+  int particles = 30;               ///< N, in [1, 10000]
   double resample_threshold = 0.5;  ///< resample when N_eff < threshold * N (eq. (19)), in [0, 1]
   // --- update policy ---
   double linear_update = 1.0;      ///< metres travelled before the next update (GMapping default)
@@ -34,7 +34,7 @@ struct RbpfOptions {
   double motion_min_sigma_rot = 0.002;    ///< radians: floor of each rotation sigma
   double motion_min_sigma_trans = 0.005;  ///< metres: floor of the translation sigma
   // --- map, eq. (21)-(26) ---
-  double resolution = 0.05;        ///< metres per cell
+  double resolution = 0.05;        ///< metres per cell, in [0.001, 10]
   double max_range = 80.0;         ///< metres: finite returns beyond are ignored
   double max_usable_range = 30.0;  ///< metres: longer beams and no-returns clear free space to here
   /// Metres: no-returns clear free space only this far (0 = max_usable_range). Indoors a

@@ -124,6 +124,14 @@ TEST(RbpfSlam, RefusesOdometryBeyondTheMapExtent) {
   bad = EveryScan(4);
   bad.max_map_extent = 0.0;
   EXPECT_THROW(RbpfSlam(bad, 1, 1), std::invalid_argument);
+  bad = EveryScan(1000000);  // 7.7 GB before failing, as issue 13 measured
+  EXPECT_NE(RbpfOptionsError(bad).find("particles must be in [1, 10000]"), std::string::npos);
+  bad = EveryScan(4);
+  bad.resolution = 1e-300;  // TiledGrid::Grow spun forever
+  EXPECT_NE(RbpfOptionsError(bad).find("resolution must be in [0.001, 10]"), std::string::npos);
+  bad = EveryScan(4);
+  bad.max_map_extent = 0.0;
+  EXPECT_THROW(RbpfSlam(bad, 1, 1), std::invalid_argument);
 }
 
 TEST(RbpfSlam, RejectsImpossibleOptions) {
