@@ -48,13 +48,12 @@ bool DeviceScanSource::MirrorAccepts(const slam::Pose2& pose, bool commit) {
   UpdateMirror& m = mirror_;
   if (!commit) return m.gate.WouldAccept(pose);
   if (m.gate.started()) {
-    const slam::Pose2 step = slam::Between(m.last, pose);
+    const slam::Pose2 step = slam::Between(m.gate.last(), pose);
     m.step_linear[1] = m.step_linear[0];
     m.step_linear[0] = std::hypot(step.x, step.y);
     m.step_angular[1] = m.step_angular[0];
     m.step_angular[0] = std::abs(step.theta);
   }
-  m.last = pose;
   const bool accepts = m.gate.Accept(pose);
   if (accepts) m.held = false;
   return accepts;

@@ -86,8 +86,7 @@ class DeviceScanSource : public ScanSource {
   struct UpdateMirror {
     bool enabled = false;        // SetUpdatePolicy with distances (not update_every_scan)
     bool camera_stamps = false;  // the camera reports image-less reads' stamps (LastStampNs)
-    slam::UpdateGate gate{0.0, 0.0, true};
-    slam::Pose2 last;  // odometry of the last scan handed out
+    slam::UpdateGate gate{0.0, 0.0, true};  // its last() is the last scan handed out
     // |step| to the last two scans handed out, newest first: frame and encoder rates beat (30 vs
     // 50 Hz: a frame step spans one or two encoder intervals), so the larger one extrapolates.
     double step_linear[2] = {0.0, 0.0}, step_angular[2] = {0.0, 0.0};

@@ -115,14 +115,8 @@ struct RbpfSlam::Impl {
   std::vector<char> fell_back;         // per particle, last update used the motion model
   std::vector<double> disagreement;    // per particle, Mahalanobis distance to the prediction
   std::vector<double> score_fraction;  // per particle, match score per matched return
-  UpdateReport report;
-  double search_average = 0.0;   // moving average of the search's score per return
-  double search_fraction = 0.0;  // this update's
-  double search_judged = 0.0;    // the average this update was judged against
-  bool recovery_searched = false, recovered = false;  // this update's
-  double recovery_fraction = 0.0;                     // this update's
-  int recoveries = 0;
-  double best_disagreement = 0.0, best_score_fraction = 0.0;  // of the best, before resampling
+  UpdateReport report;          // of the last update; SearchCorrection fills its search figures
+  double search_average = 0.0;  // moving average of the search's score per return
   bool initialised = false;
   Pose2 update_odom;               // odometry of the last processed scan
   Pose2 first_odom;                // odometry of the first scan: the centre of the allowed extent
@@ -154,49 +148,46 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
 }
 
 void RbpfSlam::Impl::CheckExtent(const Pose2& odom) const {
+  const bool finite = std::isfinite(odom.x) && std::isfinite(odom.y) && std::isfinite(odom.theta);
+  const Pose2 origin = initialised ? first_odom : odom;
+  const double half = 0.5 * options.max_map_extent;
+  if (finite && std::abs(odom.x - origin.x) <= half && std::abs(odom.y - origin.y) <= half) return;
+  // Every scan passes here: the message is built only for the one refused.
   auto text = [](double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.6g", v);
     return std::string(buf);
   };
   const std::string pose = "(" + text(odom.x) + ", " + text(odom.y) + ", " + text(odom.theta) + ")";
-  if (!std::isfinite(odom.x) || !std::isfinite(odom.y) || !std::isfinite(odom.theta))
-    throw std::out_of_range("RbpfSlam: odometry pose " + pose + " is not finite");
-  const Pose2 origin = initialised ? first_odom : odom;
-  const double half = 0.5 * options.max_map_extent;
-  if (std::abs(odom.x - origin.x) > half || std::abs(odom.y - origin.y) > half) {
-    throw std::out_of_range("RbpfSlam: odometry pose " + pose + " lies more than " + text(half) +
-                            " m from the first scan's (max_map_extent " +
-                            text(options.max_map_extent) + " m): a corrupt odometry jump?");
-  }
+  if (!finite) throw std::out_of_range("RbpfSlam: odometry pose " + pose + " is not finite");
+  throw std::out_of_range("RbpfSlam: odometry pose " + pose + " lies more than " + text(half) +
+                          " m from the first scan's (max_map_extent " +
+                          text(options.max_map_extent) + " m): a corrupt odometry jump?");
 }
 
 bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDelta& u,
                                       Pose2* correction) {
-  search_fraction = recovery_fraction = 0.0;
-  recovery_searched = recovered = false;
   if (search.kernel_sigma <= 0.0 || scan.match_points.empty()) return false;
   const Particle& ref = particles[static_cast<std::size_t>(best)];
   const MotionPrior prior = motion.Prior(ref.pose, u);
   const Eigen::Matrix3d cov = motion.RelativeCovariance(u);
   SearchResult r =
       SearchMotionCorrection(ref.map, threshold_q, ref.pose, prior, cov, scan.match_points, search);
-  search_fraction = r.score_fraction;
+  report.search_score_fraction = r.score_fraction;
   // Lost: the map explains far less of this scan at the best pose of the step's window than it
   // explained of the scans before. Search every heading and a wider area; take that pose only
   // where it explains as much of the scan as a normal update does.
-  search_judged = search_average;
+  report.search_score_average = search_average;
   const double floor = options.search_recover_ratio * search_average;
   if (floor > 0.0 && r.score_fraction < floor) {
-    recovery_searched = true;
+    report.recovery_searched = true;
     const SearchResult wide = SearchMotionCorrection(ref.map, threshold_q, ref.pose, prior, cov,
                                                      scan.match_points, search, true);
-    recovery_fraction = wide.score_fraction;
+    report.recovery_score_fraction = wide.score_fraction;
     if (wide.score_fraction >= options.search_recover_accept * search_average &&
         wide.score_fraction > r.score_fraction) {
       r = wide;
-      recovered = true;
-      ++recoveries;
+      report.recovered = true;
     }
   }
   *correction = r.correction;
@@ -274,8 +265,9 @@ void RbpfSlam::Impl::NormaliseAndResample() {
   weights = NormalizeLogWeights(log_w);        // eq. (18)
   n_eff = slam::EffectiveSampleSize(weights);  // eq. (19)
   best = static_cast<int>(std::max_element(weights.begin(), weights.end()) - weights.begin());
-  best_disagreement = disagreement[static_cast<std::size_t>(best)];
-  best_score_fraction = score_fraction[static_cast<std::size_t>(best)];
+  // Report: the best particle's own figures, before resampling moves it.
+  report.odometry_disagreement_sigma = disagreement[static_cast<std::size_t>(best)];
+  report.match_score_fraction = score_fraction[static_cast<std::size_t>(best)];
   for (int i = 0; i < n; ++i) {
     particles[static_cast<std::size_t>(i)].log_weight =
         std::log(weights[static_cast<std::size_t>(i)]);
@@ -306,6 +298,7 @@ void RbpfSlam::Impl::NormaliseAndResample() {
   weights.assign(particles.size(), 1.0 / n);
   best = new_best;  // the best particle has weight >= 1/N, so it has at least one copy
   ++resamplings;
+  report.resampled = true;
 }
 
 double RbpfSlam::Impl::HeadingSweep(const OdometryDelta& u) const {
@@ -323,6 +316,7 @@ double RbpfSlam::Impl::HeadingSweep(const OdometryDelta& u) const {
 
 void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   const PreparedScan prepared = PrepareScan(scan, prepare);
+  report = UpdateReport{};
   const int n = static_cast<int>(particles.size());
   const double sweep = HeadingSweep(u);
   Pose2 correction;
@@ -333,14 +327,11 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   int fell = 0;
   for (char f : fell_back) fell += f;
   fallbacks += fell;
-  const int resamplings_before = resamplings;
   NormaliseAndResample();
-  // Report: weights are normalised now, and the best particle's own figures were taken before
-  // resampling moved it (NormaliseAndResample).
-  report = UpdateReport{};
+  // Report (the search, the best particle's figures and resampling are in already): the weights
+  // are normalised now.
   report.stamp_ns = scan.stamp_ns;
   report.n_eff = n_eff;
-  report.resampled = resamplings != resamplings_before;
   report.fallbacks = fell;
   const Pose2 mean = WeightedMean();
   double var_xy = 0.0, var_theta = 0.0;
@@ -352,13 +343,6 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   }
   report.spread_xy = std::sqrt(var_xy);
   report.spread_theta = std::sqrt(var_theta);
-  report.odometry_disagreement_sigma = best_disagreement;
-  report.match_score_fraction = best_score_fraction;
-  report.search_score_fraction = search_fraction;
-  report.search_score_average = search_judged;
-  report.recovery_searched = recovery_searched;
-  report.recovered = recovered;
-  report.recovery_score_fraction = recovery_fraction;
   ++update_index;
   ++processed;
 }

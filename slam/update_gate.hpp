@@ -4,7 +4,7 @@
 // (the mapping loop, to read those camera frames without their images; the benchmark's spacing).
 #pragma once
 
-#include <limits>
+#include <cmath>
 
 #include "slam/pose2.hpp"
 
@@ -48,6 +48,7 @@ class UpdateGate {
   }
 
   bool started() const { return started_; }
+  const Pose2& last() const { return last_; }      ///< odometry of the last scan recorded
   double travelled() const { return travelled_; }  ///< metres since the last processed scan
   double turned() const { return turned_; }        ///< radians since the last processed scan
 
@@ -61,9 +62,8 @@ class UpdateGate {
     return every_scan_ || !(travelled < linear_ && turned < angular_);
   }
 
-  double linear_ = std::numeric_limits<double>::infinity();
-  double angular_ = std::numeric_limits<double>::infinity();
-  bool every_scan_ = false;
+  double linear_, angular_;
+  bool every_scan_;
   bool started_ = false;
   Pose2 last_;
   double travelled_ = 0.0, turned_ = 0.0;
