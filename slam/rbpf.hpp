@@ -48,9 +48,8 @@ struct UpdateReport {
   double spread_xy = 0.0;
   double spread_theta = 0.0;
   int fallbacks = 0;  ///< particles that used the motion model (poor match) this update
-  /// The wide search's fine score per return at its best pose, in [0, 1] (0 when it did not run),
-  /// and the moving average of the previous updates' it is judged against (both 0 when it did not
-  /// run).
+  /// The wide search's fine score per return at its best pose, in [0, 1], and the moving average
+  /// of the previous updates' it is judged against; both 0 when the search did not run.
   double search_score_fraction = 0.0;
   double search_score_average = 0.0;
   bool recovery_searched = false;        ///< the search scored too low: the whole-circle search ran
