@@ -14,6 +14,7 @@ target_sources(testbed_hal PRIVATE
   mapping_loop.cpp
   recording.cpp
   recording_codec.cpp
+  pose_interpolation.cpp
   replay_devices.cpp
   robot_config.cpp
 )

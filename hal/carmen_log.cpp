@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "hal/atomic_file.hpp"
-#include "hal/replay_devices.hpp"  // InterpolatePose
+#include "hal/pose_interpolation.hpp"
 #include "hal/text_number.hpp"
 
 namespace testbed::hal {

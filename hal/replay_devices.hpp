@@ -18,6 +18,7 @@
 #include "hal/carmen_log.hpp"
 #include "hal/devices.hpp"
 #include "hal/mapping_loop.hpp"
+#include "hal/pose_interpolation.hpp"
 #include "hal/recording.hpp"
 
 namespace testbed::hal {
@@ -78,10 +79,5 @@ class CarmenScanSource : public ScanSource {
   std::size_t next_ = 0;
   std::vector<slam::StampedPose> ground_truth_;
 };
-
-/// The pose of `poses` (sorted by stamp) at `stamp_ns`: exact, else linear between the two around
-/// it when at most `max_gap_ns` apart. False otherwise.
-bool InterpolatePose(const std::vector<slam::StampedPose>& poses, std::int64_t stamp_ns,
-                     std::int64_t max_gap_ns, slam::Pose2* pose);
 
 }  // namespace testbed::hal
