@@ -119,8 +119,7 @@ CorrelativeResult SearchLevel(const TiledGrid& map, int threshold_q,
 
 }  // namespace
 
-SearchResult SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2& previous,
-                                    const MotionPrior& prior,
+SearchResult SearchMotionCorrection(const TiledGrid& map, int threshold_q, const MotionPrior& prior,
                                     const Eigen::Matrix3d& step_covariance,
                                     const std::vector<MatchPoint>& match_points,
                                     const SearchOptions& options, bool whole_circle) {
@@ -181,7 +180,7 @@ SearchResult SearchMotionCorrection(const TiledGrid& map, int threshold_q, const
   const CorrelativeResult r2 = SearchLevel(map, threshold_q, points, far, r1.pose, fine,
                                            options.kernel_sigma, 1, prior, options.prior_weight);
   result.evaluated += r1.evaluated + r2.evaluated;
-  result.correction = Between(previous, r2.pose);
+  result.correction = Between(prior.Previous(), r2.pose);
   const double prior_part =
       options.prior_weight > 0.0 ? options.prior_weight * prior.LogLikelihood(r2.pose) : 0.0;
   result.score_fraction = (r2.objective - prior_part) / static_cast<double>(points.size());

@@ -69,7 +69,7 @@ struct SearchOptions {
 };
 
 struct SearchResult {
-  Pose2 correction;  ///< the best pose as a motion from `previous` (frame of `previous`)
+  Pose2 correction;  ///< the best pose as a motion from prior.Previous() (in its frame)
   /// Fine field score per return searched at that pose, in [0, 1]: how much of the scan the map
   /// explains there (1: every return on an obstacle cell's centre).
   double score_fraction = 0.0;
@@ -77,15 +77,14 @@ struct SearchResult {
 };
 
 /// Eq. (11) over a wide window, coarse to fine: level 1 searches the window the step's motion
-/// covariance `step_covariance` (relative pose, frame of `previous`) gives, on a field of cells of
-/// twice `map`'s size and twice the kernel; level 2 searches one coarse step around its best at the
-/// map's resolution. With `whole_circle`, a level 0 first searches every heading and
+/// covariance `step_covariance` (relative pose, frame of prior.Previous()) gives, on a field of
+/// cells of twice `map`'s size and twice the kernel; level 2 searches one coarse step around its
+/// best at the map's resolution. With `whole_circle`, a level 0 first searches every heading and
 /// +-recover_linear in x and y on a field of four times the cell size and kernel, and level 1
 /// searches one level-0 step around its best: the search of a filter that has lost its heading.
-/// The result's correction is a motion from `previous` (map frame of `map`) that any particle can
-/// apply to its own previous pose.
-SearchResult SearchMotionCorrection(const TiledGrid& map, int threshold_q, const Pose2& previous,
-                                    const MotionPrior& prior,
+/// The result's correction is a motion from prior.Previous() (map frame of `map`) that any
+/// particle can apply to its own previous pose.
+SearchResult SearchMotionCorrection(const TiledGrid& map, int threshold_q, const MotionPrior& prior,
                                     const Eigen::Matrix3d& step_covariance,
                                     const std::vector<MatchPoint>& match_points,
                                     const SearchOptions& options, bool whole_circle = false);

@@ -73,8 +73,8 @@ TEST(SearchMotionCorrection, RecoversAnOffsetBeyondTheClimbsReach) {
   cov.diagonal() << 0.2 * 0.2, 0.2 * 0.2, 0.15 * 0.15;  // 3 sigma: 0.6 m, 0.45 rad
   const MotionPrior prior(previous, relative, cov);
   SearchOptions options;
-  const Pose2 correction = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior,
-                                                  cov, c.scan.match_points, options)
+  const Pose2 correction = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), prior, cov,
+                                                  c.scan.match_points, options)
                                .correction;
   const Pose2 found = Compose(previous, correction);
   EXPECT_NEAR(found.x, truth.x, kResolution);
@@ -97,10 +97,9 @@ TEST(SearchMotionCorrection, StaysInsideItsWindow) {
   cov.diagonal() << 0.01 * 0.01, 0.01 * 0.01, 0.01 * 0.01;
   const MotionPrior prior(previous, Between(previous, odometry_end), cov);
   SearchOptions options;  // window clamped to its minimum: 0.1 m, 0.1 rad (plus one coarse step)
-  const Pose2 found =
-      Compose(previous, SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior, cov,
-                                               c.scan.match_points, options)
-                            .correction);
+  const Pose2 found = Compose(previous, SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), prior,
+                                                               cov, c.scan.match_points, options)
+                                            .correction);
   EXPECT_LE(std::abs(found.x - odometry_end.x), options.min_linear + 2 * kResolution + 1e-9);
   EXPECT_LE(std::abs(found.y - odometry_end.y), options.min_linear + 2 * kResolution + 1e-9);
   EXPECT_LE(std::abs(NormalizeAngle(found.theta - odometry_end.theta)), options.min_angular + 0.05);
@@ -118,10 +117,10 @@ TEST(SearchMotionCorrection, TheWholeCircleFindsALostHeading) {
   cov.diagonal() << 0.1 * 0.1, 0.1 * 0.1, 0.8 * 0.8;
   const MotionPrior prior(previous, Between(previous, odometry_end), cov);
   SearchOptions options;
-  const SearchResult normal = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior,
-                                                     cov, c.scan.match_points, options);
-  const SearchResult wide = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), previous, prior,
-                                                   cov, c.scan.match_points, options, true);
+  const SearchResult normal = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), prior, cov,
+                                                     c.scan.match_points, options);
+  const SearchResult wide = SearchMotionCorrection(c.grid, QuantiseLogOdds(-2.5), prior, cov,
+                                                   c.scan.match_points, options, true);
   const Pose2 lost = Compose(previous, normal.correction);
   EXPECT_GT(std::abs(NormalizeAngle(lost.theta - truth.theta)), 0.5);
   const Pose2 found = Compose(previous, wide.correction);

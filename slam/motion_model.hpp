@@ -52,6 +52,8 @@ class MotionPrior {
   double LogLikelihood(const Pose2& x) const;
   /// The noise-free prediction x_(k-1) * u (map frame).
   Pose2 Mean() const { return Compose(previous_, expected_); }
+  /// x_(k-1), the pose the motion starts from (map frame).
+  const Pose2& Previous() const { return previous_; }
   /// Standard deviation of the heading, radians.
   double HeadingSigma() const { return heading_sigma_; }
 

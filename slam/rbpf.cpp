@@ -172,7 +172,7 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
   const MotionPrior prior = motion.Prior(ref.pose, u);
   const Eigen::Matrix3d cov = motion.RelativeCovariance(u);
   SearchResult r =
-      SearchMotionCorrection(ref.map, threshold_q, ref.pose, prior, cov, scan.match_points, search);
+      SearchMotionCorrection(ref.map, threshold_q, prior, cov, scan.match_points, search);
   report.search_score_fraction = r.score_fraction;
   // Lost: the map explains far less of this scan at the best pose of the step's window than it
   // explained of the scans before. Search every heading and a wider area; take that pose only
@@ -181,8 +181,8 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
   const double floor = options.search_recover_ratio * search_average;
   if (floor > 0.0 && r.score_fraction < floor) {
     report.recovery_searched = true;
-    const SearchResult wide = SearchMotionCorrection(ref.map, threshold_q, ref.pose, prior, cov,
-                                                     scan.match_points, search, true);
+    const SearchResult wide =
+        SearchMotionCorrection(ref.map, threshold_q, prior, cov, scan.match_points, search, true);
     report.recovery_score_fraction = wide.score_fraction;
     if (wide.score_fraction >= options.search_recover_accept * search_average &&
         wide.score_fraction > r.score_fraction) {
