@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -258,8 +259,7 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
     if (key.find('.') == std::string::npos) key = "slam." + key;
     ConfigEntry e{key, o.substr(eq + 1), "--set", 0, ""};
     if (key.rfind("sim.", 0) == 0) {
-      // Into the simulation's node, creating sections on the way; relative paths are then relative
-      // to the robot file's folder (the node has one anchor).
+      // Into the simulation's node, creating sections on the way.
       if (!c.has_sim) {
         c.has_sim = true;
         c.sim = YAML::Node(YAML::NodeType::Map);
@@ -277,7 +277,13 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
           node[parts[i]] = YAML::Node(YAML::NodeType::Map);
         node.reset(node[parts[i]]);
       }
-      node[parts.back()] = e.value;
+      // Paths given on the command line are the user's: relative to the working directory.
+      const std::string& name = parts.back();
+      const bool path_key =
+          parts.size() == 1 && (name == "scene" || name == "scenario" || name == "profile");
+      node[name] = path_key && !e.value.empty()
+                       ? std::filesystem::absolute(e.value).lexically_normal().string()
+                       : e.value;
       e.value = "<section>";
       e.key = "sim";
     }

@@ -24,8 +24,7 @@
 // (tools/testbed/robot_factory.cpp) rejects the ones it does not know. Everything else unknown,
 // duplicated, missing or impossible is an error "FILE:LINE: key 'section.key': what was expected".
 // Relative paths in a file are relative to the file's folder; in a `--set` override, to the working
-// directory (but `--set sim.*` values join the sim section, whose paths are relative to the robot
-// file's folder).
+// directory (`--set sim.scene=`, `sim.scenario=`, `sim.profile=` too).
 #pragma once
 
 #include <yaml-cpp/yaml.h>

@@ -1,5 +1,7 @@
 #include "hal/trajectory_io.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -15,6 +17,23 @@ std::string FormatTrajectory(const std::vector<slam::StampedPose>& poses) {
            FormatDouble(p.pose.y) + ' ' + FormatDouble(p.pose.theta) + '\n';
   }
   return out;
+}
+
+std::string FormatTrajectoryTum(const std::vector<slam::StampedPose>& poses) {
+  std::string out = "# timestamp tx ty tz qx qy qz qw\n";
+  char line[160];
+  for (const slam::StampedPose& p : poses) {
+    // A rotation by theta about +z: q = (cos(theta / 2), 0, 0, sin(theta / 2)), written x y z w.
+    std::snprintf(line, sizeof(line), " %.9f %.9f 0 0 0 %.9f %.9f\n", p.pose.x, p.pose.y,
+                  std::sin(0.5 * p.pose.theta), std::cos(0.5 * p.pose.theta));
+    out += FormatNsAsSeconds(p.stamp_ns) + line;
+  }
+  return out;
+}
+
+bool WriteTrajectoryTum(const std::string& path, const std::vector<slam::StampedPose>& poses,
+                        std::string* error) {
+  return WriteFileAtomically(path, FormatTrajectoryTum(poses), error);
 }
 
 bool WriteTrajectory(const std::string& path, const std::vector<slam::StampedPose>& poses,

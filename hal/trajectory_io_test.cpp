@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "hal/atomic_file.hpp"
 
 namespace testbed::hal {
@@ -31,3 +33,14 @@ TEST(TrajectoryIo, RoundTripsExactlyAndReportsBadLines) {
 
 }  // namespace
 }  // namespace testbed::hal
+
+TEST(TrajectoryIo, TumLinesCarryTheHeadingAsAQuaternionAboutZ) {
+  // theta = pi/2: q = (w, z) = (cos(pi/4), sin(pi/4)) = (0.707106781, 0.707106781); theta = -pi:
+  // (w, z) = (0, -1). Stamps exact, in seconds (FormatNsAsSeconds).
+  const std::string text = testbed::hal::FormatTrajectoryTum(
+      {{1'500'000'000, {1.25, -2.0, M_PI / 2}}, {2'000'000'001, {0.0, 0.0, -M_PI}}});
+  EXPECT_EQ(text,
+            "# timestamp tx ty tz qx qy qz qw\n"
+            "1.5 1.250000000 -2.000000000 0 0 0 0.707106781 0.707106781\n"
+            "2.000000001 0.000000000 0.000000000 0 0 0 -1.000000000 0.000000000\n");
+}

@@ -12,7 +12,7 @@ gyro:
 sim:
   scenario: ../scenarios/restaurant_loop.yaml
   profile: ../models/profiles/kobuki.yaml
-  seed: 1
+  errors: realistic  # sim/error_presets.hpp; the seed derives from --seed
   realtime: true
 scan:
   mode: band

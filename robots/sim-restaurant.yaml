@@ -10,13 +10,10 @@ sim:
   # Paths are relative to this file's folder. The scenario names its scene (scenes/restaurant.xml),
   # the route, the people walking and the faults; see sim/sim_config.hpp for every key.
   scenario: ../scenarios/restaurant_loop.yaml
-  seed: 1
-  # Sensor errors of a real base (the simulated ones are exact by default): wheels 0.5 % off their
-  # nominal radius, an effective track 2 % wider than nominal, 1 % tick noise; a gyro with
-  # 0.1 deg/s/sqrt(Hz) noise, a 0.05 deg/s bias that wanders, and a 0.5 % scale error.
-  encoders: {left_radius_scale: 1.005, right_radius_scale: 0.995, track_scale: 1.02,
-             tick_noise_fraction: 0.01}
-  gyro: {noise_density: 0.0017, initial_bias: 0.0009, bias_walk: 0.0002, scale_error: 0.005}
+  # The simulation's seed derives from `testbed map --seed` / `testbed run --seed` (set sim.seed
+  # to pin it). Sensor errors of a real base and Xtion (sim/error_presets.hpp: the figures and
+  # where they come from); `--set sim.errors=harsh` or `ideal` to change them.
+  errors: realistic
 scan:
   mode: band          # every pixel between 5 cm and 1.2 m above the floor: table tops, chair seats
   beams: 160          # over the Xtion's 58 degrees: 0.37 degree a beam

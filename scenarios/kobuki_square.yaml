@@ -1,5 +1,6 @@
 # The Kobuki-like profile driving a 3 m square on the empty floor twice (odometry calibration run).
 scene: ../scenes/empty.xml
+robot: ../robots/sim-restaurant.yaml   # what `testbed run` maps it with (--robot to change)
 profile: ../models/profiles/kobuki.yaml
 start: {x: 0, y: 0, yaw_deg: 0}
 route:

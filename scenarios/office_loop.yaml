@@ -1,6 +1,7 @@
 # Around the office's open-plan desk block (about 30 m), past the meeting room and the kitchenette,
 # and on to close the loop; one person walking by the kitchenette.
 scene: ../scenes/office.xml
+robot: ../robots/sim-restaurant.yaml   # what `testbed run` maps it with (--robot to change)
 start: {x: -7.7, y: -1.0, yaw_deg: 0}
 route:
   speed: 0.45

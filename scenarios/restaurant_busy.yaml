@@ -2,6 +2,7 @@
 # wall, the free chair pushed next to the robot's lane after 45 s, 1.5 s of dropped camera frames and
 # 3 s of left-encoder slip (the encoder registers 70 % of the wheel's travel).
 scene: ../scenes/restaurant.xml
+robot: ../robots/sim-restaurant.yaml   # what `testbed run` maps it with (--robot to change)
 profile: ../models/profiles/default.yaml
 start: {x: -6.6, y: -1.65, yaw_deg: 0}
 route:

@@ -2,6 +2,7 @@
 # the loop closes with overlap: about 32 m in about 100 s of simulated time. Static scene (no people,
 # no faults): the default headless mapping run.
 scene: ../scenes/restaurant.xml
+robot: ../robots/sim-restaurant.yaml   # what `testbed run` maps it with (--robot to change)
 profile: ../models/profiles/default.yaml
 start: {x: -6.6, y: -1.65, yaw_deg: 0}
 route:

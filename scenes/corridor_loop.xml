@@ -100,8 +100,8 @@
     <geom type="box" pos="11.5 -9.6 0.23" size="0.8 0.2 0.23" material="wood"/>
     <geom type="box" pos="-19.55 -4 0.9" size="0.3 0.45 0.9" material="cabinet"/>
     <geom type="box" pos="19.55 3 0.6" size="0.3 0.6 0.6" material="cabinet"/>
-    <geom type="cylinder" pos="19.5 -8.5 0.25" size="0.2 0.25" material="dark_wood"/>
-    <geom type="cylinder" pos="19.5 -8.5 0.85" size="0.3 0.35" material="plant"/>
+    <geom type="cylinder" pos="19.5 -9.5 0.25" size="0.2 0.25" material="dark_wood"/>
+    <geom type="cylinder" pos="19.5 -9.5 0.85" size="0.3 0.35" material="plant"/>
   </worldbody>
   <custom>
     <!-- Robot start pose in the world: x (m), y (m), yaw (rad). -->

@@ -61,9 +61,33 @@ bool ParseRoute(const YAML::Node& node, const std::string& file, Route* route, s
   f.PositiveDouble("tolerance", &route->tolerance);
   f.Int("laps", &route->laps);
   if (f.ok() && route->laps < 1) f.Fail("laps", "must be at least 1");
+  f.PositiveDouble("stuck_after_s", &route->stuck_after_s);
+  f.NonNegativeDouble("time_limit_s", &route->time_limit_s);
+  if (f.ok() && (route->stuck_after_s > kMaxDurationS || route->time_limit_s > kMaxDurationS))
+    f.Fail(route->time_limit_s > kMaxDurationS ? "time_limit_s" : "stuck_after_s",
+           "must be at most " + std::to_string(static_cast<int>(kMaxDurationS)) + " s");
   const YAML::Node points = f.Node("waypoints", true);
   if (!f.Finish()) return Fail(f, error);
   return ReadPoints(points, file, "route: waypoints", 1, &route->waypoints, error);
+}
+
+bool ParseExpectations(const YAML::Node& node, const std::string& file, Expectations* e,
+                       std::string* error) {
+  YamlFields f(node, file, "expect");
+  const auto read = [&f](const char* key, bool* has, double* value, double max) {
+    if (!f.Has(key)) return;
+    f.NonNegativeDouble(key, value);
+    *has = true;
+    if (f.ok() && *value > max) f.Fail(key, "must be at most " + std::to_string(max));
+  };
+  const double kHuge = 1e9;
+  read("ate_rmse_max_m", &e->has_ate_rmse_max, &e->ate_rmse_max_m, kHuge);
+  read("final_error_max_m", &e->has_final_error_max, &e->final_error_max_m, kHuge);
+  read("map_precision_min", &e->has_map_precision_min, &e->map_precision_min, 1.0);
+  read("map_recall_min", &e->has_map_recall_min, &e->map_recall_min, 1.0);
+  read("real_time_factor_min", &e->has_real_time_factor_min, &e->real_time_factor_min, kHuge);
+  if (!f.Finish()) return Fail(f, error);
+  return true;
 }
 
 bool ParsePerson(const YAML::Node& node, const std::string& file, PersonPath* person,
@@ -159,7 +183,12 @@ bool ParseScenario(const std::string& text, const std::string& file, const std::
   YamlFields f(root, file, "scenario");
   f.String("scene", &s.scene, true);
   f.String("profile", &s.profile);
+  f.String("robot", &s.robot);
   f.NonNegativeDouble("duration_s", &s.duration_s);
+  if (f.ok() && s.duration_s > kMaxDurationS)
+    f.Fail("duration_s",
+           "must be at most " + std::to_string(static_cast<int>(kMaxDurationS)) + " s (a day)");
+  const YAML::Node expect = f.Node("expect");
   const YAML::Node start = f.Node("start");
   const YAML::Node route = f.Node("route");
   const YAML::Node people = f.Node("people");
@@ -168,6 +197,8 @@ bool ParseScenario(const std::string& text, const std::string& file, const std::
   if (!f.Finish()) return Fail(f, error);
   s.scene = ResolvePath(base_dir, s.scene);
   if (!s.profile.empty()) s.profile = ResolvePath(base_dir, s.profile);
+  if (!s.robot.empty()) s.robot = ResolvePath(base_dir, s.robot);
+  if (expect && !ParseExpectations(expect, file, &s.expect, error)) return false;
   if (start) {
     YamlFields g(start, file, "start");
     double yaw_deg = 0.0;
@@ -186,6 +217,20 @@ bool ParseScenario(const std::string& text, const std::string& file, const std::
   }
   *out = std::move(s);
   return true;
+}
+
+double RouteLength(const Scenario& scenario) {
+  const std::vector<Point2>& w = scenario.route.waypoints;
+  if (w.empty()) return 0.0;
+  double length = 0.0;
+  Point2 at = scenario.has_start ? Point2{scenario.start_x, scenario.start_y} : w.front();
+  for (int lap = 0; lap < scenario.route.laps; ++lap) {
+    for (const Point2& p : w) {
+      length += std::hypot(p.x - at.x, p.y - at.y);
+      at = p;
+    }
+  }
+  return length;
 }
 
 bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {

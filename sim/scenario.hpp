@@ -23,6 +23,30 @@ struct Route {
   double max_turn_rate = 1.0;     ///< rad/s
   double tolerance = 0.15;        ///< m, a waypoint counts as reached within this distance
   int laps = 1;                   ///< times the waypoint list is driven (>1: closes the loop again)
+  /// s: the run fails ("stuck") when the robot got no nearer its current waypoint by
+  /// kStuckProgressM for this long (wheels spinning against an obstacle, a route it cannot drive).
+  double stuck_after_s = 15.0;
+  /// s: the run fails when the route is not done by then; 0: automatic, 3 x the route's length at
+  /// `speed` + 60 s (turns in place and slow-downs stay well inside it).
+  double time_limit_s = 0.0;
+};
+
+/// m: what counts as progress toward a waypoint for Route::stuck_after_s.
+inline constexpr double kStuckProgressM = 0.05;
+
+/// What a run of the scenario must achieve (`expect:` in the file); a limit that is not given is
+/// not checked (has_* false). Checked by `testbed run`, which exits non-zero when one fails.
+struct Expectations {
+  bool has_ate_rmse_max = false;
+  double ate_rmse_max_m = 0.0;  ///< m, SLAM ATE RMSE against ground truth
+  bool has_final_error_max = false;
+  double final_error_max_m = 0.0;  ///< m, position error of the last pose after the ATE alignment
+  bool has_map_precision_min = false;
+  double map_precision_min = 0.0;  ///< [0, 1], occupied cells within 2 cells of a true wall
+  bool has_map_recall_min = false;
+  double map_recall_min = 0.0;  ///< [0, 1], seen true walls within 2 cells of a mapped one
+  bool has_real_time_factor_min = false;
+  double real_time_factor_min = 0.0;  ///< sensor seconds per wall second of the whole run
 };
 
 /// A person walking: a mocap body moved along a polyline at constant speed.
@@ -55,17 +79,29 @@ struct SensorFault {
 };
 
 struct Scenario {
-  std::string file;         ///< the YAML it came from (for messages)
-  std::string scene;        ///< MJCF scene path, resolved against the YAML's folder
-  std::string profile;      ///< robot profile path (empty: built-in default profile)
-  double duration_s = 0.0;  ///< s, run length; 0: until the route is done (+ 1 s)
-  bool has_start = false;   ///< start pose given (else the scene's `robot_start`)
+  std::string file;     ///< the YAML it came from (for messages)
+  std::string scene;    ///< MJCF scene path, resolved against the YAML's folder
+  std::string profile;  ///< robot profile path (empty: built-in default profile)
+  /// Robot file `testbed run` uses when given no --robot (resolved against the YAML's folder);
+  /// empty: --robot is required.
+  std::string robot;
+  double duration_s =
+      0.0;  ///< s, run length, at most kMaxDurationS; 0: until the route is done (+ 1 s)
+  bool has_start = false;  ///< start pose given (else the scene's `robot_start`)
   double start_x = 0.0, start_y = 0.0, start_yaw = 0.0;  ///< m, m, rad
   Route route;
   std::vector<PersonPath> people;
   std::vector<BodyMove> moves;
   std::vector<SensorFault> faults;
+  Expectations expect;
 };
+
+/// s: the longest run a scenario may ask for (a day; keeps every time in ns far from overflow).
+inline constexpr double kMaxDurationS = 86400.0;
+
+/// m: the route's length from the start (or its first waypoint, without a start) through every
+/// waypoint, `laps` times.
+double RouteLength(const Scenario& scenario);
 
 /// Parses a scenario YAML. Unknown keys, missing required keys and impossible values are errors
 /// naming the file, the line and the key. Relative paths (scene, profile) are resolved against the

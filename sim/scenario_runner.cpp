@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace testbed::sim {
@@ -39,6 +40,37 @@ bool ScenarioRunner::Validate(const Scenario& scenario, const Simulation& sim, s
 ScenarioRunner::ScenarioRunner(const Scenario& scenario)
     : scenario_(scenario), moved_(scenario.moves.size(), false) {
   if (scenario_.route.waypoints.empty()) route_enabled_ = false;
+  const Route& r = scenario_.route;
+  const double limit_s =
+      r.time_limit_s > 0.0 ? r.time_limit_s : 3.0 * RouteLength(scenario_) / r.speed + 60.0;
+  time_limit_ns_ = SecondsToNs(std::min(limit_s, kMaxDurationS));
+}
+
+void ScenarioRunner::CheckProgress(const Simulation& sim, double distance_to_target) {
+  const std::int64_t now = sim.NowNs();
+  if (target_ != progress_target_ || distance_to_target < best_distance_ - kStuckProgressM) {
+    progress_target_ = target_;
+    best_distance_ = distance_to_target;
+    progress_ns_ = now;
+  }
+  const Route& r = scenario_.route;
+  const Point2& w = r.waypoints[target_ % r.waypoints.size()];
+  const slam::Pose2 pose = sim.TruePose();
+  char where[200];
+  std::snprintf(
+      where, sizeof(where),
+      "waypoint %zu of %zu (%.2f, %.2f) at t = %.1f s, robot at (%.2f, %.2f), %.2f m away",
+      target_ + 1, r.waypoints.size() * static_cast<std::size_t>(r.laps), w.x, w.y,
+      static_cast<double>(now) * 1e-9, pose.x, pose.y, distance_to_target);
+  if (now - progress_ns_ > SecondsToNs(r.stuck_after_s)) {
+    failure_ = scenario_.file + ": the robot is stuck: no progress toward " + std::string(where) +
+               " for " + std::to_string(static_cast<int>(r.stuck_after_s)) +
+               " s (route.stuck_after_s)";
+  } else if (now > time_limit_ns_) {
+    failure_ = scenario_.file + ": the route is not done within its time limit of " +
+               std::to_string(static_cast<long long>(time_limit_ns_ / 1'000'000'000)) +
+               " s (route.time_limit_s): heading for " + std::string(where);
+  }
 }
 
 std::int64_t ScenarioRunner::EndNs() const {
@@ -99,7 +131,7 @@ void ScenarioRunner::BeforeStep(Simulation* sim) {
   }
   if (now >= next_control_ns_) {
     next_control_ns_ += kControlPeriodNs;
-    if (route_enabled_ && !route_done_) DriveRoute(sim);
+    if (route_enabled_ && !route_done_ && failure_.empty()) DriveRoute(sim);
   }
 }
 
@@ -122,6 +154,11 @@ void ScenarioRunner::DriveRoute(Simulation* sim) {
     return;
   }
   const Point2& w = r.waypoints[target_ % r.waypoints.size()];
+  CheckProgress(*sim, std::hypot(w.x - pose.x, w.y - pose.y));
+  if (!failure_.empty()) {
+    sim->SetBaseVelocity(0.0, 0.0);
+    return;
+  }
   const double bearing = std::atan2(w.y - pose.y, w.x - pose.x);
   const double error = slam::NormalizeAngle(bearing - pose.theta);
   const double turn = std::clamp(kHeadingGain * error, -r.max_turn_rate, r.max_turn_rate);

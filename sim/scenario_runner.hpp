@@ -31,6 +31,10 @@ class ScenarioRunner {
   int waypoints_reached() const { return reached_; }
   /// Scenario end in ns: duration_s if given, else 1 s after the route is done (INT64_MAX before).
   std::int64_t EndNs() const;
+  /// Why the run cannot go on (the robot is stuck, or its route is not done within the time
+  /// limit: Route::stuck_after_s, Route::time_limit_s), as a message naming the scenario, the
+  /// waypoint and the pose; empty while the run is fine. Set by BeforeStep, never cleared.
+  const std::string& failure() const { return failure_; }
 
   bool CameraDropped(std::int64_t t_ns) const;
   bool GyroDropped(std::int64_t t_ns) const;
@@ -43,6 +47,7 @@ class ScenarioRunner {
  private:
   bool FaultActive(SensorFault::Kind kind, std::int64_t t_ns, const SensorFault** which) const;
   void DriveRoute(Simulation* sim);
+  void CheckProgress(const Simulation& sim, double distance_to_target);
 
   Scenario scenario_;
   bool route_enabled_ = true;
@@ -52,6 +57,13 @@ class ScenarioRunner {
   int reached_ = 0;
   std::vector<bool> moved_;
   std::int64_t next_control_ns_ = 0;
+  // Stuck detection: the nearest the robot came to the current target, and when it last got
+  // kStuckProgressM nearer (or reached a waypoint).
+  double best_distance_ = 0.0;
+  std::int64_t progress_ns_ = 0;
+  std::size_t progress_target_ = static_cast<std::size_t>(-1);
+  std::int64_t time_limit_ns_ = 0;
+  std::string failure_;
 };
 
 }  // namespace testbed::sim

@@ -1,5 +1,6 @@
 #include "sim/sim_config.hpp"
 
+#include "sim/error_presets.hpp"
 #include "sim/yaml_fields.hpp"
 
 namespace testbed::sim {
@@ -99,10 +100,17 @@ bool ParseSimRobotOptions(const YAML::Node& node, const std::string& file,
   f.Uint64("seed", &seed);
   f.Bool("realtime", &o.realtime);
   f.Double("wheel_friction", &o.wheel_friction);
+  std::string errors = "realistic";
+  f.String("errors", &errors);
+  ErrorPreset preset = ErrorPreset::kRealistic;
+  if (f.ok() && !ParseErrorPreset(errors, &preset))
+    f.Fail("errors", "must be ideal, realistic or harsh, not '" + errors + "'");
   const YAML::Node camera = f.Node("camera");
   const YAML::Node encoders = f.Node("encoders");
   const YAML::Node gyro = f.Node("gyro");
   if (!Done(f, error)) return false;
+  // The preset first: the sections' keys then override single fields.
+  ApplyErrorPreset(preset, &o);
   if (camera && !ParseCamera(camera, file, &o.camera, error)) return false;
   if (encoders && !ParseEncoders(encoders, file, &o.encoders, error)) return false;
   if (gyro && !ParseGyro(gyro, file, &o.gyro, error)) return false;

@@ -13,6 +13,8 @@ namespace testbed::sim {
 /// Reads a mapping into `*out` (fields absent from the mapping keep their value in *out). Keys:
 ///   scene, scenario, profile      paths, resolved against `base_dir` (the robot file's folder)
 ///   seed (integer), realtime (true/false), wheel_friction (number; < 0: the MJCF's)
+///   errors: ideal | realistic | harsh (sim/error_presets.hpp; absent: realistic), applied to
+///             the encoders, gyro and depth noise before the sections below override fields
 ///   camera:   camera_name, width, height, rate_hz, render, depth_noise, band_rows, height_m,
 ///             pitch_deg,
 ///             noise: {the DepthNoiseOptions fields by name, e.g. max_range_m, random_dropout}

@@ -148,9 +148,11 @@ class SimRobotImpl {
     }
   }
 
+  bool Failed() const { return runner && !runner->failure().empty(); }
+
   bool AdvanceTo(std::int64_t until_ns) {
-    while (sim->NowNs() < until_ns && sim->NowNs() < EndNs()) StepOnce();
-    return sim->NowNs() < EndNs();
+    while (sim->NowNs() < until_ns && sim->NowNs() < EndNs() && !Failed()) StepOnce();
+    return sim->NowNs() < EndNs() && !Failed();
   }
 
   hal::ReadStatus ReadFrame(hal::DepthFrame* depth, hal::ColorFrame* color) {
@@ -158,7 +160,11 @@ class SimRobotImpl {
     for (;;) {
       const std::int64_t due = ScheduleNs(frame_index, options.camera.rate_hz);
       if (due >= EndNs()) return hal::ReadStatus::kEndOfStream;
-      if (!AdvanceTo(due)) return hal::ReadStatus::kEndOfStream;
+      if (!AdvanceTo(due)) {
+        if (!Failed()) return hal::ReadStatus::kEndOfStream;
+        camera_error = "simulation: " + runner->failure();
+        return hal::ReadStatus::kError;
+      }
       ++frame_index;
       if (runner && runner->CameraDropped(sim->NowNs())) {
         ++stats.frames_dropped;
@@ -255,6 +261,9 @@ bool SimRobot::AdvanceTo(std::int64_t until_ns) { return impl_->AdvanceTo(until_
 slam::Pose2 SimRobot::TruePose() const { return impl_->sim->TruePose(); }
 const std::vector<slam::StampedPose>& SimRobot::GroundTruth() const { return impl_->truth; }
 std::int64_t SimRobot::EndNs() const { return impl_->EndNs(); }
+std::string SimRobot::Failure() const {
+  return impl_->runner ? impl_->runner->failure() : std::string();
+}
 Simulation& SimRobot::simulation() { return *impl_->sim; }
 
 SimRobot::Stats SimRobot::stats() const {

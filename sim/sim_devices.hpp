@@ -104,6 +104,9 @@ class SimRobot {
   const std::vector<slam::StampedPose>& GroundTruth() const;
   /// Scenario end time in ns (INT64_MAX without a scenario duration).
   std::int64_t EndNs() const;
+  /// Why the scenario cannot go on (stuck robot, route time limit: ScenarioRunner::failure());
+  /// empty while it runs fine. Once set, AdvanceTo returns false and the camera reports kError.
+  std::string Failure() const;
   /// Counters for summaries.
   struct Stats {
     std::int64_t physics_steps = 0;

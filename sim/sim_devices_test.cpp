@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "sim/sim_config.hpp"
 #include "sim/simulation.hpp"
@@ -283,41 +285,57 @@ TEST(SimRobot, BadInputsAreErrors) {
   EXPECT_NE(error.find("'ghost'"), std::string::npos) << error;
 }
 
-TEST(SimConfig, ReadsTheSimulationSectionStrictly) {
-  const YAML::Node node = YAML::Load(R"(
-scenario: ../scenarios/restaurant_loop.yaml
-seed: 42
-camera: {width: 320, height: 240, noise: {max_range_m: 5.0, random_dropout: false}}
-encoders: {tick_noise_fraction: 0.01, left_radius_scale: 1.002}
-gyro: {noise_density: 0.001, integrate_angle: false}
-)");
-  SimRobotOptions o;
-  std::string error;
-  ASSERT_TRUE(ParseSimRobotOptions(node, "robots/sim.yaml", "robots", &o, &error)) << error;
-  EXPECT_EQ(o.scenario_file, "robots/../scenarios/restaurant_loop.yaml");
-  EXPECT_EQ(o.seed, 42u);
-  EXPECT_EQ(o.camera.height, 240);
-  EXPECT_DOUBLE_EQ(o.camera.noise.max_range_m, 5.0);
-  EXPECT_FALSE(o.camera.noise.random_dropout);
-  EXPECT_DOUBLE_EQ(o.encoders.left_radius_scale, 1.002);
-  EXPECT_FALSE(o.gyro.integrate_angle);
-
-  auto fails = [](const std::string& text, const std::string& expected) {
-    SimRobotOptions o;
-    std::string error;
-    EXPECT_FALSE(ParseSimRobotOptions(YAML::Load(text), "robots/sim.yaml", "robots", &o, &error));
-    EXPECT_NE(error.find(expected), std::string::npos) << error;
+TEST(SimRobot, AStuckRobotEndsTheRunWithAnError) {
+  // The empty scene has no walls; a box dropped 1 m ahead stops the robot short of its waypoint
+  // (3 m ahead): no progress for stuck_after_s = 2 s ends the stream with kError naming it.
+  // scenes/empty.xml with a wall across the route (colliding with the robot like the floor does),
+  // in a copy of the tree's layout (MuJoCo resolves the include against the scene's folder).
+  const auto read = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   };
-  fails("scene: a.xml\nsede: 3\n", "robots/sim.yaml:2: simulation: unknown key 'sede'");
-  fails("scene: a.xml\nseed: 3\nseed: 4\n",
-        "robots/sim.yaml:3: simulation: key 'seed' given twice");
-  fails("scene: a.xml\ncamera:\n  widht: 3\n",
-        "robots/sim.yaml:3: simulation camera: unknown key 'widht'");
-  fails("scene: a.xml\ngyro: {noise_density: -1}\n", "key 'noise_density' must not be negative");
-  fails("scene: a.xml\ncamera: {width: 100, height: 100}\n", "640x480 or 320x240");
-  fails("scene: a.xml\ncamera: {noise: {min_range_m: 4, max_range_m: 3}}\n", "min_range_m");
-  fails("seed: 1\n", "needs a 'scene' or a 'scenario'");
-  fails("scene: a.xml\nrealtime: maybe\n", "expects true or false");
+  const std::string root = ::testing::TempDir() + "stuck_tree/";
+  std::filesystem::create_directories(root + "models");
+  std::filesystem::create_directories(root + "scenes");
+  std::ofstream(root + "models/service_robot.xml") << read(SourcePath("models/service_robot.xml"));
+  std::string xml = read(SourcePath("scenes/empty.xml"));
+  xml.replace(xml.find("</worldbody>"), 12,
+              "<geom type=\"box\" pos=\"1.0 0 0.5\" size=\"0.1 2 0.5\" contype=\"3\" "
+              "conaffinity=\"3\"/></worldbody>");
+  const std::string scene = root + "scenes/wall.xml";
+  std::ofstream(scene) << xml;
+  const std::string path = ::testing::TempDir() + "stuck.yaml";
+  std::ofstream(path) << "scene: " << scene << "\nstart: {x: 0, y: 0}\n"
+                      << "route: {speed: 0.4, stuck_after_s: 2, waypoints: [[3, 0]]}\n";
+  std::string error;
+  auto robot = MakeSimRobot(NoRender(path), &error);
+  ASSERT_TRUE(robot) << error;
+  hal::DepthFrame depth;
+  hal::ReadStatus status;
+  while ((status = robot->camera().Read(&depth, nullptr)) == hal::ReadStatus::kOk) {
+  }
+  EXPECT_EQ(status, hal::ReadStatus::kError);
+  EXPECT_NE(robot->camera().LastError().find("stuck"), std::string::npos)
+      << robot->camera().LastError();
+  EXPECT_NE(robot->Failure().find("waypoint 1 of 1 (3.00, 0.00)"), std::string::npos)
+      << robot->Failure();
+  // It stopped within a few seconds of the box (reached after about 2 s), not at a time limit.
+  EXPECT_LT(robot->clock().NowNs(), 10'000'000'000LL);
+  EXPECT_FALSE(robot->AdvanceTo(robot->clock().NowNs() + 1'000'000'000));
+}
+
+TEST(SimRobot, ARouteNotDoneInItsTimeLimitEndsTheRunWithAnError) {
+  std::string error;
+  auto robot = MakeSimRobot(NoRender(WriteScenario("slow.yaml",
+                                                   "route: {speed: 0.2, time_limit_s: 3, "
+                                                   "waypoints: [[5, 0]]}\n")),
+                            &error);
+  ASSERT_TRUE(robot) << error;
+  hal::DepthFrame depth;
+  while (robot->camera().Read(&depth, nullptr) == hal::ReadStatus::kOk) {
+  }
+  EXPECT_NE(robot->Failure().find("time limit of 3 s"), std::string::npos) << robot->Failure();
+  EXPECT_NEAR(static_cast<double>(robot->clock().NowNs()) * 1e-9, 3.0, 0.1);
 }
 
 }  // namespace

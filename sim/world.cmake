@@ -9,6 +9,7 @@ target_sources(testbed_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/scenario_runner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sim_devices.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sim_config.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/error_presets.cpp
   ${CMAKE_CURRENT_LIST_DIR}/wheel_odometry.cpp
 )
 
@@ -30,4 +31,8 @@ testbed_add_test(sim_scenario_test
 
 testbed_add_test(sim_devices_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim_devices_test.cpp
+  LIBS testbed::sim)
+
+testbed_add_test(sim_config_test
+  SOURCES ${CMAKE_CURRENT_LIST_DIR}/sim_config_test.cpp
   LIBS testbed::sim)

@@ -28,3 +28,19 @@ target_compile_definitions(map_cli_tests PRIVATE TESTBED_CLI="$<TARGET_FILE:test
 # Both CLI tests share tests/run_testbed.hpp (included by its repository path).
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_include_directories(map_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
+# `testbed sweep` end to end over real `testbed run`s (local, jobs.txt + --collect, errors); and
+# for real under a single-node Slurm started by the script as root (label slurm, skipped (77)
+# without root, slurm-wlm or munge).
+if(TESTBED_BUILD_SIM)
+  testbed_add_test(sweep_cli_tests
+    SOURCES sweep_cli_test.cpp)
+  add_dependencies(sweep_cli_tests testbed)
+  target_compile_definitions(sweep_cli_tests PRIVATE TESTBED_CLI="$<TARGET_FILE:testbed>"
+                                                     TESTBED_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
+  target_include_directories(sweep_cli_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  add_test(NAME sweep_slurm
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_test.sh $<TARGET_FILE:testbed>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep_slurm PROPERTIES LABELS slurm TIMEOUT 180 SKIP_RETURN_CODE 77)
+endif()

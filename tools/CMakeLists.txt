@@ -13,6 +13,7 @@ add_executable(testbed
   testbed/cmd_eval.cpp
   testbed/cmd_consistency.cpp
   testbed/cmd_map.cpp
+  testbed/mapping_run.cpp
   testbed/cmd_record.cpp
   testbed/robot_factory.cpp
   testbed/cmd_kobuki_emulator.cpp
@@ -27,10 +28,32 @@ if(TESTBED_HAVE_OPENNI2)  # the Xtion through OpenNI2, for the robot factory
 endif()
 
 if(TESTBED_BUILD_SIM)
-  target_sources(testbed PRIVATE testbed/cmd_render.cpp testbed/cmd_simulate.cpp)
+  target_sources(testbed PRIVATE testbed/cmd_render.cpp testbed/cmd_simulate.cpp testbed/cmd_run.cpp)
   target_sources(testbed PRIVATE testbed/sim_kobuki_loop.cpp)  # hal-core: robots/sim-kobuki.yaml
   target_compile_definitions(testbed PRIVATE TESTBED_HAVE_SIM)
   target_link_libraries(testbed PRIVATE testbed::sim)
+  # slam-tools: report.png (OpenCV, which only the simulation requires).
+  find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+  target_sources(testbed PRIVATE testbed/report_image.cpp)
+  target_link_libraries(testbed PRIVATE ${OpenCV_LIBS})
+  testbed_add_test(report_image_tests SOURCES testbed/report_image_test.cpp testbed/report_image.cpp
+                   LIBS testbed::slam testbed::hal ${OpenCV_LIBS})
+  target_include_directories(report_image_tests PRIVATE ${PROJECT_SOURCE_DIR})
+endif()
+
+# `testbed sweep`: a grid of `testbed run`s run here, or emitted for GNU parallel / Slurm, and
+# summarised. Needs testbed::sim for YamlFields (strict spec parsing).
+if(TESTBED_BUILD_SIM)
+  add_library(testbed_sweep STATIC
+    testbed/sweep_spec.cpp testbed/sweep_grid.cpp testbed/sweep_jobs.cpp testbed/sweep_local.cpp
+    testbed/sweep_summary.cpp testbed/sweep_html.cpp)
+  target_include_directories(testbed_sweep PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(testbed_sweep PUBLIC testbed::sim testbed::hal PRIVATE testbed::flags)
+  target_sources(testbed PRIVATE testbed/cmd_sweep.cpp)
+  target_link_libraries(testbed PRIVATE testbed_sweep)
+  testbed_add_test(sweep_tests
+    SOURCES testbed/sweep_spec_test.cpp testbed/sweep_jobs_test.cpp testbed/sweep_summary_test.cpp
+    LIBS testbed_sweep)
 endif()
 
 # slam-tools: the benchmark-case builder behind `testbed corrupt`.

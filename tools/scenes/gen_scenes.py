@@ -188,8 +188,8 @@ def corridor_loop():
     s.box((11.5, -9.6, 0.23), (0.8, 0.2, 0.23), "wood")
     s.box((-19.55, -4.0, 0.9), (0.3, 0.45, 0.9), "cabinet")
     s.box((19.55, 3.0, 0.6), (0.3, 0.6, 0.6), "cabinet")
-    s.cylinder((19.5, -8.5, 0.25), 0.2, 0.25, "dark_wood")
-    s.cylinder((19.5, -8.5, 0.85), 0.3, 0.35, "plant")
+    s.cylinder((19.5, -9.5, 0.25), 0.2, 0.25, "dark_wood")
+    s.cylinder((19.5, -9.5, 0.85), 0.3, 0.35, "plant")
     s.start_pose(-15.0, -8.75, 0.0)
     s.write(os.path.join(ROOT, "scenes", "corridor_loop.xml"))
 

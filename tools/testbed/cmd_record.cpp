@@ -14,6 +14,7 @@
 #include "hal/robot_config.hpp"
 #include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
+#include "tools/testbed/mapping_run.hpp"
 #include "tools/testbed/robot_factory.hpp"
 #include "tools/testbed/stop_signals.hpp"
 
@@ -37,11 +38,14 @@ int RunRecord(int argc, char** argv) {
                  "record the color of every n-th depth frame (color is 3 bytes a pixel, "
                  "raw)",
                  "1");
+  args.AddOption("seed", "seed of the simulation (as `testbed map --seed` derives it)", "1");
   args.AddRepeated("set", "override: section.key=value for the robot file");
   if (!args.Parse(argc, argv)) return args.exit_code();
   double duration_s = 0;
   int color_every = 1;
-  if (!args.GetDouble("duration", &duration_s) || !args.GetInt("color-every", &color_every))
+  unsigned long long seed = 1;
+  if (!args.GetDouble("duration", &duration_s) || !args.GetInt("color-every", &color_every) ||
+      !args.GetUint64("seed", &seed))
     return 2;
   if (!(duration_s >= 0) || color_every < 1) {
     args.PrintError("--duration must be >= 0 and --color-every >= 1");
@@ -54,6 +58,7 @@ int RunRecord(int argc, char** argv) {
     args.PrintError(error);
     return 2;
   }
+  SeedSimulation(seed, &config, "record");  // the same data as `testbed map --seed S`
   BlockStopSignals();
   std::unique_ptr<Robot> robot = MakeRobot(config, &error);
   if (!robot) {

@@ -21,6 +21,8 @@ int RunKobukiEmulator(int argc, char** argv);
 #ifdef TESTBED_HAVE_SIM
 int RunRender(int argc, char** argv);
 int RunSimulate(int argc, char** argv);
+int RunRun(int argc, char** argv);
+int RunSweep(int argc, char** argv);
 #endif
 
 }  // namespace testbed::cli

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 
 #include "drivers/kobuki/kobuki_base.hpp"
 #include "hal/recording.hpp"
@@ -9,8 +10,10 @@
 #include "hal/text_number.hpp"
 #include "hal/trajectory_io.hpp"
 #ifdef TESTBED_HAVE_SIM
+#include "sim/render/ground_truth_grid.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/sim_devices.hpp"
+#include "sim/simulation.hpp"
 #include "tools/testbed/sim_kobuki_loop.hpp"
 #endif
 #ifdef TESTBED_HAVE_OPENNI2
@@ -95,6 +98,10 @@ class RobotImpl : public Robot {
     return ground_truth_ && ground_truth_(stamp_ns, pose);
   }
   bool knows_ground_truth() const override { return static_cast<bool>(ground_truth_); }
+  bool GroundTruthGrid(double resolution, double band_min_z, double band_max_z,
+                       slam::ProbabilityGrid* grid, std::string* error) override {
+    return truth_grid_ && truth_grid_(resolution, band_min_z, band_max_z, grid, error);
+  }
   const hal::RobotGeometry& geometry() const override { return geometry_; }
   std::string Description() const override { return description_; }
   std::string Summary() const override { return summary_ ? summary_() : ""; }
@@ -121,6 +128,7 @@ class RobotImpl : public Robot {
   hal::Base* base_ = nullptr;
   hal::Gyro* gyro_ = nullptr;
   hal::GroundTruthFn ground_truth_;
+  std::function<bool(double, double, double, slam::ProbabilityGrid*, std::string*)> truth_grid_;
   hal::RobotGeometry geometry_;
   std::string description_;
   std::function<std::string()> summary_;
@@ -223,6 +231,25 @@ bool BuildSim(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
   sim::SimRobot* robot = r->sim.get();
   r->ground_truth_ = [robot](std::int64_t t, slam::Pose2* p) {
     return hal::InterpolatePose(robot->GroundTruth(), t, 0, p);
+  };
+  r->truth_grid_ = [robot](double resolution, double band_min_z, double band_max_z,
+                           slam::ProbabilityGrid* grid, std::string* error) {
+    sim::Simulation& world = robot->simulation();
+    world.UpdateKinematics();  // the bodies' poses now (moved chairs where they ended)
+    sim::GroundTruthGridOptions o;
+    o.resolution = resolution;
+    o.band_min_z = band_min_z;
+    o.band_max_z = band_max_z;
+    // People (the scenes' mocap bodies) walk: they are not part of the map.
+    const mjModel* m = world.model();
+    for (int b = 0; b < m->nbody; ++b) {
+      const char* name = mj_id2name(m, mjOBJ_BODY, b);
+      if (m->body_mocapid[b] >= 0 && name) o.exclude_bodies.push_back(name);
+    }
+    sim::GroundTruthGrid truth;
+    if (!sim::RasterizeGroundTruthGrid(m, world.data(), o, &truth, error)) return false;
+    *grid = std::move(truth.grid);
+    return true;
   };
   r->description_ = "simulation of " +
                     (options.scenario_file.empty() ? options.scene_file : options.scenario_file) +

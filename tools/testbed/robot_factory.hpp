@@ -33,6 +33,12 @@ class Robot {
   /// The true base pose at a stamp, when the backend knows it (simulation, its recordings).
   virtual bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const = 0;
   virtual bool knows_ground_truth() const = 0;
+  /// The world's true occupancy now, rasterised in the scan's height band [band_min_z, band_max_z]
+  /// (m above the floor) at `resolution` (m per cell): 0 free, 1 occupied, world frame (the ground
+  /// truth poses' frame), the robot and walking people left out. False when the backend does not
+  /// know its world (everything but the simulation); false with `*error` set when it fails.
+  virtual bool GroundTruthGrid(double resolution, double band_min_z, double band_max_z,
+                               slam::ProbabilityGrid* grid, std::string* error) = 0;
   /// The geometry the odometry and the scan conversion use (robot file, simulation, or recording).
   virtual const hal::RobotGeometry& geometry() const = 0;
   /// One line: which backends serve the devices ("simulation: scenarios/restaurant_loop.yaml").

@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# `testbed sweep --emit slurm` for real: starts a single-node Slurm on this machine (munged,
+# slurmctld and slurmd, with every key, socket, state, spool, log and pid file in a temp dir and
+# free ports, so nothing clashes with a system Slurm or MUNGE), submits a 3-run sweep with
+# `sbatch --wait`, collects it, and requires its summary.csv to equal byte for byte that of a local
+# `testbed sweep` of the same spec. The daemons it started are always stopped (trap).
+# Exit 0 pass, 1 fail, 77 skip (CTest SKIP_RETURN_CODE): not root, Slurm or MUNGE not installed
+# (tools/install-deps installs slurm-wlm and munge), `testbed run` missing, or the daemons not up
+# within 30 s. KEEP=1 keeps the temp dir.
+# Usage: tests/sweep_slurm_test.sh TESTBED_BINARY SOURCE_DIR
+set -euo pipefail
+
+if [[ $# -ne 2 ]]; then
+  echo "usage: $0 TESTBED_BINARY SOURCE_DIR" >&2
+  exit 2
+fi
+testbed=$1
+source_dir=$2
+say() { echo "sweep_slurm_test: $*" >&2; }
+skip() { say "SKIP: $*"; exit 77; }
+fail() { say "FAIL: $*"; exit 1; }
+
+[[ $EUID -eq 0 ]] || skip "needs root (slurmd starts the jobs as their user)"
+for tool in munged mungekey slurmctld slurmd sbatch sinfo squeue scancel; do
+  command -v "$tool" >/dev/null 2>&1 || skip "'$tool' not found: tools/install-deps installs slurm-wlm and munge"
+done
+[[ -x $testbed ]] || fail "$testbed is not executable"
+"$testbed" run --help >/dev/null 2>&1 || skip "$testbed has no 'run' command"
+
+tmp=$(mktemp -d /tmp/sweep_slurm_test.XXXXXX)
+chmod 755 "$tmp"  # munged wants every folder above its socket searchable
+export SLURM_CONF=$tmp/slurm.conf
+daemons=()
+cleanup() {
+  set +e
+  if [[ ${#daemons[@]} -gt 0 ]]; then
+    timeout 10 scancel --full --quiet --user=root >/dev/null 2>&1
+    kill "${daemons[@]}" 2>/dev/null
+    for _ in $(seq 1 50); do
+      kill -0 "${daemons[@]}" 2>/dev/null || break
+      sleep 0.1
+    done
+    kill -KILL "${daemons[@]}" 2>/dev/null
+    wait "${daemons[@]}" 2>/dev/null
+  fi
+  if [[ -n ${KEEP:-} ]]; then say "kept $tmp"; else rm -rf "$tmp"; fi
+}
+trap cleanup EXIT
+trap 'exit 1' INT TERM
+
+start=$SECONDS
+# MUNGE: a fresh key, its own socket.
+mungekey --create --keyfile="$tmp/munge.key" >/dev/null 2>&1 || fail "mungekey --create failed"
+munged --foreground --force --socket="$tmp/munge.sock" --key-file="$tmp/munge.key" \
+  --pid-file="$tmp/munged.pid" --seed-file="$tmp/munged.seed" --log-file="$tmp/munged.log" \
+  >"$tmp/munged.out" 2>&1 &
+daemons+=($!)
+for _ in $(seq 1 100); do [[ -S $tmp/munge.sock ]] && break; sleep 0.1; done
+[[ -S $tmp/munge.sock ]] || { cat "$tmp/munged.out" >&2; skip "munged did not come up"; }
+
+# Slurm: one node, this machine, ports nobody listens on.
+host=$(hostname -s)
+read -r ctld_port slurmd_port < <(python3 -c '
+import socket
+s = [socket.socket() for _ in range(2)]
+for x in s: x.bind(("127.0.0.1", 0))
+print(*[x.getsockname()[1] for x in s])' 2>/dev/null || echo "$((20000 + RANDOM % 20000)) $((40000 + RANDOM % 20000))")
+mkdir -p "$tmp/state" "$tmp/spool"
+cat >"$SLURM_CONF" <<EOF
+ClusterName=sweeptest
+SlurmctldHost=$host(127.0.0.1)
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+AuthInfo=socket=$tmp/munge.sock
+CredType=cred/munge
+StateSaveLocation=$tmp/state
+SlurmdSpoolDir=$tmp/spool
+SlurmctldPidFile=$tmp/slurmctld.pid
+SlurmdPidFile=$tmp/slurmd.pid
+SlurmctldLogFile=$tmp/slurmctld.log
+SlurmdLogFile=$tmp/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+MpiDefault=none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+ReturnToService=2
+MailProg=/bin/true
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=100 State=UNKNOWN
+PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
+EOF
+slurmctld -D -c >"$tmp/slurmctld.out" 2>&1 &
+daemons+=($!)
+slurmd -D -N "$host" >"$tmp/slurmd.out" 2>&1 &
+daemons+=($!)
+state=
+for _ in $(seq 1 30); do
+  state=$(sinfo -h -n "$host" -o %t 2>/dev/null || true)
+  [[ $state == idle ]] && break
+  sleep 1
+done
+if [[ $state != idle ]]; then
+  tail -n 5 "$tmp"/slurmctld.out "$tmp"/slurmd.out "$tmp"/slurmctld.log "$tmp"/slurmd.log >&2 2>/dev/null || true
+  skip "the Slurm node is not idle after 30 s (state '${state:-none}')"
+fi
+say "munged, slurmctld and slurmd up in $((SECONDS - start)) s"
+
+# 3 runs of 3 s of the restaurant loop at 320x240.
+cat >"$tmp/spec.yaml" <<EOF
+name: slurm-test
+scenarios: [$source_dir/scenarios/restaurant_loop.yaml]
+seeds: [1, 2, 3]
+duration: 3
+threads: 1
+set: {sim.camera.width: 320, sim.camera.height: 240, particles: 5}
+EOF
+
+t=$SECONDS
+"$testbed" sweep "$tmp/spec.yaml" --out "$tmp/local" --jobs 2 >"$tmp/local.out" 2>&1 ||
+  { cat "$tmp/local.out" >&2; fail "the local sweep failed"; }
+say "local sweep: $((SECONDS - t)) s"
+
+t=$SECONDS
+"$testbed" sweep "$tmp/spec.yaml" --out "$tmp/slurm" --emit slurm >"$tmp/emit.out" 2>&1 ||
+  { cat "$tmp/emit.out" >&2; fail "--emit slurm failed"; }
+grep -q '^#SBATCH --array=0-2$' "$tmp/slurm/sweep.sbatch" || fail "sweep.sbatch has no --array=0-2"
+(cd "$tmp" && timeout 90 sbatch --wait --quiet "$tmp/slurm/sweep.sbatch") ||
+  { cat "$tmp"/slurm/runs/slurm-*.out >&2 2>/dev/null || true; fail "sbatch --wait failed"; }
+say "Slurm array (3 tasks): $((SECONDS - t)) s"
+"$testbed" sweep --collect "$tmp/slurm" >"$tmp/collect.out" 2>&1 ||
+  { cat "$tmp/collect.out" >&2; fail "--collect of the Slurm sweep exits non-zero"; }
+
+cmp "$tmp/local/summary.csv" "$tmp/slurm/summary.csv" ||
+  { diff "$tmp/local/summary.csv" "$tmp/slurm/summary.csv" >&2; fail "summary.csv differs"; }
+[[ $(grep -c ',passed,0,' "$tmp/slurm/summary.csv") -eq 3 ]] || fail "not 3 passed runs"
+say "PASS: identical summary.csv (3 runs) in $((SECONDS - start)) s"

@@ -1,0 +1,324 @@
+#include "tools/testbed/mapping_run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "hal/atomic_file.hpp"
+#include "hal/grid_map_io.hpp"
+#include "hal/text_number.hpp"
+#include "hal/trajectory_io.hpp"
+#include "slam/random.hpp"
+#include "tools/testbed/robot_factory.hpp"
+#include "tools/testbed/run_report.hpp"
+#include "tools/testbed/stop_signals.hpp"
+#include "tools/testbed/update_reports.hpp"
+#ifdef TESTBED_HAVE_SIM
+#include "tools/testbed/report_image.hpp"
+#endif
+
+namespace testbed::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using hal::FormatDouble;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// |T p_est - p_gt| at the last associated pose.
+double FinalError(const std::vector<slam::StampedPose>& truth,
+                  const std::vector<slam::StampedPose>& estimate, const slam::Pose2& alignment) {
+  const slam::Pose2 p = slam::Compose(alignment, estimate.back().pose);
+  return std::hypot(p.x - truth.back().pose.x, p.y - truth.back().pose.y);
+}
+
+bool ScoreTrajectories(const hal::MappingResult& r, MappingRunFigures* f, std::string* note) {
+  if (r.ground_truth.size() < 2) return false;
+  slam::PoseAssociation pairs;
+  std::string error;
+  if (!slam::AssociateByIndex(r.ground_truth, r.trajectory, &pairs, &error) ||
+      !slam::EvaluateTrajectory(r.ground_truth, r.trajectory, pairs, &f->slam, &error) ||
+      !slam::AssociateByIndex(r.ground_truth, r.odometry, &pairs, &error) ||
+      !slam::EvaluateTrajectory(r.ground_truth, r.odometry, pairs, &f->odometry, &error)) {
+    *note = "cannot score the trajectory: " + error;
+    return false;
+  }
+  f->final_error_m = FinalError(r.ground_truth, r.trajectory, f->slam.alignment);
+  f->odometry_final_error_m = FinalError(r.ground_truth, r.odometry, f->odometry.alignment);
+  return true;
+}
+
+// The progress line: on a terminal one line rewritten in place twice a second (simulated time,
+// real-time factor, ETA); in a log a line every 10 s.
+class Progress {
+ public:
+  Progress(std::string command, double expected_s)
+      : command_(std::move(command)), expected_s_(expected_s), tty_(isatty(STDERR_FILENO) == 1) {}
+  ~Progress() { Finish(); }
+  void Update(long read, int processed, double sensor_s) {
+    const Clock::time_point now = Clock::now();
+    if (now - last_ < (tty_ ? std::chrono::milliseconds(500) : std::chrono::seconds(10))) return;
+    last_ = now;
+    const double wall = Seconds(now - start_);
+    const double rtf = wall > 0 ? sensor_s / wall : 0.0;
+    char eta[48] = "";
+    if (expected_s_ > sensor_s && rtf > 0)
+      std::snprintf(eta, sizeof(eta), ", ETA %.0f s", (expected_s_ - sensor_s) / rtf);
+    char total[32] = "";
+    if (expected_s_ > 0) std::snprintf(total, sizeof(total), " of ~%.0f", expected_s_);
+    std::fprintf(stderr,
+                 "%stestbed %s: %.1f%s s simulated, %.1fx real time%s, %ld scans, %d updates%s",
+                 tty_ ? "\r" : "", command_.c_str(), sensor_s, total, rtf, eta, read, processed,
+                 tty_ ? "\033[K" : "\n");
+    shown_ = true;
+  }
+  void Finish() {
+    if (tty_ && shown_) std::fprintf(stderr, "\n");
+    shown_ = false;
+  }
+
+ private:
+  std::string command_;
+  double expected_s_;
+  bool tty_;
+  bool shown_ = false;
+  Clock::time_point start_ = Clock::now(), last_ = Clock::now();
+};
+
+std::string TrajectoryMetrics(const MappingRunFigures& f) {
+  if (!f.scored) return "";
+  return ",\n  \"ate_rmse_m\": " + FormatDouble(f.slam.ate_rmse_m) +
+         ",\n  \"ate_max_m\": " + FormatDouble(f.slam.ate_max_m) +
+         ",\n  \"ate_rot_rmse_deg\": " + FormatDouble(f.slam.ate_rot_rmse_deg) +
+         ",\n  \"final_error_m\": " + FormatDouble(f.final_error_m) +
+         ",\n  \"odometry_ate_rmse_m\": " + FormatDouble(f.odometry.ate_rmse_m) +
+         ",\n  \"odometry_final_error_m\": " + FormatDouble(f.odometry_final_error_m) +
+         ",\n  \"rel_trans_mean_m\": " + FormatDouble(f.slam.rel_trans_mean_m) +
+         ",\n  \"rel_rot_mean_deg\": " + FormatDouble(f.slam.rel_rot_mean_deg);
+}
+
+std::string MapMetrics(const MappingRunFigures& f) {
+  if (!f.map_scored) return "";
+  const slam::MapAccuracy& m = f.map;
+  std::string json;
+  for (const slam::ToleranceAccuracy& w : m.within) {
+    const std::string k = std::to_string(w.tolerance_cells);
+    json += ",\n  \"map_precision_" + k + "\": " + FormatDouble(w.precision) +
+            ",\n  \"map_recall_" + k + "\": " + FormatDouble(w.recall);
+  }
+  return json + ",\n  \"map_free_agreement\": " + FormatDouble(m.free_agreement) +
+         ",\n  \"map_cells\": {\"occupied\": " + std::to_string(m.estimated_occupied) +
+         ", \"free\": " + std::to_string(m.estimated_free) +
+         ", \"true_occupied\": " + std::to_string(m.truth_occupied) +
+         ", \"true_occupied_seen_2\": " +
+         std::to_string(m.within.size() > 1 ? m.within[1].truth_observed : 0) + "}";
+}
+
+// A run that mapped nothing (no return ever: an empty floor) still gets a map: one unknown cell.
+slam::ProbabilityGrid MapToWrite(const slam::ProbabilityGrid& map) {
+  if (map.width > 0 && map.height > 0) return map;
+  slam::ProbabilityGrid one;
+  one.resolution = map.resolution > 0 ? map.resolution : 0.05;
+  one.width = one.height = 1;
+  one.probability = {-1.0f};
+  return one;
+}
+
+}  // namespace
+
+void SeedSimulation(std::uint64_t seed, hal::RobotConfig* config, const std::string& command) {
+  if (!config->has_sim) return;
+  const YAML::Node& sim = config->sim;  // const access: a missing key is not inserted
+  if (sim["seed"]) {
+    std::fprintf(stderr,
+                 "testbed %s: note: sim.seed %s (robot file or --set) seeds the simulation, "
+                 "--seed %llu the filter\n",
+                 command.c_str(), sim["seed"].Scalar().c_str(),
+                 static_cast<unsigned long long>(seed));
+    return;
+  }
+  // An update index the filter never reaches, so no filter stream shares the derived seed.
+  constexpr std::uint64_t kSimulationStream = 0x8000'0000'0000'0051u;
+  config->sim["seed"] = std::to_string(slam::DeriveStreamSeed(seed, kSimulationStream, 0));
+}
+
+int RunMappingAndWrite(const MappingRunRequest& request,
+                       const std::function<std::string(const MappingRunFigures&)>& extra_metrics,
+                       MappingRunFigures* figures) {
+  const std::string tag = "testbed " + request.command + ": ";
+  const Clock::time_point start = Clock::now();
+  const hal::RobotConfig& config = request.config;
+  const std::string& out = request.out;
+  std::string error;
+  if (!hal::MakeDirectories(out, &error)) {
+    std::fprintf(stderr, "%s%s\n", tag.c_str(), error.c_str());
+    return 1;
+  }
+  BlockStopSignals();  // before any device thread starts, so they inherit the mask
+  std::unique_ptr<Robot> robot = MakeRobot(config, &error);
+  if (!robot) {
+    std::fprintf(stderr, "%s%s\n", tag.c_str(), error.c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "%s%s\n", tag.c_str(), robot->Description().c_str());
+  for (const std::string& note : robot->Notes())
+    std::fprintf(stderr, "%snote: %s\n", tag.c_str(), note.c_str());
+
+  Progress progress(request.command, request.expected_sensor_s);
+  hal::MappingOptions options = request.options;
+  options.progress = [&progress](long read, int processed, double sensor_s) {
+    progress.Update(read, processed, sensor_s);
+  };
+  hal::MappingResult result;
+  MappingRunFigures& f = *figures;
+  f = MappingRunFigures{};
+  f.ok = hal::RunMapping(&robot->scans(), config.slam, options, StopRequested, &result, &f.error);
+  progress.Finish();
+  const bool interrupted = StopRequested();
+  f.ended = !f.ok            ? "error"
+            : interrupted    ? "interrupted"
+            : result.stopped ? "duration"
+                             : "end of stream";
+  if (!f.ok) std::fprintf(stderr, "%s%s\n", tag.c_str(), f.error.c_str());
+  f.scans_read = result.scans_read;
+  f.sensor_seconds = result.sensor_seconds;
+
+  std::string note;
+  f.scored = ScoreTrajectories(result, &f, &note);
+  if (!note.empty()) std::fprintf(stderr, "%s%s\n", tag.c_str(), note.c_str());
+  slam::ProbabilityGrid truth_grid;
+  std::string grid_error;
+  if (f.scored && result.map.width > 0 &&
+      robot->GroundTruthGrid(config.slam.resolution, config.scan.band_min_z, config.scan.band_max_z,
+                             &truth_grid, &grid_error)) {
+    std::string map_error;
+    f.map_scored =
+        slam::EvaluateMapAccuracy(result.map, truth_grid, f.slam.alignment, {}, &f.map, &map_error);
+    if (!f.map_scored)
+      std::fprintf(stderr, "%scannot score the map: %s\n", tag.c_str(), map_error.c_str());
+  } else if (!grid_error.empty()) {
+    std::fprintf(stderr, "%scannot score the map: %s\n", tag.c_str(), grid_error.c_str());
+  }
+  if (result.map.width <= 0)
+    std::fprintf(stderr,
+                 "%snote: nothing was mapped (no scan had a return); map.pgm is one "
+                 "unknown cell\n",
+                 tag.c_str());
+
+  const double mean_ms = result.update_ms.empty() ? 0.0 : [&] {
+    double sum = 0.0;
+    for (double v : result.update_ms) sum += v;
+    return sum / static_cast<double>(result.update_ms.size());
+  }();
+  const double p95_ms = Percentile(result.update_ms, 0.95);
+  f.wall_seconds = Seconds(Clock::now() - start);
+  f.real_time_factor = f.wall_seconds > 0 ? result.sensor_seconds / f.wall_seconds : 0.0;
+  const double loop_rtf =
+      result.wall_seconds > 0 ? result.sensor_seconds / result.wall_seconds : 0.0;
+  std::string metrics =
+      "{\n  \"command\": " + JsonString(request.command) +
+      ",\n  \"robot\": " + JsonString(config.path) +
+      ",\n  \"backend\": " + JsonString(robot->Description()) +
+      ",\n  \"particles\": " + std::to_string(config.slam.particles) +
+      ",\n  \"threads\": " + std::to_string(options.threads) +
+      ",\n  \"seed\": " + std::to_string(request.seed) +
+      ",\n  \"scans_read\": " + std::to_string(result.scans_read) +
+      ",\n  \"scans_processed\": " + std::to_string(result.scans_processed) +
+      ",\n  \"images_skipped\": " + std::to_string(result.images_skipped) +
+      ",\n  \"sensor_seconds\": " + FormatDouble(result.sensor_seconds) +
+      ",\n  \"wall_seconds\": " + FormatDouble(f.wall_seconds) +
+      ",\n  \"real_time_factor\": " + FormatDouble(f.real_time_factor) +
+      ",\n  \"mapping_loop_real_time_factor\": " + FormatDouble(loop_rtf) +
+      ",\n  \"update_ms_mean\": " + FormatDouble(mean_ms) +
+      ",\n  \"update_ms_p95\": " + FormatDouble(p95_ms) +
+      ",\n  \"peak_rss_mb\": " + FormatDouble(PeakResidentMegabytes()) +
+      ",\n  \"resamplings\": " + std::to_string(result.resamplings) +
+      ",\n  \"final_n_eff\": " + FormatDouble(result.final_n_eff) + ",\n  " +
+      UpdateReportsJson(result.updates) + ",\n  \"ended\": " + JsonString(f.ended) +
+      (f.ok ? "" : ",\n  \"error\": " + JsonString(f.error)) +
+      ",\n  \"devices\": " + JsonString(robot->Summary()) + TrajectoryMetrics(f) + MapMetrics(f);
+  if (extra_metrics) metrics += extra_metrics(f);
+  metrics += "\n}\n";
+
+  const bool truth = !result.ground_truth.empty();
+  std::string write_error;
+  bool written =
+      hal::WriteTrajectory(out + "/trajectory.txt", result.trajectory, &write_error) &&
+      hal::WriteTrajectory(out + "/odometry.txt", result.odometry, &write_error) &&
+      hal::WriteTrajectoryTum(out + "/trajectory.tum", result.trajectory, &write_error) &&
+      hal::WriteTrajectoryTum(out + "/odometry.tum", result.odometry, &write_error) &&
+      (!truth ||
+       (hal::WriteTrajectory(out + "/groundtruth.txt", result.ground_truth, &write_error) &&
+        hal::WriteTrajectoryTum(out + "/groundtruth.tum", result.ground_truth, &write_error))) &&
+      hal::WriteGridMap(out + "/map.pgm", out + "/map.yaml", MapToWrite(result.map),
+                        &write_error) &&
+      hal::WriteFileAtomically(out + "/updates.csv", UpdateReportsCsv(result.updates),
+                               &write_error);
+#ifdef TESTBED_HAVE_SIM
+  if (written && result.map.width > 0) {
+    ReportImageInputs image;
+    image.estimate_map = result.map;
+    image.has_ground_truth = f.scored;
+    if (f.map_scored) image.truth_map = truth_grid;
+    image.estimate_to_truth = f.slam.alignment;
+    image.odometry_to_truth = f.odometry.alignment;
+    image.estimate = result.trajectory;
+    image.odometry = result.odometry;
+    if (f.scored) image.ground_truth = result.ground_truth;
+    image.title_lines = {request.title};
+    if (f.scored) {
+      char line[160];
+      std::snprintf(line, sizeof(line), "ATE %.3f m (odometry %.3f m), final error %.3f m",
+                    f.slam.ate_rmse_m, f.odometry.ate_rmse_m, f.final_error_m);
+      image.title_lines.push_back(line);
+    }
+    written = WriteReportImage(out + "/report.png", image, &write_error);
+  }
+#endif
+  written = written && hal::WriteFileAtomically(out + "/metrics.json", metrics, &write_error);
+  if (!written) {
+    std::fprintf(stderr, "%s%s\n", tag.c_str(), write_error.c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "%s%s\n", tag.c_str(), robot->Summary().c_str());
+  std::fprintf(stderr,
+               "%s%d of %ld scans processed (%lld frames without image), %.1f s of sensor time in "
+               "%.1f s (%.2fx real time), %.2f ms mean / %.2f ms p95 per update\n",
+               tag.c_str(), result.scans_processed, result.scans_read,
+               static_cast<long long>(result.images_skipped), result.sensor_seconds, f.wall_seconds,
+               f.real_time_factor, mean_ms, p95_ms);
+  if (f.scored)
+    std::fprintf(stderr,
+                 "%sATE RMSE %.3f m (max %.3f m, final %.3f m) vs ground truth; odometry alone "
+                 "%.3f m (final %.3f m)\n",
+                 tag.c_str(), f.slam.ate_rmse_m, f.slam.ate_max_m, f.final_error_m,
+                 f.odometry.ate_rmse_m, f.odometry_final_error_m);
+  if (f.map_scored && f.map.within.size() == 2)
+    std::fprintf(stderr,
+                 "%smap against the true walls: precision %.3f / %.3f, recall %.3f / %.3f "
+                 "(within 1 / 2 cells), free space %.3f\n",
+                 tag.c_str(), f.map.within[0].precision, f.map.within[1].precision,
+                 f.map.within[0].recall, f.map.within[1].recall, f.map.free_agreement);
+  std::fprintf(stderr,
+               "%swrote %s/{trajectory,odometry%s}.{txt,tum}, map.pgm, map.yaml, "
+               "updates.csv, %smetrics.json\n",
+               tag.c_str(), out.c_str(), truth ? ",groundtruth" : "",
+#ifdef TESTBED_HAVE_SIM
+               result.map.width > 0 ? "report.png, " : ""
+#else
+               ""
+#endif
+  );
+  if (result.scans_read == 0) {
+    std::fprintf(stderr, "%sno scan was mapped%s\n", tag.c_str(),
+                 f.ok ? " (the stream was empty)" : "");
+    return 1;
+  }
+  return f.ok ? 0 : 1;
+}
+
+}  // namespace testbed::cli

@@ -1,0 +1,303 @@
+#include "tools/testbed/report_image.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <utility>
+
+#include "hal/atomic_file.hpp"
+#include "hal/pose_interpolation.hpp"
+
+namespace testbed::cli {
+namespace {
+
+// BGR.
+const cv::Scalar kBlack(0, 0, 0);
+const cv::Scalar kWallRed(0, 0, 255);
+const cv::Scalar kTruthGreen(0, 170, 0);
+const cv::Scalar kEstimateBlue(230, 60, 0);
+const cv::Scalar kOdometryOrange(0, 140, 255);
+const cv::Scalar kGridGrey(215, 215, 215);
+
+constexpr double kMaxMapPixels = 1600.0;
+constexpr double kMaxPixelsPerCell = 16.0;
+constexpr int kMinWidth = 640;  // room for the legend and the plot's labels
+constexpr int kPad = 12;
+constexpr int kLineHeight = 20;
+constexpr int kLegendHeight = 26;
+constexpr int kPlotStripHeight = 230;
+constexpr int kPlotLeft = 70, kPlotRight = 24, kPlotTop = 28, kPlotBottom = 44;
+constexpr double kWallAlpha = 0.6;
+constexpr std::int64_t kMaxGroundTruthGapNs = 1000000000;
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kFontScale = 0.45;
+
+struct Box {
+  double min_x = std::numeric_limits<double>::infinity(), min_y = min_x;
+  double max_x = -min_x, max_y = -min_x;
+  void Add(double x, double y) {
+    min_x = std::min(min_x, x), max_x = std::max(max_x, x);
+    min_y = std::min(min_y, y), max_y = std::max(max_y, y);
+  }
+  bool empty() const { return !(min_x <= max_x); }
+};
+
+bool Empty(const slam::ProbabilityGrid& g) { return g.width <= 0 || g.height <= 0; }
+
+void AddGrid(const slam::ProbabilityGrid& g, const slam::Pose2& to_frame, Box* box) {
+  if (Empty(g)) return;
+  const double w = g.width * g.resolution, h = g.height * g.resolution;
+  const double corners[4][2] = {{0.0, 0.0}, {w, 0.0}, {0.0, h}, {w, h}};
+  for (const auto& d : corners) {
+    const slam::Pose2 p = slam::Compose(to_frame, {g.origin_x + d[0], g.origin_y + d[1], 0.0});
+    box->Add(p.x, p.y);
+  }
+}
+
+// Probability of the cell containing grid-frame point (x, y); -1 outside the grid.
+float CellAt(const slam::ProbabilityGrid& g, double x, double y) {
+  const double u = (x - g.origin_x) / g.resolution, v = (y - g.origin_y) / g.resolution;
+  if (!(u >= 0.0 && u < g.width && v >= 0.0 && v < g.height)) return -1.0f;
+  return g.probability[static_cast<std::size_t>(v) * g.width + static_cast<std::size_t>(u)];
+}
+
+void DrawMap(const ReportImageInputs& in, const slam::Pose2& estimate_to_frame,
+             const ReportLayout& L, cv::Mat* image) {
+  const slam::Pose2 inv = slam::Inverse(estimate_to_frame);
+  const double c = std::cos(inv.theta), s = std::sin(inv.theta);
+  const bool walls = in.has_ground_truth && !Empty(in.truth_map);
+  const cv::Rect& a = L.map_area;
+  for (int row = a.y; row < a.y + a.height; ++row) {
+    auto* px = image->ptr<cv::Vec3b>(row);
+    const double y = L.max_y - (row - a.y + 0.5) / L.pixels_per_metre;
+    for (int col = a.x; col < a.x + a.width; ++col) {
+      const double x = L.min_x + (col - a.x + 0.5) / L.pixels_per_metre;
+      const float p = Empty(in.estimate_map)
+                          ? -1.0f
+                          : CellAt(in.estimate_map, inv.x + c * x - s * y, inv.y + s * x + c * y);
+      const double grey = p < 0.0f ? 128.0 : 255.0 * (1.0 - std::min(p, 1.0f));
+      cv::Vec3d bgr(grey, grey, grey);
+      if (walls && CellAt(in.truth_map, x, y) >= 0.5f) {
+        bgr = (1.0 - kWallAlpha) * bgr +
+              kWallAlpha * cv::Vec3d(kWallRed[0], kWallRed[1], kWallRed[2]);
+      }
+      px[col] = cv::Vec3b(cv::saturate_cast<uchar>(bgr[0]), cv::saturate_cast<uchar>(bgr[1]),
+                          cv::saturate_cast<uchar>(bgr[2]));
+    }
+  }
+}
+
+cv::Point Floor(const cv::Point2d& p) { return {cvFloor(p.x), cvFloor(p.y)}; }
+
+void DrawPath(const std::vector<slam::StampedPose>& path, const slam::Pose2& to_frame,
+              const cv::Scalar& colour, const ReportLayout& L, cv::Mat* image) {
+  std::vector<cv::Point> points;
+  for (const auto& p : path) {
+    const slam::Pose2 q = slam::Compose(to_frame, p.pose);
+    points.push_back(Floor(L.MapPixel(q.x, q.y)));
+  }
+  if (!points.empty()) cv::polylines(*image, points, false, colour, 2, cv::LINE_8);
+}
+
+void Text(cv::Mat* image, const std::string& text, cv::Point origin, const cv::Scalar& colour) {
+  cv::putText(*image, text, origin, kFont, kFontScale, colour, 1, cv::LINE_AA);
+}
+
+std::string Number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", v);
+  return text;
+}
+
+// The smallest 1, 2 or 5 x 10^n >= x (x > 0): a readable tick step.
+double NiceStep(double x) {
+  const double decade = std::pow(10.0, std::floor(std::log10(x)));
+  for (const double m : {1.0, 2.0, 5.0}) {
+    if (m * decade >= x * (1.0 - 1e-9)) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
+// (t in s since t0, |T p - p_gt| in m) for each pose whose stamp the ground truth covers.
+std::vector<cv::Point2d> PositionErrors(const std::vector<slam::StampedPose>& path,
+                                        const slam::Pose2& to_truth,
+                                        const std::vector<slam::StampedPose>& ground_truth,
+                                        std::int64_t t0_ns) {
+  std::vector<cv::Point2d> errors;
+  for (const auto& p : path) {
+    slam::Pose2 truth;
+    if (!hal::InterpolatePose(ground_truth, p.stamp_ns, kMaxGroundTruthGapNs, &truth)) continue;
+    const slam::Pose2 q = slam::Compose(to_truth, p.pose);
+    errors.emplace_back(1e-9 * static_cast<double>(p.stamp_ns - t0_ns),
+                        std::hypot(q.x - truth.x, q.y - truth.y));
+  }
+  return errors;
+}
+
+void DrawPlot(const std::vector<cv::Point2d>& estimate, const std::vector<cv::Point2d>& odometry,
+              ReportLayout* L, cv::Mat* image) {
+  double t_max = 0.0, e_max = 0.0;
+  for (const auto* series : {&estimate, &odometry}) {
+    for (const auto& p : *series) t_max = std::max(t_max, p.x), e_max = std::max(e_max, p.y);
+  }
+  const double t_step = NiceStep(t_max > 0.0 ? t_max / 8.0 : 0.1);
+  const double e_step = NiceStep(e_max > 0.0 ? e_max / 4.0 : 0.025);
+  L->plot_t_max_s = std::max(1.0, std::ceil(t_max / t_step - 1e-9)) * t_step;
+  L->plot_error_max_m = std::max(1.0, std::ceil(e_max / e_step - 1e-9)) * e_step;
+  const cv::Rect& a = L->plot_area;
+  for (double t = 0.0; t <= L->plot_t_max_s + 1e-9; t += t_step) {
+    const cv::Point p = Floor(L->PlotPixel(t, 0.0));
+    cv::line(*image, {p.x, a.y}, p, kGridGrey, 1);
+    Text(image, Number(t), {p.x - 8, a.y + a.height + 16}, kBlack);
+  }
+  for (double e = 0.0; e <= L->plot_error_max_m + 1e-9; e += e_step) {
+    const cv::Point p = Floor(L->PlotPixel(0.0, e));
+    cv::line(*image, p, {a.x + a.width - 1, p.y}, kGridGrey, 1);
+    Text(image, Number(e), {a.x - 44, p.y + 5}, kBlack);
+  }
+  cv::rectangle(*image, a, kBlack, 1);
+  Text(image, "position error (m) |T p - p_gt|", {a.x - 44, a.y - 10}, kBlack);
+  Text(image, "time (s)", {a.x + a.width / 2 - 30, a.y + a.height + 36}, kBlack);
+  if (estimate.empty() && odometry.empty()) {
+    Text(image, "no pose stamped within the ground truth", {a.x + 10, a.y + 20}, kBlack);
+  }
+  for (const auto& [series, colour] :
+       {std::pair{&odometry, kOdometryOrange}, std::pair{&estimate, kEstimateBlue}}) {
+    std::vector<cv::Point> points;
+    for (const auto& p : *series) points.push_back(Floor(L->PlotPixel(p.x, p.y)));
+    if (!points.empty()) cv::polylines(*image, points, false, colour, 2, cv::LINE_8);
+  }
+}
+
+void DrawLegend(const ReportImageInputs& in, int top, cv::Mat* image) {
+  struct Item {
+    const char* label;
+    cv::Scalar colour;
+    bool patch;
+  };
+  std::vector<Item> items;
+  if (in.has_ground_truth) items.push_back({"true walls", kWallRed, true});
+  if (in.has_ground_truth) items.push_back({"ground truth", kTruthGreen, false});
+  items.push_back({"estimate", kEstimateBlue, false});
+  if (in.has_ground_truth && !in.odometry.empty()) {
+    items.push_back({"odometry", kOdometryOrange, false});
+  }
+  int x = kPad;
+  const int y = top + kLegendHeight / 2;
+  for (const Item& item : items) {
+    if (item.patch) {
+      cv::rectangle(*image, cv::Rect(x, y - 6, 20, 12), item.colour, cv::FILLED);
+    } else {
+      cv::line(*image, {x, y}, {x + 20, y}, item.colour, 2);
+    }
+    Text(image, item.label, {x + 26, y + 5}, kBlack);
+    x += 36 + cv::getTextSize(item.label, kFont, kFontScale, 1, nullptr).width;
+  }
+  Text(image, "map: black occupied, white free, grey unknown", {x + 12, y + 5}, kBlack);
+}
+
+}  // namespace
+
+cv::Point2d ReportLayout::MapPixel(double x, double y) const {
+  return {map_area.x + (x - min_x) * pixels_per_metre, map_area.y + (max_y - y) * pixels_per_metre};
+}
+
+cv::Point2d ReportLayout::PlotPixel(double t_s, double error_m) const {
+  return {plot_area.x + t_s / plot_t_max_s * plot_area.width,
+          plot_area.y + plot_area.height - error_m / plot_error_max_m * plot_area.height};
+}
+
+ReportImage RenderReportImage(const ReportImageInputs& in) {
+  const bool gt = in.has_ground_truth;
+  // Without ground truth the SLAM frame is the drawing frame.
+  const slam::Pose2 estimate_to_frame = gt ? in.estimate_to_truth : slam::Pose2{};
+
+  Box box;
+  AddGrid(in.estimate_map, estimate_to_frame, &box);
+  if (gt) AddGrid(in.truth_map, slam::Pose2{}, &box);
+  const auto add_path = [&](const std::vector<slam::StampedPose>& path, const slam::Pose2& to) {
+    for (const auto& p : path) {
+      const slam::Pose2 q = slam::Compose(to, p.pose);
+      box.Add(q.x, q.y);
+    }
+  };
+  add_path(in.estimate, estimate_to_frame);
+  if (gt) add_path(in.odometry, in.odometry_to_truth);
+  if (gt) add_path(in.ground_truth, slam::Pose2{});
+  if (box.empty()) box.Add(0.0, 0.0);
+
+  double resolution = std::numeric_limits<double>::infinity();
+  if (!Empty(in.estimate_map)) resolution = in.estimate_map.resolution;
+  if (gt && !Empty(in.truth_map)) resolution = std::min(resolution, in.truth_map.resolution);
+  if (!std::isfinite(resolution)) resolution = 0.05;
+  // At least 1 m across, so that a lone point still gets a panel.
+  const auto at_least_1m = [](double* lo, double* hi) {
+    const double grow = std::max(0.0, 1.0 - (*hi - *lo)) / 2.0;
+    *lo -= grow, *hi += grow;
+  };
+  at_least_1m(&box.min_x, &box.max_x);
+  at_least_1m(&box.min_y, &box.max_y);
+  const double cells = std::max(box.max_x - box.min_x, box.max_y - box.min_y) / resolution;
+
+  ReportImage out;
+  ReportLayout& L = out.layout;
+  L.pixels_per_metre = std::min(kMaxPixelsPerCell, kMaxMapPixels / cells) / resolution;
+  L.min_x = box.min_x;
+  L.max_y = box.max_y;
+
+  std::vector<std::string> title = in.title_lines;
+  if (!gt) title.push_back("no ground truth: the map and the estimated path in the SLAM frame");
+  const int map_w =
+      std::max(1, static_cast<int>(std::ceil((box.max_x - box.min_x) * L.pixels_per_metre)));
+  const int map_h =
+      std::max(1, static_cast<int>(std::ceil((box.max_y - box.min_y) * L.pixels_per_metre)));
+  const int width = std::max(map_w + 2 * kPad, kMinWidth);
+  const int legend_top = kPad / 2 + kLineHeight * static_cast<int>(title.size());
+  L.map_area = cv::Rect((width - map_w) / 2, legend_top + kLegendHeight, map_w, map_h);
+  int height = L.map_area.y + map_h + kPad;
+  if (gt) {
+    L.plot_area = cv::Rect(kPlotLeft, height + kPlotTop, width - kPlotLeft - kPlotRight,
+                           kPlotStripHeight - kPlotTop - kPlotBottom);
+    height += kPlotStripHeight;
+  }
+  out.image = cv::Mat(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+
+  for (std::size_t i = 0; i < title.size(); ++i) {
+    Text(&out.image, title[i], {kPad, kPad / 2 + kLineHeight * static_cast<int>(i + 1) - 5},
+         kBlack);
+  }
+  DrawLegend(in, legend_top, &out.image);
+  DrawMap(in, estimate_to_frame, L, &out.image);
+  if (gt) DrawPath(in.odometry, in.odometry_to_truth, kOdometryOrange, L, &out.image);
+  if (gt) DrawPath(in.ground_truth, slam::Pose2{}, kTruthGreen, L, &out.image);
+  DrawPath(in.estimate, estimate_to_frame, kEstimateBlue, L, &out.image);
+  if (gt) {
+    const std::int64_t t0 = in.ground_truth.empty() ? 0 : in.ground_truth.front().stamp_ns;
+    DrawPlot(PositionErrors(in.estimate, in.estimate_to_truth, in.ground_truth, t0),
+             PositionErrors(in.odometry, in.odometry_to_truth, in.ground_truth, t0), &L,
+             &out.image);
+  }
+  return out;
+}
+
+bool WriteReportImage(const std::string& path, const ReportImageInputs& in, std::string* error) {
+  std::vector<uchar> png;
+  bool encoded = false;
+  try {
+    encoded = cv::imencode(".png", RenderReportImage(in).image, png);
+  } catch (const cv::Exception& e) {
+    *error = path + ": PNG encoding failed: " + e.what();
+    return false;
+  }
+  if (!encoded) {
+    *error = path + ": PNG encoding failed";
+    return false;
+  }
+  return hal::WriteFileAtomically(path, std::string(png.begin(), png.end()), error);
+}
+
+}  // namespace testbed::cli

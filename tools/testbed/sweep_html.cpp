@@ -1,0 +1,193 @@
+#include "tools/testbed/sweep_html.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+namespace testbed::cli {
+namespace {
+
+constexpr char kStyle[] =
+    "body{font-family:sans-serif;margin:1.5em;color:#222}\n"
+    "h1{font-size:1.4em;margin:0 0 .3em}\n"
+    "p{margin:.3em 0}\n"
+    ".tally b{margin-right:.8em}\n"
+    ".bad{color:#b00}\n"
+    "table{border-collapse:collapse;font-size:13px;margin-top:1em}\n"
+    "th,td{border:1px solid #ccc;padding:3px 6px;text-align:right;vertical-align:middle}\n"
+    "th{background:#eee;position:sticky;top:0}\n"
+    "td.t{text-align:left}\n"
+    "tr.expectation td{background:#fff1cc}\n"
+    "tr.error td{background:#fcdcdc}\n"
+    "tr.missing td{background:#eee;color:#777}\n"
+    "img{width:160px;display:block}\n";
+
+// A table column: its heading and the metrics.json key it shows (the heading's tooltip).
+struct Column {
+  const char* heading;
+  const char* key;
+  bool text = false;  // left-aligned
+};
+
+constexpr Column kColumns[] = {
+    {"ATE m", "ate_rmse_m"},
+    {"odom. ATE m", "odometry_ate_rmse_m"},
+    {"final err. m", "final_error_m"},
+    {"sensor s", "sensor_seconds"},
+    {"prec. 1", "map_precision_1"},
+    {"prec. 2", "map_precision_2"},
+    {"recall 1", "map_recall_1"},
+    {"recall 2", "map_recall_2"},
+    {"free agr.", "map_free_agreement"},
+    {"ended", "ended", true},
+};
+constexpr Column kTimingColumns[] = {{"wall s", "wall_seconds"}, {"RTF", "real_time_factor"}};
+
+// A number shown with 4 significant digits; other text as it is.
+std::string Shown(const std::string& text) {
+  if (text.empty()) return "";
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (*end != '\0' || errno != 0 || !std::isfinite(v)) return HtmlEscape(text);
+  char out[32];
+  std::snprintf(out, sizeof out, "%.4g", v);
+  return out;
+}
+
+std::string Get(const RunOutcome& o, const char* key) {
+  const auto it = o.metrics.find(key);
+  return it == o.metrics.end() ? std::string() : it->second;
+}
+
+const char* RowClass(RunStatus s) {
+  switch (s) {
+    case RunStatus::kPassed:
+      return "passed";
+    case RunStatus::kExpectationFailed:
+      return "expectation";
+    case RunStatus::kError:
+      return "error";
+    case RunStatus::kMissing:
+      break;
+  }
+  return "missing";
+}
+
+std::string Td(const std::string& html, bool text = false) {
+  return std::string(text ? "<td class=\"t\">" : "<td>") + html + "</td>";
+}
+
+std::string Header(const SweepGrid& grid, const std::vector<RunOutcome>& outcomes) {
+  const SweepTally t = Tally(outcomes);
+  std::string h = "<h1>Sweep " + HtmlEscape(grid.name) + "</h1>\n<p class=\"tally\">";
+  h += "<b>" + std::to_string(t.runs) + " runs</b><b>" + std::to_string(t.passed) + " passed</b>";
+  const auto part = [&h](int n, const char* what) {
+    h += std::string("<b") + (n > 0 ? " class=\"bad\"" : "") + ">" + std::to_string(n) + " " +
+         what + "</b>";
+  };
+  part(t.expectation_failed, "expectation failed");
+  part(t.errors, "errors");
+  part(t.missing, "missing");
+  h += "</p>\n<p>robot: " +
+       (grid.robot.empty() ? "<i>testbed run's default</i>" : HtmlEscape(grid.robot)) +
+       "; threads per run: " + std::to_string(grid.threads);
+  if (!grid.swept_keys.empty()) {
+    h += "; swept:";
+    for (const std::string& k : grid.swept_keys) h += " <code>" + HtmlEscape(k) + "</code>";
+  }
+  if (!grid.constants.empty()) {
+    h += "; fixed:";
+    for (const auto& [k, v] : grid.constants)
+      h += " <code>" + HtmlEscape(k) + "=" + HtmlEscape(v) + "</code>";
+  }
+  h += "</p>\n<p>The figures are those of <a href=\"summary.csv\">summary.csv</a> (deterministic "
+       "for a given seed); wall s and RTF (real-time factor) are this machine's, also in "
+       "<a href=\"timing.csv\">timing.csv</a>.</p>\n";
+  return h;
+}
+
+std::string FailedCell(const RunOutcome& o) {
+  std::string cell;
+  for (const Expectation& e : o.expectations) {
+    if (e.pass) continue;
+    if (!cell.empty()) cell += "<br>";
+    cell += HtmlEscape(e.name) + ": " + (e.value.empty() ? "none" : Shown(e.value)) + " (limit " +
+            Shown(e.limit) + ")";
+  }
+  if (!o.note.empty() && o.status != RunStatus::kPassed)
+    cell += (cell.empty() ? "" : "<br>") + std::string("<i>") + HtmlEscape(o.note) + "</i>";
+  return cell;
+}
+
+}  // namespace
+
+std::string HtmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string SweepIndexHtml(const SweepGrid& grid, const std::vector<RunOutcome>& outcomes) {
+  std::string html =
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>sweep " +
+      HtmlEscape(grid.name) + "</title>\n<style>\n" + kStyle + "</style>\n</head>\n<body>\n" +
+      Header(grid, outcomes);
+  html += "<table>\n<thead><tr><th>#</th><th>report</th><th>run</th><th>scenario</th><th>seed</th>";
+  for (const std::string& k : grid.swept_keys) html += "<th>" + HtmlEscape(k) + "</th>";
+  html += "<th>status</th><th>exit</th>";
+  for (const Column& c : kColumns)
+    html += std::string("<th title=\"") + c.key + "\">" + c.heading + "</th>";
+  html += "<th>failed expectations</th>";
+  for (const Column& c : kTimingColumns)
+    html += std::string("<th title=\"") + c.key + "\">" + c.heading + "</th>";
+  html += "<th>log</th></tr></thead>\n<tbody>\n";
+  for (std::size_t i = 0; i < grid.runs.size() && i < outcomes.size(); ++i) {
+    const SweepRun& run = grid.runs[i];
+    const RunOutcome& o = outcomes[i];
+    const std::string folder = "runs/" + HtmlEscape(run.name);
+    html += std::string("<tr class=\"") + RowClass(o.status) + "\">" + Td(std::to_string(i + 1));
+    html += Td(o.has_report ? "<a href=\"" + folder + "/report.png\"><img src=\"" + folder +
+                                  "/report.png\" alt=\"report\" loading=\"lazy\"></a>"
+                            : "",
+               true);
+    html += Td("<a href=\"" + folder + "/\">" + HtmlEscape(run.name) + "</a>", true);
+    html += Td(HtmlEscape(run.scenario), true) + Td(std::to_string(run.seed));
+    for (const std::string& k : grid.swept_keys) {
+      std::string value;
+      for (const auto& [key, v] : run.set)
+        if (key == k) value = v;
+      html += Td(HtmlEscape(value), true);
+    }
+    html += Td(StatusText(o.status), true) + Td(HtmlEscape(o.exit_code));
+    for (const Column& c : kColumns) html += Td(Shown(Get(o, c.key)), c.text);
+    html += Td(FailedCell(o), true);
+    for (const Column& c : kTimingColumns) html += Td(Shown(Get(o, c.key)));
+    html += Td(o.status == RunStatus::kMissing ? "" : "<a href=\"" + folder + "/log.txt\">log</a>");
+    html += "</tr>\n";
+  }
+  return html + "</tbody>\n</table>\n</body>\n</html>\n";
+}
+
+}  // namespace testbed::cli
