@@ -30,16 +30,14 @@ slam:
   angular_update: 0.2   # rad
   max_range: 4.0        # m
   max_usable_range: 3.5 # m
-  # Gyro-fused odometry is good to about 1 % (heading from the gyro, not the wheels), so the motion
-  # noise is set to match it, and the narrow 58-degree scan is trusted less than for a lidar: matching
-  # keeps the odometry prior (weight 3) and does not sweep headings. Measured on a recording of
-  # scenarios/restaurant_loop.yaml, seeds 1-5: ATE 0.029-0.057 m (mean 0.041) against 0.060 m for
-  # odometry alone; the filter's lidar defaults gave 0.22-0.26 m. With the later library defaults
-  # (occupied_log_odds -2.5, match_sigma 0.075; they were 0 and 0.05 then): `testbed map --robot
-  # robots/sim-restaurant.yaml --seed S`, S = 1-5, ATE 0.022-0.047 m (mean 0.036); with 0 and 0.05,
-  # 0.029-0.053 m (mean 0.040).
-  alpha_rot_from_rot: 0.01      # rad/rad
-  alpha_rot_from_trans: 0.005   # rad/m
-  alpha_trans_from_trans: 0.02  # m/m
-  match_prior_weight: 3
+  # The motion noise models the realistic preset's odometry (sim/error_presets.hpp) with room
+  # to spare, about 3x its errors: the gyro's heading drifts about 3 deg/min (0.05 deg/s bias)
+  # and the wheels read 1 % short, with slip on turns. The narrow 58-degree scan is trusted less
+  # than a lidar's: matching keeps the odometry prior (weight 1) and does not sweep headings.
+  # Chosen on scenarios/restaurant_loop.yaml seeds 1-3 (`testbed run`, issue 12's closing note
+  # has the variants tried); seeds 4-6 and the other scenarios were not used to choose.
+  alpha_rot_from_rot: 0.03      # rad/rad
+  alpha_rot_from_trans: 0.015   # rad/m
+  alpha_trans_from_trans: 0.05  # m/m
+  match_prior_weight: 1
   match_sweep_max: 0            # rad

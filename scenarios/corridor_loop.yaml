@@ -12,3 +12,14 @@ route:
     - [-18.75, 8.75]
     - [-18.75, -8.75]
     - [0.0, -8.75]
+
+# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
+# 1-3 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 1.325 m, final error <= 1.425 m,
+# map precision >= 0.437 and recall >= 0.257 (within 2 cells); the limits leave 50 % on the errors
+# and 0.1 on the map fractions. The paper's loop is not closed yet (issue 15): these limits
+# guard against regressions, not the 0.25 m target.
+expect:
+  ate_rmse_max_m: 1.99
+  final_error_max_m: 2.14
+  map_precision_min: 0.34
+  map_recall_min: 0.16

@@ -17,3 +17,13 @@ people:
     path: [[2.0, -4.5], [8.0, -4.5]]
     speed: 0.8
     pingpong: true
+
+# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
+# 1-3 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.135 m, final error <= 0.058 m,
+# map precision >= 0.831 and recall >= 0.925 (within 2 cells); the limits leave 50 % on the errors
+# and 0.1 on the map fractions.
+expect:
+  ate_rmse_max_m: 0.2
+  final_error_max_m: 0.09
+  map_precision_min: 0.73
+  map_recall_min: 0.83

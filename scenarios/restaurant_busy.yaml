@@ -38,3 +38,13 @@ faults:
     scale: 0.7
     from_s: 30
     to_s: 33
+
+# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
+# 1-3 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.123 m, final error <= 0.090 m,
+# map precision >= 0.674 and recall >= 0.814 (within 2 cells); the limits leave 50 % on the errors
+# and 0.1 on the map fractions.
+expect:
+  ate_rmse_max_m: 0.18
+  final_error_max_m: 0.14
+  map_precision_min: 0.57
+  map_recall_min: 0.71

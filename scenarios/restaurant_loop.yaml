@@ -15,3 +15,13 @@ route:
     - [-6.6, 1.65]
     - [-6.6, -1.65]
     - [0.0, -1.65]
+
+# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
+# 1-3 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.104 m, final error <= 0.075 m,
+# map precision >= 0.828 and recall >= 0.878 (within 2 cells); the limits leave 50 % on the errors
+# and 0.1 on the map fractions.
+expect:
+  ate_rmse_max_m: 0.16
+  final_error_max_m: 0.11
+  map_precision_min: 0.73
+  map_recall_min: 0.78

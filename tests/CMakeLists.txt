@@ -44,3 +44,17 @@ if(TESTBED_BUILD_SIM)
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(sweep_slurm PROPERTIES LABELS slurm TIMEOUT 180 SKIP_RETURN_CODE 77)
 endif()
+
+# Ground-truth error tests (label `groundtruth`; alone: ctest -L groundtruth): every shipped
+# scenario run end to end by `testbed run` (physics, depth at 30 Hz, virtual scan, 30-particle
+# RBPF) must complete its route and meet the `expect:` limits in its file (set from seeds 1-3 with
+# a margin; issue 12's closing note has the figures). Exit 0 is the pass; 1 (stuck, time limit,
+# error) and 3 (a limit failed) fail the test.
+if(TESTBED_BUILD_SIM)
+  foreach(scenario restaurant_loop restaurant_busy office_loop corridor_loop kobuki_square)
+    add_test(NAME groundtruth.${scenario}
+             COMMAND testbed run ${PROJECT_SOURCE_DIR}/scenarios/${scenario}.yaml --seed 1
+                     --threads 1 --out ${CMAKE_BINARY_DIR}/groundtruth/${scenario})
+    set_tests_properties(groundtruth.${scenario} PROPERTIES LABELS groundtruth TIMEOUT 600)
+  endforeach()
+endif()

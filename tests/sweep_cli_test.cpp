@@ -37,12 +37,11 @@ int CountLines(const std::string& text) {
 // Two scenarios (the restaurant loop; beside the spec, the same start with an ATE limit no run
 // meets) x seed 1 x particles 5 or 0 (0: a config error, `testbed run` exits 2).
 std::string WriteSpec(const std::string& dir) {
-  std::ofstream(dir + "/strict.yaml")
-      << "scene: " << kSource << "/scenes/restaurant.xml\n"
-      << "robot: " << kSource << "/robots/sim-restaurant.yaml\n"
-      << "start: {x: -6.6, y: -1.65, yaw_deg: 0}\n"
-      << "route: {speed: 0.45, waypoints: [[5.9, -1.65]]}\n"
-      << "expect: {ate_rmse_max_m: 0.000001}\n";
+  std::ofstream(dir + "/strict.yaml") << "scene: " << kSource << "/scenes/restaurant.xml\n"
+                                      << "robot: " << kSource << "/robots/sim-restaurant.yaml\n"
+                                      << "start: {x: -6.6, y: -1.65, yaw_deg: 0}\n"
+                                      << "route: {speed: 0.45, waypoints: [[5.9, -1.65]]}\n"
+                                      << "expect: {ate_rmse_max_m: 0.000001}\n";
   std::ofstream(dir + "/spec.yaml")
       << "name: cli\n"
       << "scenarios: [" << kSource << "/scenarios/restaurant_loop.yaml, strict.yaml]\n"
@@ -106,13 +105,20 @@ TEST(SweepCli, CollectsWhatFinished) {
   const std::string sbatch = ReadAll(dir + "/sweep.sbatch");
   EXPECT_NE(sbatch.find("\n#SBATCH --array=0-3\n"), std::string::npos) << sbatch;
   EXPECT_NE(sbatch.find("\n#SBATCH --cpus-per-task=1\n"), std::string::npos) << sbatch;
+  // A result left from an earlier sweep into the folder is not this sweep's.
+  std::filesystem::create_directories(dir + "/runs/strict__seed1__particles=0");
+  std::ofstream(dir + "/runs/strict__seed1__particles=0/exit_code") << "0\n";
+  std::ofstream(dir + "/runs/strict__seed1__particles=0/metrics.json") << "{\"passed\": true}\n";
+  r = RunTestbed("sweep " + WriteSpec(dir) + " --out " + dir + " --emit slurm");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
   r = RunTestbed("sweep --collect " + dir);  // nothing ran yet
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("4 runs: 0 passed, 0 expectation failed, 0 errors, 4 missing"),
             std::string::npos)
       << r.output;
-  EXPECT_NE(ReadAll(dir + "/summary.csv").find("\nstrict__seed1__particles=0,strict.yaml,1,0,"
-                                               "missing,,"),
+  EXPECT_NE(ReadAll(dir + "/summary.csv")
+                .find("\nstrict__seed1__particles=0,strict.yaml,1,0,"
+                      "missing,,"),
             std::string::npos);
 }
 

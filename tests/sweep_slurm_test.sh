@@ -22,7 +22,8 @@ fail() { say "FAIL: $*"; exit 1; }
 
 [[ $EUID -eq 0 ]] || skip "needs root (slurmd starts the jobs as their user)"
 for tool in munged mungekey slurmctld slurmd sbatch sinfo squeue scancel; do
-  command -v "$tool" >/dev/null 2>&1 || skip "'$tool' not found: tools/install-deps installs slurm-wlm and munge"
+  command -v "$tool" >/dev/null 2>&1 ||
+    skip "'$tool' not found: tools/install-deps installs slurm-wlm and munge"
 done
 [[ -x $testbed ]] || fail "$testbed is not executable"
 "$testbed" run --help >/dev/null 2>&1 || skip "$testbed has no 'run' command"
@@ -30,14 +31,21 @@ done
 tmp=$(mktemp -d /tmp/sweep_slurm_test.XXXXXX)
 chmod 755 "$tmp"  # munged wants every folder above its socket searchable
 export SLURM_CONF=$tmp/slurm.conf
-daemons=()
+daemons=()  # children of this script, never waited for before cleanup: their pids stay theirs
+waiter=     # the background sbatch --wait while it runs
 cleanup() {
   set +e
+  [[ -n $waiter ]] && kill "$waiter" 2>/dev/null
   if [[ ${#daemons[@]} -gt 0 ]]; then
     timeout 10 scancel --full --quiet --user=root >/dev/null 2>&1
     kill "${daemons[@]}" 2>/dev/null
     for _ in $(seq 1 50); do
-      kill -0 "${daemons[@]}" 2>/dev/null || break
+      alive=0
+      for pid in "${daemons[@]}"; do
+        # still running: exists and is not a zombie (an ended child waiting to be reaped)
+        if kill -0 "$pid" 2>/dev/null && [[ $(ps -o stat= -p "$pid") != Z* ]]; then alive=1; fi
+      done
+      [[ $alive -eq 0 ]] && break
       sleep 0.1
     done
     kill -KILL "${daemons[@]}" 2>/dev/null
@@ -46,7 +54,7 @@ cleanup() {
   if [[ -n ${KEEP:-} ]]; then say "kept $tmp"; else rm -rf "$tmp"; fi
 }
 trap cleanup EXIT
-trap 'exit 1' INT TERM
+trap 'say "interrupted"; exit 1' INT TERM
 
 start=$SECONDS
 # MUNGE: a fresh key, its own socket.
@@ -60,11 +68,12 @@ for _ in $(seq 1 100); do [[ -S $tmp/munge.sock ]] && break; sleep 0.1; done
 
 # Slurm: one node, this machine, ports nobody listens on.
 host=$(hostname -s)
-read -r ctld_port slurmd_port < <(python3 -c '
-import socket
+free_ports='import socket
 s = [socket.socket() for _ in range(2)]
 for x in s: x.bind(("127.0.0.1", 0))
-print(*[x.getsockname()[1] for x in s])' 2>/dev/null || echo "$((20000 + RANDOM % 20000)) $((40000 + RANDOM % 20000))")
+print(*[x.getsockname()[1] for x in s])'
+read -r ctld_port slurmd_port < <(python3 -c "$free_ports" 2>/dev/null ||
+  echo "$((20000 + RANDOM % 20000)) $((40000 + RANDOM % 20000))")
 mkdir -p "$tmp/state" "$tmp/spool"
 cat >"$SLURM_CONF" <<EOF
 ClusterName=sweeptest
@@ -105,7 +114,7 @@ for _ in $(seq 1 30); do
   sleep 1
 done
 if [[ $state != idle ]]; then
-  tail -n 5 "$tmp"/slurmctld.out "$tmp"/slurmd.out "$tmp"/slurmctld.log "$tmp"/slurmd.log >&2 2>/dev/null || true
+  tail -n 5 "$tmp"/slurm{ctld,d}.{out,log} >&2 2>/dev/null || true
   skip "the Slurm node is not idle after 30 s (state '${state:-none}')"
 fi
 say "munged, slurmctld and slurmd up in $((SECONDS - start)) s"
@@ -129,7 +138,14 @@ t=$SECONDS
 "$testbed" sweep "$tmp/spec.yaml" --out "$tmp/slurm" --emit slurm >"$tmp/emit.out" 2>&1 ||
   { cat "$tmp/emit.out" >&2; fail "--emit slurm failed"; }
 grep -q '^#SBATCH --array=0-2$' "$tmp/slurm/sweep.sbatch" || fail "sweep.sbatch has no --array=0-2"
-(cd "$tmp" && timeout 90 sbatch --wait --quiet "$tmp/slurm/sweep.sbatch") ||
+# In the background so that a signal reaches the trap at once (bash defers traps during a
+# foreground command).
+(cd "$tmp" && exec timeout 90 sbatch --wait --quiet "$tmp/slurm/sweep.sbatch") &
+waiter=$!
+status=0
+wait "$waiter" || status=$?
+waiter=
+[[ $status -eq 0 ]] ||
   { cat "$tmp"/slurm/runs/slurm-*.out >&2 2>/dev/null || true; fail "sbatch --wait failed"; }
 say "Slurm array (3 tasks): $((SECONDS - t)) s"
 "$testbed" sweep --collect "$tmp/slurm" >"$tmp/collect.out" 2>&1 ||

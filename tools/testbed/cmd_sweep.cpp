@@ -50,13 +50,14 @@ constexpr char kDescription[] =
     "  The runs then need DIR, the testbed binary and the scenarios at the same paths.\n"
     "The summary, DIR/summary.csv: one row per run in grid order: name, scenario (as in the "
     "spec),\n"
-    "seed, the swept values, status (passed, expectation failed, error, missing), exit_code,\n"
-    "ate_rmse_m, odometry_ate_rmse_m, final_error_m, sensor_seconds, map_precision_1/2,\n"
-    "map_recall_1/2, map_free_agreement, ended, passed, failed_expectations; missing values\n"
-    "empty. It holds only figures that are deterministic for a seed, so it is byte-identical\n"
-    "whether the runs ran here, under GNU parallel or under Slurm: the wall-clock figures\n"
-    "(wall_seconds, real_time_factor, update_ms_mean/p95, peak_rss_mb) go to DIR/timing.csv and\n"
-    "DIR/index.html (a self-contained page: each run's figures, report.png and log).\n"
+    "seed, the swept values, status (passed; expectation failed; error, including an interrupted\n"
+    "run; missing), exit_code, ate_rmse_m, odometry_ate_rmse_m, final_error_m, sensor_seconds,\n"
+    "map_precision_1/2, map_recall_1/2, map_free_agreement, ended, passed, failed_expectations;\n"
+    "missing values empty. It holds only figures that are deterministic for a seed, so it is\n"
+    "byte-identical whether the runs ran here, under GNU parallel or under Slurm: the wall-clock\n"
+    "figures (wall_seconds, real_time_factor, update_ms_mean/p95, peak_rss_mb) go to\n"
+    "DIR/timing.csv and DIR/index.html (a self-contained page: each run's figures, report.png and\n"
+    "log, failures highlighted). Runs in DIR/runs/ that are not in DIR/grid.yaml are ignored.\n"
     "Exit: 0 every run passed; 3 an expectation failed and no run errored; 1 a run errored, is\n"
     "missing or was interrupted; 2 usage or spec error. --collect exits the same way.";
 
@@ -177,6 +178,7 @@ int RunSweep(int argc, char** argv) {
   }
   const std::string dir =
       Absolute(args.Has("out") ? args.Get("out") : "out/sweep/" + SanitizeName(grid.name));
+  RemoveStaleResults(dir, grid);
   if (!hal::MakeDirectories(dir + "/runs", &error) || !WriteSweepGrid(dir, grid, &error) ||
       !hal::WriteFileAtomically(dir + "/jobs.txt", JobsText(grid, testbed, dir), &error)) {
     args.PrintError(error);

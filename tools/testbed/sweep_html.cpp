@@ -18,6 +18,7 @@ constexpr char kStyle[] =
     "th,td{border:1px solid #ccc;padding:3px 6px;text-align:right;vertical-align:middle}\n"
     "th{background:#eee;position:sticky;top:0}\n"
     "td.t{text-align:left}\n"
+    "td.x{text-align:left;min-width:14em}\n"
     "tr.expectation td{background:#fff1cc}\n"
     "tr.error td{background:#fcdcdc}\n"
     "tr.missing td{background:#eee;color:#777}\n"
@@ -182,7 +183,7 @@ std::string SweepIndexHtml(const SweepGrid& grid, const std::vector<RunOutcome>&
     }
     html += Td(StatusText(o.status), true) + Td(HtmlEscape(o.exit_code));
     for (const Column& c : kColumns) html += Td(Shown(Get(o, c.key)), c.text);
-    html += Td(FailedCell(o), true);
+    html += "<td class=\"x\">" + FailedCell(o) + "</td>";
     for (const Column& c : kTimingColumns) html += Td(Shown(Get(o, c.key)));
     html += Td(o.status == RunStatus::kMissing ? "" : "<a href=\"" + folder + "/log.txt\">log</a>");
     html += "</tr>\n";

@@ -1,6 +1,7 @@
 #include "tools/testbed/sweep_jobs.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 namespace testbed::cli {
 
@@ -45,6 +46,13 @@ std::string JobsText(const SweepGrid& grid, const std::string& testbed, const st
   std::string text;
   for (const SweepRun& run : grid.runs) text += JobLine(grid, run, testbed, dir) + "\n";
   return text;
+}
+
+void RemoveStaleResults(const std::string& dir, const SweepGrid& grid) {
+  for (const SweepRun& run : grid.runs) {
+    std::remove((RunFolder(dir, run) + "/exit_code").c_str());
+    std::remove((RunFolder(dir, run) + "/metrics.json").c_str());
+  }
 }
 
 int SlurmArrayTasks(std::size_t runs) {

@@ -34,6 +34,10 @@ std::string JobLine(const SweepGrid& grid, const SweepRun& run, const std::strin
 /// jobs.txt: one JobLine per run, in the grid's order.
 std::string JobsText(const SweepGrid& grid, const std::string& testbed, const std::string& dir);
 
+/// Removes every run's exit_code and metrics.json left by an earlier sweep into DIR, so that a
+/// collect never counts a run of this sweep that did not run (the job lines also do it, per run).
+void RemoveStaleResults(const std::string& dir, const SweepGrid& grid);
+
 /// The number of Slurm array tasks for `runs` runs: min(runs, kSlurmMaxArrayTasks).
 int SlurmArrayTasks(std::size_t runs);
 
