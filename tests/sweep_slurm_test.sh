@@ -7,11 +7,11 @@
 # Exit 0 pass, 1 fail, 77 skip (CTest SKIP_RETURN_CODE): not root, Slurm or MUNGE not installed
 # (tools/install-deps installs slurm-wlm and munge), `testbed run` missing, or the daemons not up
 # within 30 s. KEEP=1 keeps the temp dir.
-# Usage: tests/sweep_slurm_test.sh TESTBED_BINARY SOURCE_DIR
+# Usage: tests/sweep_slurm_test.sh TESTBED_BINARY SOURCE_DIR [SPEC.yaml]
 set -euo pipefail
 
-if [[ $# -ne 2 ]]; then
-  echo "usage: $0 TESTBED_BINARY SOURCE_DIR" >&2
+if [[ $# -lt 2 || $# -gt 3 ]]; then
+  echo "usage: $0 TESTBED_BINARY SOURCE_DIR [SPEC.yaml]" >&2
   exit 2
 fi
 testbed=$1
@@ -119,8 +119,13 @@ if [[ $state != idle ]]; then
 fi
 say "munged, slurmctld and slurmd up in $((SECONDS - start)) s"
 
-# 3 runs of 3 s of the restaurant loop at 320x240.
-cat >"$tmp/spec.yaml" <<EOF
+# 3 runs of 3 s of the restaurant loop at 320x240, or the sweep spec given as the third argument
+# (e.g. scenarios/sweeps/three_scenarios.yaml: 3 scenarios x 5 seeds, a few minutes).
+if [[ -n "${3:-}" ]]; then
+  # The copy's relative paths ("../scenarios/...") made absolute against the spec's folder.
+  sed "s|\.\./|$(cd "$(dirname "$3")/.." && pwd)/|g" "$3" >"$tmp/spec.yaml"
+else
+  cat >"$tmp/spec.yaml" <<EOF
 name: slurm-test
 scenarios: [$source_dir/scenarios/restaurant_loop.yaml]
 seeds: [1, 2, 3]
@@ -128,6 +133,7 @@ duration: 3
 threads: 1
 set: {sim.camera.width: 320, sim.camera.height: 240, particles: 5}
 EOF
+fi
 
 t=$SECONDS
 "$testbed" sweep "$tmp/spec.yaml" --out "$tmp/local" --jobs 2 >"$tmp/local.out" 2>&1 ||
@@ -137,21 +143,23 @@ say "local sweep: $((SECONDS - t)) s"
 t=$SECONDS
 "$testbed" sweep "$tmp/spec.yaml" --out "$tmp/slurm" --emit slurm >"$tmp/emit.out" 2>&1 ||
   { cat "$tmp/emit.out" >&2; fail "--emit slurm failed"; }
-grep -q '^#SBATCH --array=0-2$' "$tmp/slurm/sweep.sbatch" || fail "sweep.sbatch has no --array=0-2"
+runs=$(wc -l <"$tmp/slurm/jobs.txt")
+grep -q "^#SBATCH --array=0-$((runs - 1))\$" "$tmp/slurm/sweep.sbatch" ||
+  fail "sweep.sbatch has no --array=0-$((runs - 1))"
 # In the background so that a signal reaches the trap at once (bash defers traps during a
 # foreground command).
-(cd "$tmp" && exec timeout 90 sbatch --wait --quiet "$tmp/slurm/sweep.sbatch") &
+(cd "$tmp" && exec timeout $((90 + 60 * runs)) sbatch --wait --quiet "$tmp/slurm/sweep.sbatch") &
 waiter=$!
 status=0
 wait "$waiter" || status=$?
 waiter=
 [[ $status -eq 0 ]] ||
   { cat "$tmp"/slurm/runs/slurm-*.out >&2 2>/dev/null || true; fail "sbatch --wait failed"; }
-say "Slurm array (3 tasks): $((SECONDS - t)) s"
+say "Slurm array ($runs tasks): $((SECONDS - t)) s"
 "$testbed" sweep --collect "$tmp/slurm" >"$tmp/collect.out" 2>&1 ||
   { cat "$tmp/collect.out" >&2; fail "--collect of the Slurm sweep exits non-zero"; }
 
 cmp "$tmp/local/summary.csv" "$tmp/slurm/summary.csv" ||
   { diff "$tmp/local/summary.csv" "$tmp/slurm/summary.csv" >&2; fail "summary.csv differs"; }
-[[ $(grep -c ',passed,0,' "$tmp/slurm/summary.csv") -eq 3 ]] || fail "not 3 passed runs"
-say "PASS: identical summary.csv (3 runs) in $((SECONDS - start)) s"
+[[ $(grep -c ',passed,0,' "$tmp/slurm/summary.csv") -eq $runs ]] || fail "not $runs passed runs"
+say "PASS: identical summary.csv ($runs runs) in $((SECONDS - start)) s"

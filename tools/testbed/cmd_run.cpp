@@ -86,8 +86,8 @@ int RunRun(int argc, char** argv) {
             "writes (trajectory, odometry and ground truth as .txt and .tum, map.pgm/.yaml,\n"
             "updates.csv, metrics.json, report.png), then checks the scenario's `expect:` limits.\n"
             "One --seed drives the simulation and the filter (derived streams). Exit status: 0\n"
-            "every expectation passed, 1 the run failed (stuck robot, device or filter error;\n"
-            "outputs are still written), 2 bad arguments or files, 3 an expectation failed.");
+            "every expectation passed, 1 the run failed or was interrupted (stuck robot, device or\n"
+            "filter error, Ctrl-C; outputs are still written), 2 bad arguments or files, 3 an expectation failed.");
   args.AddPositional("scenario", "scenario file (scenarios/*.yaml)");
   args.AddOption("robot", "robot file; default: the scenario's `robot:`", "");
   args.AddOption("out", "output folder; default out/run/<scenario>-seed<S>", "");
@@ -168,6 +168,10 @@ int RunRun(int argc, char** argv) {
                  v.pass ? "pass" : "FAIL");
   }
   if (code != 0) return code;
+  if (figures.ended == "interrupted") {  // part of a run: its figures cannot pass or fail it
+    std::fprintf(stderr, "testbed run: interrupted: the expectations were not judged\n");
+    return 1;
+  }
   if (!passed) {
     std::fprintf(stderr, "testbed run: %s: an expectation failed\n", scenario_path.c_str());
     return kExpectationFailed;
