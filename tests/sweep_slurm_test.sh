@@ -136,8 +136,13 @@ EOF
 fi
 
 t=$SECONDS
-"$testbed" sweep "$tmp/spec.yaml" --out "$tmp/local" --jobs 2 >"$tmp/local.out" 2>&1 ||
-  { cat "$tmp/local.out" >&2; fail "the local sweep failed"; }
+# Exit 3 (an expectation failed) is a result to compare, not a failure of the sweep, for a given
+# spec; the built-in one must pass.
+ok_codes=" 0 "
+[[ -n "${3:-}" ]] && ok_codes=" 0 3 "
+code=0
+"$testbed" sweep "$tmp/spec.yaml" --out "$tmp/local" --jobs 2 >"$tmp/local.out" 2>&1 || code=$?
+[[ $ok_codes == *" $code "* ]] || { cat "$tmp/local.out" >&2; fail "the local sweep exits $code"; }
 say "local sweep: $((SECONDS - t)) s"
 
 t=$SECONDS
@@ -156,10 +161,15 @@ waiter=
 [[ $status -eq 0 ]] ||
   { cat "$tmp"/slurm/runs/slurm-*.out >&2 2>/dev/null || true; fail "sbatch --wait failed"; }
 say "Slurm array ($runs tasks): $((SECONDS - t)) s"
-"$testbed" sweep --collect "$tmp/slurm" >"$tmp/collect.out" 2>&1 ||
-  { cat "$tmp/collect.out" >&2; fail "--collect of the Slurm sweep exits non-zero"; }
+code=0
+"$testbed" sweep --collect "$tmp/slurm" >"$tmp/collect.out" 2>&1 || code=$?
+[[ $ok_codes == *" $code "* ]] ||
+  { cat "$tmp/collect.out" >&2; fail "--collect of the Slurm sweep exits $code"; }
 
 cmp "$tmp/local/summary.csv" "$tmp/slurm/summary.csv" ||
   { diff "$tmp/local/summary.csv" "$tmp/slurm/summary.csv" >&2; fail "summary.csv differs"; }
-[[ $(grep -c ',passed,0,' "$tmp/slurm/summary.csv") -eq $runs ]] || fail "not $runs passed runs"
+if [[ -z "${3:-}" ]]; then
+  [[ $(grep -c ',passed,0,' "$tmp/slurm/summary.csv") -eq $runs ]] || fail "not $runs passed runs"
+fi
+cat "$tmp/slurm/summary.csv" >&2
 say "PASS: identical summary.csv ($runs runs) in $((SECONDS - start)) s"

@@ -78,16 +78,18 @@ double ExpectedSeconds(const sim::Scenario& s) {
 }  // namespace
 
 int RunRun(int argc, char** argv) {
-  Args args("run",
-            "testbed run SCENARIO.yaml [--robot ROBOT.yaml] [--seed S] [--out DIR] [--duration S] "
-            "[--threads T] [--set key=value ...]",
-            "Runs a scenario (scenarios/*.yaml) in the simulation, maps it with the robot file's\n"
-            "SLAM options (the scenario's `robot:`, or --robot) and writes what `testbed map`\n"
-            "writes (trajectory, odometry and ground truth as .txt and .tum, map.pgm/.yaml,\n"
-            "updates.csv, metrics.json, report.png), then checks the scenario's `expect:` limits.\n"
-            "One --seed drives the simulation and the filter (derived streams). Exit status: 0\n"
-            "every expectation passed, 1 the run failed or was interrupted (stuck robot, device or\n"
-            "filter error, Ctrl-C; outputs are still written), 2 bad arguments or files, 3 an expectation failed.");
+  Args args(
+      "run",
+      "testbed run SCENARIO.yaml [--robot ROBOT.yaml] [--seed S] [--out DIR] [--duration S] "
+      "[--threads T] [--set key=value ...]",
+      "Runs a scenario (scenarios/*.yaml) in the simulation, maps it with the robot file's\n"
+      "SLAM options (the scenario's `robot:`, or --robot) and writes what `testbed map`\n"
+      "writes (trajectory, odometry and ground truth as .txt and .tum, map.pgm/.yaml,\n"
+      "updates.csv, metrics.json, report.png), then checks the scenario's `expect:` limits.\n"
+      "One --seed drives the simulation and the filter (derived streams). Exit status: 0\n"
+      "every expectation passed, 1 the run failed or was interrupted (stuck robot, device or\n"
+      "filter error, Ctrl-C; outputs are still written), 2 bad arguments or files, 3 an "
+      "expectation failed.");
   args.AddPositional("scenario", "scenario file (scenarios/*.yaml)");
   args.AddOption("robot", "robot file; default: the scenario's `robot:`", "");
   args.AddOption("out", "output folder; default out/run/<scenario>-seed<S>", "");

@@ -13,6 +13,7 @@
 
 #include "hal/atomic_file.hpp"
 #include "hal/trajectory_io.hpp"
+#include "sim/error_presets.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/sim_devices.hpp"
 #include "sim/simulation.hpp"
@@ -57,6 +58,10 @@ int RunSimulate(int argc, char** argv) {
   args.AddOption("out", "output folder (created if missing)", "", true);
   args.AddOption("seed", "seed of every random draw (same seed: bit-identical output)", "1");
   args.AddOption("resolution", "depth/color resolution: 640x480 or 320x240", "640x480");
+  args.AddOption("errors",
+                 "sensor errors: ideal, realistic or harsh (sim/error_presets.hpp); default: the "
+                 "robot file's, else realistic",
+                 "");
   args.AddOption("profile",
                  "robot profile YAML overriding the scenario's (models/profiles/*.yaml)");
   args.AddOption("band-rows",
@@ -90,6 +95,14 @@ int RunSimulate(int argc, char** argv) {
       return 1;
     }
     if (!args.Has("seed")) seed = options.seed;
+  }
+  if (args.Has("errors") || !args.Has("robot")) {
+    sim::ErrorPreset preset = sim::ErrorPreset::kRealistic;
+    if (args.Has("errors") && !sim::ParseErrorPreset(args.Get("errors"), &preset)) {
+      args.PrintError("--errors must be ideal, realistic or harsh");
+      return 2;
+    }
+    sim::ApplyErrorPreset(preset, &options);
   }
   if (args.Has("scenario")) options.scenario_file = args.Get("scenario");
   if (options.scenario_file.empty()) {
