@@ -322,9 +322,16 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
       std::string why;
       if (!SetRbpfOption(rest, e.value, &c.slam, &why)) return Fail(e, why, error);
     } else {
+      // A known section: name its keys (the setters' keys under "section."); else the sections.
+      std::string keys;
+      for (const auto& [key, setter] : setters) {
+        if (key.rfind(section + ".", 0) == 0)
+          keys += (keys.empty() ? "" : ", ") + key.substr(section.size() + 1);
+      }
       return Fail(e,
-                  "unknown key (sections: name, geometry, camera, base, gyro, sim, replay, scan, "
-                  "odometry, slam)",
+                  keys.empty() ? "unknown key (sections: name, geometry, camera, base, gyro, sim, "
+                                 "replay, scan, odometry, slam)"
+                               : "unknown key (keys of '" + section + "': " + keys + ")",
                   error);
     }
   }

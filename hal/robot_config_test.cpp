@@ -86,6 +86,11 @@ TEST(RobotConfig, OverridesApplyOnTopOfTheFile) {
   EXPECT_EQ(c.slam.alpha_trans_from_trans, 0.2);
   EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"scan.beamz=90"}));
   EXPECT_EQ(error.rfind("--set scan.beamz: unknown key", 0), 0u) << error;
+  // A known section's unknown key lists that section's keys, not the sections.
+  EXPECT_NE(error.find("(keys of 'scan': band_max_z, band_min_z, band_row_step, beams, mode, "
+                       "range_max, range_min, scan_height)"),
+            std::string::npos)
+      << error;
   EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"noequals"}));
   EXPECT_NE(error.find("KEY=VALUE"), std::string::npos) << error;
 }

@@ -32,17 +32,17 @@ slam:
   # The same profile as the simulated robot (robots/sim-restaurant.yaml: gyro-fused odometry noise,
   # matching that keeps the odometry prior and does not sweep headings on a narrow 58-degree scan);
   # the slam sections of the Xtion + Kobuki robot files are kept identical (robot_config_test checks
-  # it). The library's own defaults are tuned for a 180-degree lidar: a recording of the default
-  # simulated run (`testbed record --robot robots/sim-restaurant.yaml`) mapped with
-  # robots/replay.yaml scored ATE 0.311 / 0.293 m (seeds 1, 2) with them, 0.047 / 0.034 m with this
-  # profile; odometry alone 0.060 m. Re-measure the motion noise on a recording of your own base.
+  # it). Its motion noise models a factory-calibrated base with a MEMS gyro (sim/error_presets.hpp,
+  # `realistic`) with room to spare; on the simulated restaurant with those errors it scores ATE
+  # 0.081-0.104 m against 0.18-0.25 m for odometry alone (`testbed run`, seeds 1-3). Re-measure the
+  # motion noise on a recording of your own base.
   particles: 30
   linear_update: 0.25
   angular_update: 0.2
   max_range: 4.0
   max_usable_range: 3.5
-  alpha_rot_from_rot: 0.01      # rad/rad
-  alpha_rot_from_trans: 0.005   # rad/m
-  alpha_trans_from_trans: 0.02  # m/m
-  match_prior_weight: 3
+  alpha_rot_from_rot: 0.03      # rad/rad
+  alpha_rot_from_trans: 0.015   # rad/m
+  alpha_trans_from_trans: 0.05  # m/m
+  match_prior_weight: 1
   match_sweep_max: 0            # rad
