@@ -26,6 +26,7 @@ testbed_add_test(hal_core_tests
 # slam-tools: CARMEN logs, map/trajectory writers, option text, atomic output files.
 target_sources(testbed_hal PRIVATE
   atomic_file.cpp
+  output_set.cpp
   carmen_log.cpp
   grid_map_io.cpp
   options_text.cpp
@@ -34,4 +35,5 @@ target_sources(testbed_hal PRIVATE
 )
 testbed_add_test(hal_io_tests
   SOURCES carmen_log_test.cpp grid_map_io_test.cpp options_text_test.cpp trajectory_io_test.cpp
+          output_set_test.cpp
   LIBS testbed::hal)

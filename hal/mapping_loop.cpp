@@ -176,6 +176,25 @@ bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
         ok = false;
         break;
       }
+      if (result->scans_read > 0) {
+        const std::int64_t step = scan.stamp_ns - last_stamp;
+        const bool jump = options.max_stamp_gap_s > 0 &&
+                          static_cast<double>(step) * 1e-9 > options.max_stamp_gap_s;
+        if (step <= 0 || jump) {
+          if (options.bad_stamps == MappingOptions::BadStamps::kDrop) {
+            ++result->stamps_dropped;
+            continue;
+          }
+          *error = "scan " + std::to_string(result->scans_read + result->stamps_dropped + 1) +
+                   ": stamp " + std::to_string(scan.stamp_ns * 1e-9) + " s is " +
+                   (jump ? "more than " + std::to_string(options.max_stamp_gap_s) + " s after"
+                         : "not after") +
+                   " the previous scan's " + std::to_string(last_stamp * 1e-9) +
+                   " s (drop such scans with --bad-stamps drop)";
+          ok = false;
+          break;
+        }
+      }
       if (result->scans_read == 0) first_stamp = scan.stamp_ns;
       last_stamp = scan.stamp_ns;
       const double sensor_s = (last_stamp - first_stamp) * 1e-9;
@@ -185,7 +204,15 @@ bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
       }
       ++result->scans_read;
       const SteadyClock::time_point t0 = SteadyClock::now();
-      const bool updated = slam.AddScan(scan, odometry);
+      bool updated = false;
+      try {
+        updated = slam.AddScan(scan, odometry);
+      } catch (const std::exception& e) {  // keep what was mapped up to the scan before
+        *error = "SLAM failed at scan " + std::to_string(result->scans_read) +
+                 " (t = " + std::to_string(sensor_s) + " s): " + e.what();
+        ok = false;
+        break;
+      }
       if (updated && scan.ranges.empty() && source->ImagesSkipped() > 0) {
         *error =
             "mapping loop: the filter used a frame read without its image (update policy "

@@ -121,6 +121,12 @@ struct MappingOptions {
   /// Called after every scan with (scans read, scans processed, sensor seconds so far); may be
   /// null.
   std::function<void(long, int, double)> progress;
+  /// A scan whose stamp is not after the previous scan's, or more than max_stamp_gap_s after it,
+  /// is implausible (a clock reset, a corrupt log line): the run stops with an error naming the
+  /// scan (kError), or the scan is dropped and counted (kDrop, MappingResult::stamps_dropped).
+  enum class BadStamps { kError, kDrop };
+  BadStamps bad_stamps = BadStamps::kError;
+  double max_stamp_gap_s = 300.0;  ///< s; <= 0: no limit
 };
 
 struct MappingResult {
@@ -138,12 +144,13 @@ struct MappingResult {
   std::vector<double> update_ms;    ///< wall ms of every filter update
   std::vector<slam::UpdateReport> updates;  ///< the filter's report of every update but the first
   bool stopped = false;  ///< ended by should_stop or the duration, not the stream's end
+  long stamps_dropped = 0;  ///< scans dropped for an implausible stamp (MappingOptions::bad_stamps)
 };
 
 /// Maps from `source` until it ends, `duration_s` of sensor time passed, or `should_stop` (may be
 /// null; asked before every scan, e.g. whether Ctrl-C was pressed) returns true. Returns false with
-/// `*error` on a source error (the result then holds what was mapped so far) or when the filter
-/// throws.
+/// `*error` on a source error, an implausible stamp (MappingOptions::bad_stamps) or when the filter
+/// throws on a scan; the result then holds what was mapped up to the scan before.
 bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
                 const MappingOptions& options, const std::function<bool()>& should_stop,
                 MappingResult* result, std::string* error);

@@ -112,6 +112,67 @@ TEST(MappingLoop, PartialGroundTruthIsDroppedAndErrorsKeepTheResult) {
   EXPECT_EQ(r.trajectory.size(), 4u);  // what was mapped before the error
 }
 
+// ScriptedSource with the stamp (or the odometry) of one scan replaced.
+class AlteredSource : public ScanSource {
+ public:
+  AlteredSource(int scans, int index, std::int64_t stamp_ns, double odometry_x = 0.0)
+      : inner_(scans, -1, true), index_(index), stamp_ns_(stamp_ns), odometry_x_(odometry_x) {}
+  ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) override {
+    const ReadStatus s = inner_.Next(scan, odometry);
+    if (s == ReadStatus::kOk && read_++ == index_) {
+      if (stamp_ns_ >= 0) scan->stamp_ns = odometry->stamp_ns = stamp_ns_;
+      if (odometry_x_ != 0.0) odometry->pose.x = odometry_x_;
+    }
+    return s;
+  }
+  std::string LastError() const override { return inner_.LastError(); }
+  bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const override {
+    return inner_.GroundTruthAt(stamp_ns, pose);
+  }
+
+ private:
+  ScriptedSource inner_;
+  int index_;
+  std::int64_t stamp_ns_;
+  double odometry_x_;
+  int read_ = 0;
+};
+
+TEST(MappingLoop, ImplausibleStampsStopTheRunOrAreDropped) {
+  MappingResult r;
+  std::string error;
+  // Scan 4 (index 3) stamped 0.1 s, before scan 3's 0.2 s: a clock running backwards.
+  AlteredSource backwards(8, 3, 100000000LL);
+  EXPECT_FALSE(RunMapping(&backwards, Options(), MappingOptions{}, nullptr, &r, &error));
+  EXPECT_NE(error.find("scan 4: stamp 0.100000 s is not after the previous scan's 0.200000 s"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(r.trajectory.size(), 3u);  // the three scans before it are kept
+  // Dropped instead: 7 of the 8 scans mapped, one counted.
+  MappingOptions drop;
+  drop.bad_stamps = MappingOptions::BadStamps::kDrop;
+  AlteredSource again(8, 3, 100000000LL);
+  ASSERT_TRUE(RunMapping(&again, Options(), drop, nullptr, &r, &error)) << error;
+  EXPECT_EQ(r.stamps_dropped, 1);
+  EXPECT_EQ(r.scans_read, 7);
+  // A stamp 1e6 s ahead: beyond max_stamp_gap_s (300 s), not 10 of 50 scans under a duration.
+  AlteredSource jump(8, 3, 1'000'000'000'000'000LL);
+  EXPECT_FALSE(RunMapping(&jump, Options(), MappingOptions{}, nullptr, &r, &error));
+  EXPECT_NE(error.find("is more than 300.000000 s after the previous scan's"), std::string::npos)
+      << error;
+}
+
+TEST(MappingLoop, AFilterExceptionKeepsWhatWasMappedBefore) {
+  // Odometry 1e6 m away at scan 5 (index 4): beyond max_map_extent, AddScan throws.
+  AlteredSource far(8, 4, -1, 1e6);
+  MappingResult r;
+  std::string error;
+  EXPECT_FALSE(RunMapping(&far, Options(), MappingOptions{}, nullptr, &r, &error));
+  EXPECT_NE(error.find("SLAM failed at scan 5"), std::string::npos) << error;
+  EXPECT_EQ(r.trajectory.size(), 4u);
+  EXPECT_GT(r.map.width, 0);
+}
+
 // A 30 Hz depth camera facing a wall 2 m away; counts the reads with and without image.
 class WallCamera : public DepthCamera {
  public:

@@ -77,3 +77,8 @@ if(TESTBED_GMAPPING_ROOT)
   target_link_libraries(gmapping-carmen PRIVATE "${TESTBED_GMAPPING_ROOT}/libgmapping.a"
                                                 testbed::hal testbed::slam)
 endif()
+
+# The stop signals and the watchdog of the mapping commands.
+testbed_add_test(stop_signals_tests
+  SOURCES testbed/stop_signals_test.cpp testbed/stop_signals.cpp)
+target_include_directories(stop_signals_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -7,17 +7,20 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <memory>
 
 #include "hal/atomic_file.hpp"
 #include "hal/carmen_log.hpp"
 #include "hal/grid_map_io.hpp"
 #include "hal/options_text.hpp"
+#include "hal/output_set.hpp"
 #include "hal/text_number.hpp"
 #include "hal/trajectory_io.hpp"
 #include "slam/rbpf.hpp"
 #include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
 #include "tools/testbed/run_report.hpp"
+#include "tools/testbed/stop_signals.hpp"
 #include "tools/testbed/update_reports.hpp"
 
 namespace testbed::cli {
@@ -85,7 +88,11 @@ int RunReplay(int argc, char** argv) {
                     std::to_string(log.lines) + " lines");
     return 1;
   }
-  if (!hal::MakeDirectories(out, &error)) {
+  // Outputs staged and committed as a set (hal/output_set.hpp), also when the run fails or is
+  // stopped; the probe finds a full disk before the run.
+  std::unique_ptr<hal::OutputSet> outputs =
+      hal::OutputSet::Begin(out, "metrics.json", 16u << 20, &error);
+  if (!outputs) {
     args.PrintError(error);
     return 1;
   }
@@ -99,13 +106,26 @@ int RunReplay(int argc, char** argv) {
   slam::ProbabilityGrid map;
   double run_s = 0.0, n_eff = 0.0;
   int processed = 0, resamplings = 0;
+  std::string ended = "end of log", failure;
+  StopWatcher stop(0.0, nullptr);  // Ctrl-C, SIGTERM, SIGHUP, SIGQUIT: stop and write
   try {
     slam::RbpfSlam slam(options, seed, threads);
     const Clock::time_point run_start = Clock::now();
     const std::size_t step = std::max<std::size_t>(1, log.scans.size() / 10);
     for (std::size_t i = 0; i < log.scans.size(); ++i) {
+      if (stop.stop_requested()) {
+        ended = "interrupted";
+        break;
+      }
       const Clock::time_point t0 = Clock::now();
-      const bool updated = slam.AddScan(log.scans[i], log.scan_odometry[i]);
+      bool updated = false;
+      try {
+        updated = slam.AddScan(log.scans[i], log.scan_odometry[i]);
+      } catch (const std::exception& e) {  // keep what was mapped up to the scan before
+        failure = log_path + ": SLAM failed at scan " + std::to_string(i + 1) + ": " + e.what();
+        ended = "error";
+        break;
+      }
       if (updated) update_ms.push_back(1e3 * Seconds(Clock::now() - t0));
       if (updated && slam.ProcessedScans() > 1) reports.push_back(slam.LastUpdate());
       if ((i + 1) % step == 0 || i + 1 == log.scans.size()) {
@@ -114,7 +134,7 @@ int RunReplay(int argc, char** argv) {
       }
     }
     trajectory = slam.BestTrajectory();
-    map = slam.BestMap();
+    if (slam.ProcessedScans() > 0) map = slam.BestMap();
     run_s = Seconds(Clock::now() - run_start);
     processed = slam.ProcessedScans();
     resamplings = slam.Resamplings();
@@ -122,6 +142,11 @@ int RunReplay(int argc, char** argv) {
   } catch (const std::exception& e) {
     args.PrintError(std::string("SLAM failed: ") + e.what());
     return 1;
+  }
+  if (!failure.empty()) args.PrintError(failure);
+  if (map.width <= 0) {  // nothing mapped: one unknown cell, so that every output exists
+    map.width = map.height = 1;
+    map.probability = {-1.0f};
   }
 
   double mean_ms = 0.0;
@@ -146,11 +171,13 @@ int RunReplay(int argc, char** argv) {
       ",\n  \"baseline_rss_mb\": " + FormatDouble(baseline_mb) +
       ",\n  \"resamplings\": " + std::to_string(resamplings) +
       ",\n  \"final_n_eff\": " + FormatDouble(n_eff) + ",\n  " + UpdateReportsJson(reports) +
-      "\n}\n";
-  if (!hal::WriteTrajectory(out + "/trajectory.txt", trajectory, &error) ||
-      !hal::WriteGridMap(out + "/map.pgm", out + "/map.yaml", map, &error) ||
-      !hal::WriteFileAtomically(out + "/updates.csv", UpdateReportsCsv(reports), &error) ||
-      !hal::WriteFileAtomically(out + "/metrics.json", metrics, &error)) {
+      ",\n  \"ended\": " + JsonString(ended) +
+      (failure.empty() ? "" : ",\n  \"error\": " + JsonString(failure)) + "\n}\n";
+  if (!outputs->Add("trajectory.txt", hal::FormatTrajectory(trajectory), &error) ||
+      !outputs->Add("map.pgm", hal::FormatPgm(map), &error) ||
+      !outputs->Add("map.yaml", hal::FormatMapYaml(map, "map.pgm"), &error) ||
+      !outputs->Add("updates.csv", UpdateReportsCsv(reports), &error) ||
+      !outputs->Add("metrics.json", metrics, &error) || !outputs->Commit(&error)) {
     args.PrintError(error);
     return 1;
   }
@@ -159,7 +186,7 @@ int RunReplay(int argc, char** argv) {
       "testbed replay: %d of %zu scans processed in %.2f s (%.2f ms mean, %.2f ms p95 per "
       "update), peak %.0f MB -> %s/{trajectory.txt,map.pgm,map.yaml,updates.csv,metrics.json}\n",
       processed, log.scans.size(), run_s, mean_ms, p95_ms, peak_mb, out.c_str());
-  return 0;
+  return failure.empty() ? 0 : 1;
 }
 
 }  // namespace testbed::cli

@@ -99,8 +99,10 @@ int RunRun(int argc, char** argv) {
   args.AddRepeated("set",
                    "override: section.key=value for the robot file (sim.errors=harsh), or a SLAM "
                    "option key=value (particles=50); paths relative to the working directory");
+  AddRunSafetyOptions(&args);
   if (!args.Parse(argc, argv)) return args.exit_code();
   MappingRunRequest request;
+  if (!ReadRunSafetyOptions(args, &request)) return 2;
   request.command = "run";
   unsigned long long seed = 1;
   if (!args.GetDouble("duration", &request.options.duration_s) || !args.GetUint64("seed", &seed) ||

@@ -2,14 +2,17 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <string>
 
 #include "hal/atomic_file.hpp"
 #include "hal/grid_map_io.hpp"
+#include "hal/output_set.hpp"
 #include "hal/text_number.hpp"
 #include "hal/trajectory_io.hpp"
 #include "slam/random.hpp"
@@ -25,6 +28,10 @@ namespace testbed::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Bytes written and deleted before a run, to find a full disk early: more than a run's outputs
+// (a 1000 x 1000-cell map is 1 MB, report.png a few MB at most).
+constexpr std::size_t kOutputProbeBytes = 16u << 20;
 using hal::FormatDouble;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
@@ -130,6 +137,31 @@ slam::ProbabilityGrid MapToWrite(const slam::ProbabilityGrid& map) {
 
 }  // namespace
 
+void AddRunSafetyOptions(Args* args) {
+  args->AddOption("watchdog", "seconds without a scan before the run is ended as hung; 0: never",
+                  "60");
+  args->AddOption("bad-stamps",
+                  "a scan stamped before the previous one, or > 300 s after it: error (stop the "
+                  "run) or drop (skip it, counted)",
+                  "error");
+}
+
+bool ReadRunSafetyOptions(const Args& args, MappingRunRequest* request) {
+  if (!args.GetDouble("watchdog", &request->watchdog_s)) return false;
+  if (!(request->watchdog_s >= 0) || request->watchdog_s > 86400) {
+    args.PrintError("--watchdog must be within 0 and 86400 s");
+    return false;
+  }
+  const std::string policy = args.Get("bad-stamps");
+  if (policy != "error" && policy != "drop") {
+    args.PrintError("--bad-stamps must be error or drop, not '" + policy + "'");
+    return false;
+  }
+  request->options.bad_stamps = policy == "drop" ? hal::MappingOptions::BadStamps::kDrop
+                                                 : hal::MappingOptions::BadStamps::kError;
+  return true;
+}
+
 void SeedSimulation(std::uint64_t seed, hal::RobotConfig* config, const std::string& command) {
   if (!config->has_sim) return;
   const YAML::Node& sim = config->sim;  // const access: a missing key is not inserted
@@ -154,11 +186,29 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   const hal::RobotConfig& config = request.config;
   const std::string& out = request.out;
   std::string error;
-  if (!hal::MakeDirectories(out, &error)) {
+  // The outputs are staged and committed as a set (hal/output_set.hpp); the probe finds a full
+  // disk now rather than after the run.
+  std::unique_ptr<hal::OutputSet> outputs =
+      hal::OutputSet::Begin(out, "metrics.json", kOutputProbeBytes, &error);
+  if (!outputs) {
     std::fprintf(stderr, "%s%s\n", tag.c_str(), error.c_str());
     return 1;
   }
-  BlockStopSignals();  // before any device thread starts, so they inherit the mask
+  // Before any device thread starts, so that they inherit the blocked signals. The watchdog writes
+  // what it knows when a device or the filter hangs (the filter's state is not safe to read then).
+  std::atomic<long> scans_so_far{0};
+  StopWatcher stop(request.watchdog_s, [&](double stalled_s) {
+    std::string e;
+    hal::WriteFileAtomically(
+        out + "/metrics.json",
+        "{\n  \"command\": " + JsonString(request.command) +
+            ",\n  \"seed\": " + std::to_string(request.seed) + ",\n  \"scans_read\": " +
+            std::to_string(scans_so_far.load()) + ",\n  \"ended\": \"watchdog\",\n  \"error\": " +
+            JsonString("no progress for " + std::to_string(static_cast<int>(stalled_s)) +
+                       " s: a device or the filter hangs; trajectory and map not written") +
+            "\n}\n",
+        &e);
+  });
   std::unique_ptr<Robot> robot = MakeRobot(config, &error);
   if (!robot) {
     std::fprintf(stderr, "%s%s\n", tag.c_str(), error.c_str());
@@ -170,15 +220,20 @@ int RunMappingAndWrite(const MappingRunRequest& request,
 
   Progress progress(request.command, request.expected_sensor_s);
   hal::MappingOptions options = request.options;
-  options.progress = [&progress](long read, int processed, double sensor_s) {
+  options.progress = [&](long read, int processed, double sensor_s) {
+    stop.Alive();
+    scans_so_far = read;
     progress.Update(read, processed, sensor_s);
   };
   hal::MappingResult result;
   MappingRunFigures& f = *figures;
   f = MappingRunFigures{};
-  f.ok = hal::RunMapping(&robot->scans(), config.slam, options, StopRequested, &result, &f.error);
+  stop.Alive();  // building the robot took its time
+  f.ok = hal::RunMapping(
+      &robot->scans(), config.slam, options, [&stop] { return stop.stop_requested(); }, &result,
+      &f.error);
   progress.Finish();
-  const bool interrupted = StopRequested();
+  const bool interrupted = stop.stop_requested();
   f.ended = !f.ok            ? "error"
             : interrupted    ? "interrupted"
             : result.stopped ? "duration"
@@ -186,6 +241,9 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   if (!f.ok) std::fprintf(stderr, "%s%s\n", tag.c_str(), f.error.c_str());
   f.scans_read = result.scans_read;
   f.sensor_seconds = result.sensor_seconds;
+  if (result.stamps_dropped > 0)
+    std::fprintf(stderr, "%swarning: %ld scans dropped for an implausible stamp\n", tag.c_str(),
+                 result.stamps_dropped);
 
   std::string note;
   f.scored = ScoreTrajectories(result, &f, &note);
@@ -238,7 +296,10 @@ int RunMappingAndWrite(const MappingRunRequest& request,
       ",\n  \"peak_rss_mb\": " + FormatDouble(PeakResidentMegabytes()) +
       ",\n  \"resamplings\": " + std::to_string(result.resamplings) +
       ",\n  \"final_n_eff\": " + FormatDouble(result.final_n_eff) + ",\n  " +
-      UpdateReportsJson(result.updates) + ",\n  \"ended\": " + JsonString(f.ended) +
+      UpdateReportsJson(result.updates) +
+      ",\n  \"stamps_dropped\": " + std::to_string(result.stamps_dropped) +
+      ",\n  \"ended\": " + JsonString(f.ended) +
+      (interrupted ? ",\n  \"signal\": " + JsonString(strsignal(stop.signal())) : "") +
       (f.ok ? "" : ",\n  \"error\": " + JsonString(f.error)) +
       ",\n  \"devices\": " + JsonString(robot->Summary()) + TrajectoryMetrics(f) + MapMetrics(f);
   if (extra_metrics) metrics += extra_metrics(f);
@@ -246,18 +307,19 @@ int RunMappingAndWrite(const MappingRunRequest& request,
 
   const bool truth = !result.ground_truth.empty();
   std::string write_error;
+  const slam::ProbabilityGrid map = MapToWrite(result.map);
   bool written =
-      hal::WriteTrajectory(out + "/trajectory.txt", result.trajectory, &write_error) &&
-      hal::WriteTrajectory(out + "/odometry.txt", result.odometry, &write_error) &&
-      hal::WriteTrajectoryTum(out + "/trajectory.tum", result.trajectory, &write_error) &&
-      hal::WriteTrajectoryTum(out + "/odometry.tum", result.odometry, &write_error) &&
+      outputs->Add("trajectory.txt", hal::FormatTrajectory(result.trajectory), &write_error) &&
+      outputs->Add("odometry.txt", hal::FormatTrajectory(result.odometry), &write_error) &&
+      outputs->Add("trajectory.tum", hal::FormatTrajectoryTum(result.trajectory), &write_error) &&
+      outputs->Add("odometry.tum", hal::FormatTrajectoryTum(result.odometry), &write_error) &&
       (!truth ||
-       (hal::WriteTrajectory(out + "/groundtruth.txt", result.ground_truth, &write_error) &&
-        hal::WriteTrajectoryTum(out + "/groundtruth.tum", result.ground_truth, &write_error))) &&
-      hal::WriteGridMap(out + "/map.pgm", out + "/map.yaml", MapToWrite(result.map),
-                        &write_error) &&
-      hal::WriteFileAtomically(out + "/updates.csv", UpdateReportsCsv(result.updates),
-                               &write_error);
+       (outputs->Add("groundtruth.txt", hal::FormatTrajectory(result.ground_truth), &write_error) &&
+        outputs->Add("groundtruth.tum", hal::FormatTrajectoryTum(result.ground_truth),
+                     &write_error))) &&
+      outputs->Add("map.pgm", hal::FormatPgm(map), &write_error) &&
+      outputs->Add("map.yaml", hal::FormatMapYaml(map, "map.pgm"), &write_error) &&
+      outputs->Add("updates.csv", UpdateReportsCsv(result.updates), &write_error);
 #ifdef TESTBED_HAVE_SIM
   if (written && result.map.width > 0) {
     ReportImageInputs image;
@@ -276,10 +338,13 @@ int RunMappingAndWrite(const MappingRunRequest& request,
                     f.slam.ate_rmse_m, f.odometry.ate_rmse_m, f.final_error_m);
       image.title_lines.push_back(line);
     }
-    written = WriteReportImage(out + "/report.png", image, &write_error);
+    std::string png;
+    written = EncodeReportImage(image, &png, &write_error) &&
+              outputs->Add("report.png", png, &write_error);
   }
 #endif
-  written = written && hal::WriteFileAtomically(out + "/metrics.json", metrics, &write_error);
+  written = written && outputs->Add("metrics.json", metrics, &write_error) &&
+            outputs->Commit(&write_error);
   if (!written) {
     std::fprintf(stderr, "%s%s\n", tag.c_str(), write_error.c_str());
     return 1;

@@ -17,6 +17,7 @@
 #include "hal/robot_config.hpp"
 #include "slam/map_accuracy.hpp"
 #include "slam/trajectory_eval.hpp"
+#include "tools/testbed/args.hpp"
 
 namespace testbed::cli {
 
@@ -30,7 +31,14 @@ struct MappingRunRequest {
   double expected_sensor_s = 0.0;
   /// Title lines for report.png (e.g. the scenario and seed); the figures are added to them.
   std::string title;
+  /// s without a scan read or processed before the run is ended as hung (StopWatcher); 0: never.
+  double watchdog_s = 60.0;
 };
+
+/// `--watchdog S` and `--bad-stamps error|drop`, shared by the mapping commands.
+void AddRunSafetyOptions(Args* args);
+/// Reads them into `request`; false (after printing the error) on a bad value.
+bool ReadRunSafetyOptions(const Args& args, MappingRunRequest* request);
 
 /// The run's figures, for the caller's checks (`testbed run`'s expectations).
 struct MappingRunFigures {

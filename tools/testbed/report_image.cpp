@@ -284,20 +284,30 @@ ReportImage RenderReportImage(const ReportImageInputs& in) {
   return out;
 }
 
-bool WriteReportImage(const std::string& path, const ReportImageInputs& in, std::string* error) {
-  std::vector<uchar> png;
+bool EncodeReportImage(const ReportImageInputs& in, std::string* png, std::string* error) {
+  std::vector<uchar> bytes;
   bool encoded = false;
   try {
-    encoded = cv::imencode(".png", RenderReportImage(in).image, png);
+    encoded = cv::imencode(".png", RenderReportImage(in).image, bytes);
   } catch (const cv::Exception& e) {
-    *error = path + ": PNG encoding failed: " + e.what();
+    *error = std::string("PNG encoding failed: ") + e.what();
     return false;
   }
   if (!encoded) {
-    *error = path + ": PNG encoding failed";
+    *error = "PNG encoding failed";
     return false;
   }
-  return hal::WriteFileAtomically(path, std::string(png.begin(), png.end()), error);
+  png->assign(bytes.begin(), bytes.end());
+  return true;
+}
+
+bool WriteReportImage(const std::string& path, const ReportImageInputs& in, std::string* error) {
+  std::string png;
+  if (!EncodeReportImage(in, &png, error)) {
+    *error = path + ": " + *error;
+    return false;
+  }
+  return hal::WriteFileAtomically(path, png, error);
 }
 
 }  // namespace testbed::cli

@@ -64,6 +64,9 @@ struct ReportImage {
 /// left out), t in s since the first ground-truth stamp.
 ReportImage RenderReportImage(const ReportImageInputs& in);
 
+/// The PNG bytes of RenderReportImage(in); false with `*error` when encoding fails.
+bool EncodeReportImage(const ReportImageInputs& in, std::string* png, std::string* error);
+
 /// Renders and writes `path` atomically as PNG. Returns false with `*error` naming `path`.
 bool WriteReportImage(const std::string& path, const ReportImageInputs& in, std::string* error);
 
