@@ -1,5 +1,6 @@
 #include "hal/options_text.hpp"
 
+#include <set>
 #include <type_traits>
 
 #include "hal/text_number.hpp"
@@ -57,6 +58,13 @@ bool SetRbpfOption(const std::string& key, const std::string& value, slam::RbpfO
 bool ApplyRbpfOptionAssignments(const std::vector<std::string>& assignments,
                                 const std::string& origin, slam::RbpfOptions* options,
                                 std::string* error) {
+  std::set<std::string> seen;  // a repeated key is an error before anything is applied
+  for (const std::string& a : assignments) {
+    if (!seen.insert(a.substr(0, a.find('='))).second) {
+      *error = origin + " '" + a + "': key '" + a.substr(0, a.find('=')) + "' given twice";
+      return false;
+    }
+  }
   for (const std::string& a : assignments) {
     const auto eq = a.find('=');
     if (eq == std::string::npos || eq == 0) {

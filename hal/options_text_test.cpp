@@ -34,6 +34,8 @@ TEST(OptionsText, UnknownKeyAndBadValuesNameTheKey) {
   EXPECT_FALSE(SetRbpfOption("resolution", "fine", &o, &error));
   EXPECT_NE(error.find("resolution"), std::string::npos) << error;
   EXPECT_FALSE(SetRbpfOption("update_every_scan", "yes", &o, &error));
+  EXPECT_FALSE(ApplyRbpfOptionAssignments({"particles=5", "particles=6"}, "--set", &o, &error));
+  EXPECT_EQ(error, "--set 'particles=6': key 'particles' given twice");
   EXPECT_FALSE(ApplyRbpfOptionAssignments({"particles"}, "--set", &o, &error));
   EXPECT_NE(error.find("key=value"), std::string::npos) << error;
   EXPECT_EQ(o.particles, before.particles);

@@ -249,6 +249,7 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
     c.has_sim = true;
     c.sim_base_dir = DirectoryOf(path);
   }
+  std::set<std::string> override_keys;
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0) {
@@ -257,6 +258,10 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
     }
     std::string key = o.substr(0, eq);
     if (key.find('.') == std::string::npos) key = "slam." + key;
+    if (!override_keys.insert(key).second) {
+      *error = "--set " + o + ": key '" + key + "' given twice";
+      return false;
+    }
     ConfigEntry e{key, o.substr(eq + 1), "--set", 0, ""};
     if (key.rfind("sim.", 0) == 0) {
       // Into the simulation's node, creating sections on the way.

@@ -91,6 +91,10 @@ TEST(RobotConfig, OverridesApplyOnTopOfTheFile) {
                        "range_max, range_min, scan_height)"),
             std::string::npos)
       << error;
+  EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"particles=5", "slam.particles=6"}));
+  EXPECT_NE(error.find("--set slam.particles=6: key 'slam.particles' given twice"),
+            std::string::npos)
+      << error;
   EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"noequals"}));
   EXPECT_NE(error.find("KEY=VALUE"), std::string::npos) << error;
 }
