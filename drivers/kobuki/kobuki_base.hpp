@@ -18,10 +18,16 @@ struct KobukiOptions {
   int baud = 115200;                 ///< bits/s; the Kobuki talks 115200 8N1
   double wheel_base_m = 0.230;       ///< m, distance between the wheels (base control radius math)
   int connect_timeout_ms = 1000;     ///< ms: no valid packet this long after opening -> open fails
-  int data_timeout_ms = 500;         ///< ms: no valid packet this long -> disconnected (kError)
+  /// ms: no packet with encoder data this long -> disconnected (kError); packets that carry no
+  /// sensor data (valid checksum, unknown or other sub-payloads) do not keep the link alive.
+  int data_timeout_ms = 500;
   int command_period_ms = 100;    ///< ms: the last command is re-sent this often once one was set
   int max_queued_samples = 3000;  ///< per stream; older samples dropped beyond (60 s at 50 Hz)
   double max_clock_drift = 2e-4;  ///< device vs robot clock rate difference followed (200 ppm)
+  /// ticks/s: an encoder step faster than this is a corrupt packet (the XOR checksum lets some
+  /// through) and is dropped, counted in KobukiStats::rejected_jumps. The Kobuki's top speed,
+  /// 0.7 m/s, is about 8,200 ticks/s (11,724 ticks/m); the default leaves 2.4x.
+  double max_ticks_per_second = 20000.0;
 };
 
 /// Counters for logs and tests.
@@ -32,6 +38,9 @@ struct KobukiStats {
   std::uint64_t malformed = 0;        ///< packets with inconsistent sub-payloads
   std::uint64_t dropped_samples = 0;  ///< samples dropped because nobody read them (queue full)
   std::uint64_t commands_sent = 0;    ///< base control packets written
+  std::uint64_t rejected_jumps =
+      0;  ///< encoder samples dropped: a step beyond max_ticks_per_second
+  std::uint64_t packets_without_data = 0;  ///< valid packets with no encoder or gyro data
 };
 
 class KobukiLink;  // the port and its reader thread, shared by the base and its gyro

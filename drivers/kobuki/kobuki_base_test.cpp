@@ -198,7 +198,37 @@ TEST(KobukiBase, SilentBaseTimesOut) {
   std::vector<hal::WheelEncoderSample> enc;
   ASSERT_TRUE(
       WaitFor([&] { return base->ReadEncoders(INT64_MAX, &enc) == hal::ReadStatus::kError; }));
-  EXPECT_NE(base->LastError().find("no valid packet"), std::string::npos) << base->LastError();
+  EXPECT_NE(base->LastError().find("no encoder data"), std::string::npos) << base->LastError();
+}
+
+TEST(KobukiBase, PacketsWithoutSensorDataDoNotKeepTheLinkAlive) {
+  // Valid checksums, only an unknown sub-payload: not "alive" (it was, for 9 s and exit 0).
+  KobukiEmulatorOptions emulator;
+  emulator.sensor_data = false;
+  Rig rig(emulator);
+  KobukiOptions options;
+  options.port = rig.emulator->slave_path();
+  options.connect_timeout_ms = 300;
+  std::string error;
+  auto base = MakeKobukiBase(options, &rig.clock, &error);
+  EXPECT_FALSE(base);
+  EXPECT_NE(error.find("no valid Kobuki packet with sensor data"), std::string::npos) << error;
+  EXPECT_EQ(error.find(" 0 packets without sensor data"), std::string::npos) << error;
+}
+
+TEST(KobukiBase, AnEncoderJumpBeyondTheTopSpeedIsDropped) {
+  // Packet 30 claims +30000 ticks in 20 ms (2.56 m): dropped and counted, the others kept.
+  KobukiEmulatorOptions emulator;
+  emulator.encoder_jump_at = 30;
+  Rig rig(emulator);
+  auto base = rig.Connect();
+  ASSERT_TRUE(base);
+  ASSERT_TRUE(WaitFor([&] { return base->Stats().packets >= 45; }));
+  EXPECT_EQ(base->Stats().rejected_jumps, 1u);
+  std::vector<hal::WheelEncoderSample> enc;
+  EXPECT_EQ(base->ReadEncoders(INT64_MAX, &enc), hal::ReadStatus::kOk);
+  for (std::size_t i = 1; i < enc.size(); ++i)
+    EXPECT_EQ(enc[i].left_ticks, enc[0].left_ticks);  // the base stands still
 }
 
 TEST(KobukiBase, OpenErrorsSayWhatIsWrong) {
@@ -217,7 +247,7 @@ TEST(KobukiBase, OpenErrorsSayWhatIsWrong) {
   options.port = rig.emulator->slave_path();
   options.connect_timeout_ms = 200;
   EXPECT_FALSE(MakeKobukiBase(options, &error));
-  EXPECT_NE(error.find("no valid Kobuki packet"), std::string::npos) << error;
+  EXPECT_NE(error.find("no valid Kobuki packet with sensor data"), std::string::npos) << error;
 }
 
 }  // namespace

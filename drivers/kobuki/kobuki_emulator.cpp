@@ -15,6 +15,9 @@
 namespace testbed::drivers {
 namespace {
 
+// A sub-payload id the Kobuki protocol does not define (decoders skip it by its length).
+kobuki::SubPayload UnknownSubPayload() { return {0x7E, {0x01, 0x02, 0x03}}; }
+
 constexpr double kRadToCentideg = 18000.0 / M_PI;
 
 std::int16_t ToCentideg(double rad) {
@@ -234,9 +237,16 @@ void KobukiEmulator::SendFeedback(std::int64_t time_ns, const KobukiWorldState& 
   kobuki::InertialSensorData inertial;
   inertial.angle_centideg = ToCentideg(std::remainder(state.yaw_rad, 2.0 * M_PI));  // +-180 deg
   inertial.angle_rate_centideg_s = ToCentideg(state.yaw_rate_rad_s);
-  std::vector<std::uint8_t> bytes = kobuki::EncodePacket(
-      {kobuki::EncodeBasicSensorData(basic), kobuki::EncodeInertialSensorData(inertial)});
   ++packet_count_;
+  if (options_.encoder_jump_at > 0 &&
+      packet_count_ == static_cast<std::uint64_t>(options_.encoder_jump_at)) {
+    basic.left_encoder = static_cast<std::uint16_t>(basic.left_encoder + 30000);
+    basic.right_encoder = static_cast<std::uint16_t>(basic.right_encoder + 30000);
+  }
+  std::vector<std::uint8_t> bytes =
+      options_.sensor_data ? kobuki::EncodePacket({kobuki::EncodeBasicSensorData(basic),
+                                                   kobuki::EncodeInertialSensorData(inertial)})
+                           : kobuki::EncodePacket({UnknownSubPayload()});
   const bool corrupt =
       options_.corrupt_every_n > 0 && packet_count_ % options_.corrupt_every_n == 0;
   if (corrupt) bytes[7] ^= 0x10;  // a bit of the bumper byte: only the checksum can tell

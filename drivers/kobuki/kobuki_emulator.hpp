@@ -43,6 +43,11 @@ struct KobukiEmulatorOptions {
   std::uint8_t battery = 165;   ///< battery voltage reported, 0.1 V
   int corrupt_every_n = 0;      ///< > 0: every n-th packet has a payload byte flipped (tests)
   int garbage_every_n = 0;      ///< > 0: every n-th packet is preceded by 5 garbage bytes (tests)
+  /// false: valid packets carrying only an unknown sub-payload, no sensor data (tests)
+  bool sensor_data = true;
+  /// > 0: the n-th packet reports both encoders 30000 ticks ahead, once (a corrupt packet whose
+  /// checksum still matches; tests)
+  int encoder_jump_at = 0;
   /// Running late (busy machine, world lock held): true skips the missed periods, so a packet's
   /// timestamp is its sampling time (a firmware's clock never waits); false sends them back to back
   /// with the world advanced period by period (exactly reproducible world times, for tests).

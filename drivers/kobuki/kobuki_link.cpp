@@ -103,13 +103,15 @@ std::string KobukiLink::NoPacketMessage(std::uint64_t discarded_bytes,
   const std::string counts = std::to_string(discarded_bytes) + " bytes discarded, " +
                              std::to_string(bad_checksums) + " bad checksums";
   if (!got_packet_) {
-    return "kobuki: no valid Kobuki packet on " + options_.port + " within " +
-           std::to_string(options_.connect_timeout_ms) + " ms (" + counts +
-           "): is the base switched on, and is this its port?";
+    return "kobuki: no valid Kobuki packet with sensor data on " + options_.port + " within " +
+           std::to_string(options_.connect_timeout_ms) + " ms (" + counts + ", " +
+           std::to_string(stats_.packets_without_data) +
+           " packets without sensor data): is the base switched on, and is this its port?";
   }
-  return "kobuki: no valid packet on " + options_.port + " for " +
-         std::to_string(options_.data_timeout_ms) + " ms (" + counts +
-         "): base switched off or disconnected";
+  return "kobuki: no encoder data on " + options_.port + " for " +
+         std::to_string(options_.data_timeout_ms) + " ms (" + counts + ", " +
+         std::to_string(stats_.packets_without_data) +
+         " packets without sensor data): base switched off, disconnected or not streaming";
 }
 
 void KobukiLink::Wake() {
@@ -185,8 +187,9 @@ bool KobukiLink::ReadAvailable() {
     const std::int64_t arrival_ns = clock_->NowNs();
     packets.clear();
     decoder_.Feed(buffer, static_cast<std::size_t>(n), &packets);
-    for (const kobuki::Packet& p : packets) HandlePacket(p, arrival_ns);
-    if (!packets.empty()) last_valid_packet_ = std::chrono::steady_clock::now();
+    bool data = false;
+    for (const kobuki::Packet& p : packets) data = HandlePacket(p, arrival_ns) || data;
+    if (data) last_valid_packet_ = std::chrono::steady_clock::now();
   }
   std::lock_guard<std::mutex> lock(mutex_);
   const kobuki::DecoderStats& d = decoder_.stats();
@@ -197,8 +200,12 @@ bool KobukiLink::ReadAvailable() {
   return true;
 }
 
-void KobukiLink::HandlePacket(const kobuki::Packet& packet, std::int64_t arrival_ns) {
-  if (!packet.basic && !packet.inertial) return;
+bool KobukiLink::HandlePacket(const kobuki::Packet& packet, std::int64_t arrival_ns) {
+  if (!packet.basic && !packet.inertial) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.packets_without_data;
+    return false;
+  }
   std::int64_t stamp_ns;
   if (packet.basic) {
     const std::int64_t device_ms = timestamp_unwrapper_.Unwrap(packet.basic->timestamp_ms);
@@ -224,10 +231,24 @@ void KobukiLink::HandlePacket(const kobuki::Packet& packet, std::int64_t arrival
   }
   std::lock_guard<std::mutex> lock(mutex_);
   if (packet.basic) {
-    PushBounded(
-        &encoders_,
-        hal::WheelEncoderSample{stamp_ns, packet.basic->left_encoder, packet.basic->right_encoder},
-        options_.max_queued_samples, &stats_.dropped_samples);
+    const hal::WheelEncoderSample sample{stamp_ns, packet.basic->left_encoder,
+                                         packet.basic->right_encoder};
+    // Steps of the 16-bit counters, wrapping; at least one 20 ms packet period of allowance.
+    const double dt = std::max(0.02, (stamp_ns - last_ticks_.stamp_ns) * 1e-9);
+    const auto step = [](std::uint16_t a, std::uint16_t b) {
+      return std::abs(
+          static_cast<int>(static_cast<std::int16_t>(static_cast<std::uint16_t>(a - b))));
+    };
+    const bool jump = have_ticks_ && std::max(step(sample.left_ticks, last_ticks_.left_ticks),
+                                              step(sample.right_ticks, last_ticks_.right_ticks)) >
+                                         options_.max_ticks_per_second * dt;
+    if (jump) {
+      ++stats_.rejected_jumps;
+    } else {
+      have_ticks_ = true;
+      last_ticks_ = sample;
+      PushBounded(&encoders_, sample, options_.max_queued_samples, &stats_.dropped_samples);
+    }
   }
   if (packet.inertial) {
     PushBounded(&gyro_, gyro, options_.max_queued_samples, &stats_.dropped_samples);
@@ -236,6 +257,7 @@ void KobukiLink::HandlePacket(const kobuki::Packet& packet, std::int64_t arrival
     got_packet_ = true;
     first_packet_.notify_all();
   }
+  return packet.basic.has_value();
 }
 
 bool KobukiLink::WriteCommandIfDue(SteadyTime now) {

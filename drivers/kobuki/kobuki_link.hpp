@@ -44,7 +44,8 @@ class KobukiLink {
   bool WaitForFirstPacket(std::string* error);
   void Run();
   bool ReadAvailable();  // false after a failure
-  void HandlePacket(const kobuki::Packet& packet, std::int64_t arrival_ns);
+  // True when the packet carried encoder data (what keeps the link alive).
+  bool HandlePacket(const kobuki::Packet& packet, std::int64_t arrival_ns);
   bool WriteCommandIfDue(SteadyTime now);
   void Fail(const std::string& message);
   // The connect timeout's or the data timeout's message, with the decoder's counts.
@@ -73,6 +74,8 @@ class KobukiLink {
   CounterUnwrapper timestamp_unwrapper_{16};
   DeviceClockMapper clock_mapper_;
   bool have_yaw_ = false;
+  bool have_ticks_ = false;  // the last accepted encoder sample, for the jump check
+  hal::WheelEncoderSample last_ticks_;
   double last_raw_yaw_ = 0.0;  // rad, as received (wrapped)
   double yaw_ = 0.0;           // rad, unwrapped
   std::int64_t last_stamp_ns_ = 0;
