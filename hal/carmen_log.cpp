@@ -29,6 +29,28 @@ std::vector<std::string_view> SplitFields(std::string_view line) {
   return fields;
 }
 
+// Reads the next line (without its newline) into `*buffer`, viewed by `*line`; a line longer than
+// buffer->size() - 2 bytes is skipped to its end with `*too_long` set. False at the end.
+bool ReadBoundedLine(std::istream& in, std::vector<char>* buffer, std::string_view* line,
+                     bool* too_long) {
+  *too_long = false;
+  in.getline(buffer->data(), static_cast<std::streamsize>(buffer->size() - 1));
+  const std::streamsize n = in.gcount();
+  if (in.bad() || (n == 0 && in.fail())) return false;  // the end (or an I/O error)
+  if (in.fail() && !in.eof()) {  // no newline within the buffer: too long
+    in.clear();
+    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+    *too_long = true;
+    *line = {};
+    return true;
+  }
+  // gcount counts the newline when there was one (not at the end of the file).
+  const std::size_t length = static_cast<std::size_t>(n) - (in.eof() ? 0 : 1);
+  *line = std::string_view(buffer->data(), length);
+  if (in.eof()) in.clear(std::ios::eofbit);
+  return true;
+}
+
 // Parses one message line; on a problem sets `*what` to what was expected and returns false.
 class LineParser {
  public:
@@ -213,9 +235,17 @@ double FlaserAngleIncrement(int n) { return n % 2 == 1 ? M_PI / (n - 1) : M_PI /
 CarmenLog ParseCarmenLog(std::istream& in, const std::string& name,
                          const CarmenReadOptions& options) {
   CarmenLog log;
-  std::string line, what;
-  while (std::getline(in, line)) {
+  std::string what;
+  std::vector<char> buffer(options.max_line_bytes + 2);
+  std::string_view line;
+  bool too_long = false;
+  while (ReadBoundedLine(in, &buffer, &line, &too_long)) {
     ++log.lines;
+    if (too_long) {
+      log.warnings.push_back(name + ":" + std::to_string(log.lines) + ": line longer than " +
+                             std::to_string(options.max_line_bytes) + " bytes: skipped");
+      continue;
+    }
     const std::vector<std::string_view> f = SplitFields(line);
     if (f.empty() || f[0][0] == '#') continue;
     bool ok = true;

@@ -38,6 +38,9 @@ struct CarmenReadOptions {
   /// odometry is theirs interpolated to that stamp, not the laser message's triple (which is the
   /// odometry the logger last had: laser-odometry latency). 0 = always the triple.
   double odom_interpolation_max_gap_s = 0.5;
+  /// Bytes: a longer line is skipped with a warning, never held in memory (a laser message of
+  /// 1081 beams with remissions is about 20 kB; a corrupt log can hold one line of gigabytes).
+  std::size_t max_line_bytes = 1 << 20;
 };
 
 /// What a CARMEN log holds, in file order. scans, scan_odometry and scan_poses have one entry per

@@ -127,6 +127,25 @@ TEST(CarmenLog, MalformedLinesAreWarningsWithLineNumbersNotFatal) {
   EXPECT_EQ(log.skipped_messages, 1u);
 }
 
+TEST(CarmenLog, ALineLongerThanTheLimitIsSkippedNotHeld) {
+  // 64 bytes allowed: the 100-beam line (about 230 bytes) is skipped with a warning, the short
+  // messages around it (and one exactly at the limit, and a last line without newline) are read.
+  CarmenReadOptions small;
+  small.max_line_bytes = 64;
+  std::vector<std::string> beams(100, "1");
+  const std::string at_limit = "ODOM 1 2 3 0 0 0 1.5 h 1.5";  // padded to 64 bytes below
+  std::istringstream in(Flaser({"1", "2"}, "0 0 0 0 0 0 1.0 h 1.0") +
+                        Flaser(beams, "0 0 0 0 0 0 2.0 h 2.0") +
+                        at_limit + std::string(64 - at_limit.size(), ' ') + "\n" +
+                        "FLASER 2 1 2 0 0 0 0 0 0 3.0 h 3.0");
+  const CarmenLog log = ParseCarmenLog(in, "t.log", small);
+  EXPECT_EQ(log.lines, 4);
+  EXPECT_EQ(log.scans.size(), 2u);
+  ASSERT_EQ(log.warnings.size(), 1u);
+  EXPECT_EQ(log.warnings[0], "t.log:2: line longer than 64 bytes: skipped");
+  ASSERT_EQ(log.odometry.size(), 1u);  // the line exactly at the limit
+}
+
 TEST(CarmenLog, MissingFileIsAnError) {
   CarmenLog log;
   std::string error;
