@@ -37,7 +37,7 @@ bool ReadBoundedLine(std::istream& in, std::vector<char>* buffer, std::string_vi
   in.getline(buffer->data(), static_cast<std::streamsize>(buffer->size() - 1));
   const std::streamsize n = in.gcount();
   if (in.bad() || (n == 0 && in.fail())) return false;  // the end (or an I/O error)
-  if (in.fail() && !in.eof()) {  // no newline within the buffer: too long
+  if (in.fail() && !in.eof()) {                         // no newline within the buffer: too long
     in.clear();
     in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
     *too_long = true;

@@ -135,8 +135,8 @@ TEST(CarmenLog, ALineLongerThanTheLimitIsSkippedNotHeld) {
   std::vector<std::string> beams(100, "1");
   const std::string at_limit = "ODOM 1 2 3 0 0 0 1.5 h 1.5";  // padded to 64 bytes below
   std::istringstream in(Flaser({"1", "2"}, "0 0 0 0 0 0 1.0 h 1.0") +
-                        Flaser(beams, "0 0 0 0 0 0 2.0 h 2.0") +
-                        at_limit + std::string(64 - at_limit.size(), ' ') + "\n" +
+                        Flaser(beams, "0 0 0 0 0 0 2.0 h 2.0") + at_limit +
+                        std::string(64 - at_limit.size(), ' ') + "\n" +
                         "FLASER 2 1 2 0 0 0 0 0 0 3.0 h 3.0");
   const CarmenLog log = ParseCarmenLog(in, "t.log", small);
   EXPECT_EQ(log.lines, 4);

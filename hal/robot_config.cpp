@@ -416,6 +416,13 @@ bool LoadRobotConfig(const std::string& path, const std::vector<std::string>& ov
     *error = path + ": cannot open the robot file";
     return false;
   }
+  // A robot file is a few kB; YAML's parser takes about 100x a file's size in memory.
+  constexpr std::uintmax_t kMaxBytes = 1 << 20;
+  std::error_code ec;
+  if (const std::uintmax_t size = std::filesystem::file_size(path, ec); !ec && size > kMaxBytes) {
+    *error = path + ": " + std::to_string(size) + " bytes: larger than a robot file can be (1 MiB)";
+    return false;
+  }
   std::stringstream text;
   text << in.rdbuf();
   if (in.bad()) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <string>
 
@@ -176,6 +177,11 @@ TEST(RobotConfig, ShippedRobotFilesParse) {
   }
   RobotConfig c;
   std::string error;
+  const std::string big = ::testing::TempDir() + "big_robot.yaml";
+  std::ofstream(big) << "# " << std::string(2 << 20, 'x') << "\n";
+  EXPECT_FALSE(LoadRobotConfig(big, {}, &c, &error));
+  EXPECT_NE(error.find("bytes: larger than a robot file can be (1 MiB)"), std::string::npos)
+      << error;
   EXPECT_FALSE(LoadRobotConfig(dir + "no-such-robot.yaml", {}, &c, &error));
   EXPECT_NE(error.find("no-such-robot.yaml: cannot open"), std::string::npos) << error;
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 #include "sim/yaml_fields.hpp"
 
@@ -237,6 +238,15 @@ bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) {
     *error = "cannot open scenario '" + path + "': " + std::strerror(errno);
+    return false;
+  }
+  // A scenario is a few kB; YAML's parser takes about 100x a file's size in memory (an 11.7 MB
+  // file took 1.18 GB).
+  constexpr std::uintmax_t kMaxBytes = 1 << 20;
+  std::error_code ec;
+  if (const std::uintmax_t size = std::filesystem::file_size(path, ec); !ec && size > kMaxBytes) {
+    std::fclose(f);
+    *error = path + ": " + std::to_string(size) + " bytes: larger than a scenario can be (1 MiB)";
     return false;
   }
   std::string text;

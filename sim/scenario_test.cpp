@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "sim/scenario_runner.hpp"
 #include "sim/simulation.hpp"
@@ -126,6 +127,11 @@ TEST(ScenarioParse, MissingFileIsAnError) {
   std::string error;
   EXPECT_FALSE(LoadScenario("scenarios/nope.yaml", &s, &error));
   EXPECT_NE(error.find("scenarios/nope.yaml"), std::string::npos) << error;
+  // A file beyond 1 MiB is refused before the YAML parser sees it (it takes ~100x in memory).
+  const std::string big = ::testing::TempDir() + "big_scenario.yaml";
+  std::ofstream(big) << "# " << std::string(2 << 20, 'x') << "\n";
+  EXPECT_FALSE(LoadScenario(big, &s, &error));
+  EXPECT_NE(error.find("bytes: larger than a scenario can be (1 MiB)"), std::string::npos) << error;
 }
 
 TEST(ScenarioValidate, PeopleMustBeMocapAndMovesFreeOrMocap) {
