@@ -2,6 +2,7 @@
 // CARMEN log) with the same loop (hal/mapping_loop.hpp) and writes the trajectory, the map and the
 // run's figures, plus the ground truth and the ATE when the backend knows the true poses
 // (tools/testbed/mapping_run.hpp).
+#include <cstdint>
 #include <string>
 
 #include "hal/robot_config.hpp"
@@ -26,27 +27,12 @@ int RunMap(int argc, char** argv) {
       "robot file sets sim.seed, the simulation. Ctrl-C ends the run and still writes everything.");
   args.AddOption("robot", "robot file (robots/*.yaml)", "", true);
   args.AddOption("out", "output folder (created if missing)", "out/map");
-  args.AddOption("duration", "seconds of sensor time to map; 0: until the stream ends", "0");
-  args.AddOption("seed", "seed of the filter's and the simulation's random streams", "1");
-  args.AddOption("threads", "filter worker threads (results do not depend on it)", "2");
-  args.AddRepeated("set",
-                   "override: section.key=value for the robot file (scan.beams=90), or a SLAM "
-                   "option key=value (particles=50); paths relative to the working directory");
-  AddRunSafetyOptions(&args);
+  AddMappingRunOptions(&args, "scan.beams=90");
   if (!args.Parse(argc, argv)) return args.exit_code();
   MappingRunRequest request;
-  if (!ReadRunSafetyOptions(args, &request)) return 2;
   request.command = "map";
-  unsigned long long seed = 1;
-  if (!args.GetDouble("duration", &request.options.duration_s) || !args.GetUint64("seed", &seed) ||
-      !args.GetInt("threads", &request.options.threads))
-    return 2;
-  request.options.seed = seed;
-  request.seed = seed;
-  if (!(request.options.duration_s >= 0) || request.options.threads < 1) {
-    args.PrintError("--duration must be >= 0 and --threads >= 1");
-    return 2;
-  }
+  if (!ReadMappingRunOptions(args, &request)) return 2;
+  const std::uint64_t seed = request.seed;
   std::string error;
   if (!hal::LoadRobotConfig(args.Get("robot"), args.GetAll("set"), &request.config, &error)) {
     args.PrintError(error);

@@ -3,6 +3,7 @@
 // job in one command. The robot file (the scenario's `robot:` or --robot) gives the devices and
 // the SLAM options; the scenario replaces its sim.scenario.
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -93,27 +94,12 @@ int RunRun(int argc, char** argv) {
   args.AddPositional("scenario", "scenario file (scenarios/*.yaml)");
   args.AddOption("robot", "robot file; default: the scenario's `robot:`", "");
   args.AddOption("out", "output folder; default out/run/<scenario>-seed<S>", "");
-  args.AddOption("seed", "seed of the simulation and the filter", "1");
-  args.AddOption("duration", "seconds of sensor time to map; 0: the whole scenario", "0");
-  args.AddOption("threads", "filter worker threads (results do not depend on it)", "2");
-  args.AddRepeated("set",
-                   "override: section.key=value for the robot file (sim.errors=harsh), or a SLAM "
-                   "option key=value (particles=50); paths relative to the working directory");
-  AddRunSafetyOptions(&args);
+  AddMappingRunOptions(&args, "sim.errors=harsh");
   if (!args.Parse(argc, argv)) return args.exit_code();
   MappingRunRequest request;
-  if (!ReadRunSafetyOptions(args, &request)) return 2;
   request.command = "run";
-  unsigned long long seed = 1;
-  if (!args.GetDouble("duration", &request.options.duration_s) || !args.GetUint64("seed", &seed) ||
-      !args.GetInt("threads", &request.options.threads))
-    return 2;
-  if (!(request.options.duration_s >= 0) || request.options.threads < 1) {
-    args.PrintError("--duration must be >= 0 and --threads >= 1");
-    return 2;
-  }
-  request.options.seed = seed;
-  request.seed = seed;
+  if (!ReadMappingRunOptions(args, &request)) return 2;
+  const std::uint64_t seed = request.seed;
   const std::string scenario_path = args.Positional("scenario");
   sim::Scenario scenario;
   std::string error;

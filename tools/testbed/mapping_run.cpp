@@ -137,7 +137,13 @@ slam::ProbabilityGrid MapToWrite(const slam::ProbabilityGrid& map) {
 
 }  // namespace
 
-void AddRunSafetyOptions(Args* args) {
+void AddMappingRunOptions(Args* args, const std::string& set_example) {
+  args->AddOption("seed", "seed of the filter's and the simulation's random streams", "1");
+  args->AddOption("duration", "seconds of sensor time to map; 0: until the stream ends", "0");
+  args->AddOption("threads", "filter worker threads (results do not depend on it)", "2");
+  args->AddRepeated("set", "override: section.key=value for the robot file (" + set_example +
+                               "), or a SLAM option key=value (particles=50); paths relative to "
+                               "the working directory");
   args->AddOption("watchdog", "seconds without a scan before the run is ended as hung; 0: never",
                   "60");
   args->AddOption("bad-stamps",
@@ -146,8 +152,17 @@ void AddRunSafetyOptions(Args* args) {
                   "error");
 }
 
-bool ReadRunSafetyOptions(const Args& args, MappingRunRequest* request) {
-  if (!args.GetDouble("watchdog", &request->watchdog_s)) return false;
+bool ReadMappingRunOptions(const Args& args, MappingRunRequest* request) {
+  unsigned long long seed = 1;
+  if (!args.GetDouble("duration", &request->options.duration_s) || !args.GetUint64("seed", &seed) ||
+      !args.GetInt("threads", &request->options.threads) ||
+      !args.GetDouble("watchdog", &request->watchdog_s))
+    return false;
+  request->options.seed = request->seed = seed;
+  if (!(request->options.duration_s >= 0) || request->options.threads < 1) {
+    args.PrintError("--duration must be >= 0 and --threads >= 1");
+    return false;
+  }
   if (!(request->watchdog_s >= 0) || request->watchdog_s > 86400) {
     args.PrintError("--watchdog must be within 0 and 86400 s");
     return false;

@@ -35,10 +35,12 @@ struct MappingRunRequest {
   double watchdog_s = 60.0;
 };
 
-/// `--watchdog S` and `--bad-stamps error|drop`, shared by the mapping commands.
-void AddRunSafetyOptions(Args* args);
-/// Reads them into `request`; false (after printing the error) on a bad value.
-bool ReadRunSafetyOptions(const Args& args, MappingRunRequest* request);
+/// The options `testbed map` and `testbed run` share: --seed, --duration, --threads, --set (its
+/// help: `set_example`, e.g. "scan.beams=90"), --watchdog, --bad-stamps.
+void AddMappingRunOptions(Args* args, const std::string& set_example);
+/// Reads them into `request` (the --set values stay in `args`); false (after printing the error)
+/// on a bad value.
+bool ReadMappingRunOptions(const Args& args, MappingRunRequest* request);
 
 /// The run's figures, for the caller's checks (`testbed run`'s expectations).
 struct MappingRunFigures {
