@@ -1,7 +1,6 @@
 #include "slam/tiled_grid.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cassert>
 
 namespace testbed::slam {
@@ -21,7 +20,7 @@ void TiledGrid::Grow(int tx, int ty) {
   if (tx >= x1) x1 = tx + 1 + kGrowMargin;
   if (ty >= y1) y1 = ty + 1 + kGrowMargin;
   const int nx = x1 - x0, ny = y1 - y0;
-  std::vector<std::shared_ptr<GridTile>> grown(static_cast<std::size_t>(nx) * ny);
+  std::vector<TileRef> grown(static_cast<std::size_t>(nx) * ny);
   for (int iy = 0; iy < tiles_y_; ++iy) {
     for (int ix = 0; ix < tiles_x_; ++ix) {
       const std::size_t to =
@@ -40,19 +39,16 @@ GridTile* TiledGrid::MutableTile(int tx, int ty) {
   if (tx < tile_x0_ || ty < tile_y0_ || tx >= tile_x0_ + tiles_x_ || ty >= tile_y0_ + tiles_y_) {
     Grow(tx, ty);
   }
-  std::shared_ptr<GridTile>& slot =
-      index_[static_cast<std::size_t>(ty - tile_y0_) * tiles_x_ + (tx - tile_x0_)];
+  TileRef& slot = index_[static_cast<std::size_t>(ty - tile_y0_) * tiles_x_ + (tx - tile_x0_)];
   if (!slot) {
-    slot = std::make_shared<GridTile>();
-  } else if (slot.use_count() > 1) {
-    // Shared with another particle's grid: copy before writing. Concurrent readers only read it.
-    slot = std::make_shared<GridTile>(*slot);
-  } else {
-    // Sole owner. Another grid may have dropped its reference on another thread just now, after
-    // reading the tile; the fence orders those reads before our writes (the release is in the
-    // shared_ptr's count decrement).
-    std::atomic_thread_fence(std::memory_order_acquire);
+    slot = TileRef(new SharedTile());
+  } else if (!slot.Unique()) {
+    // Shared with another grid, which may be reading it on another thread: copy before writing
+    // (the copy only reads), then drop our reference (a release decrement after the copy's reads).
+    slot = TileRef(new SharedTile(*slot.get()));
   }
+  // Else the only holder: Unique()'s acquire load ordered every earlier holder's reads of the tile
+  // (on any thread, before its release decrement) before our writes.
   return slot.get();
 }
 
@@ -100,7 +96,7 @@ bool TiledGrid::AllocatedCellBounds(int* min_cx, int* min_cy, int* max_cx, int* 
 
 int TiledGrid::AllocatedTiles() const {
   return static_cast<int>(std::count_if(index_.begin(), index_.end(),
-                                        [](const std::shared_ptr<GridTile>& t) { return !!t; }));
+                                        [](const TileRef& t) { return !!t; }));
 }
 
 }  // namespace testbed::slam

@@ -2,13 +2,22 @@
 // particles: copying a TiledGrid copies tile pointers, and a write unshares only the tile it lands
 // in. The grid grows in any direction. Log-odds are fixed point; a cell never observed holds
 // kUnknownQ, below any threshold.
+//
+// Threads: grids that share tiles may be read, written, copied and destroyed concurrently on
+// different threads (the filter updates every particle's own grid in parallel), as with
+// std::shared_ptr, provided one grid object is not written while another thread uses that same
+// object. The tile reference count carries the synchronisation (TileRef): a grid that finds itself
+// the only holder of a tile (an acquire load of 1) writes it in place, after every read of the tile
+// made through the other grids that held it (each dropped its reference with a release decrement
+// after its last read). No bare fence: ThreadSanitizer sees these atomics.
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <memory>
+#include <utility>
 #include <vector>
 
 namespace testbed::slam {
@@ -81,6 +90,60 @@ struct GridTile {
   std::array<std::uint8_t, kTileCells> hits{};
 };
 constexpr int kMaxHitCount = 32;
+
+/// A GridTile with its reference count, as TiledGrid allocates it (the tile first, so the tile's
+/// address is the block's).
+struct SharedTile {
+  SharedTile() = default;
+  explicit SharedTile(const GridTile& t) : tile(t) {}
+  GridTile tile;
+  std::atomic<int> refs{1};  ///< TileRefs holding this block
+};
+
+/// An intrusive counted reference to a SharedTile (what std::shared_ptr was here, but with the
+/// memory orders the copy-on-write protocol needs, visible to ThreadSanitizer):
+/// - a copy increments relaxed: it only adds a holder, publishing nothing;
+/// - dropping a reference decrements acq_rel: the release orders this holder's reads of the tile
+///   before a later in-place write by the last holder (see Unique) and before the deletion; the
+///   acquire lets the thread that deletes the block see every other holder's accesses;
+/// - Unique() is an acquire load: reading 1 synchronises with every earlier release decrement (a
+///   release sequence of RMWs), so the caller may write the tile in place.
+class TileRef {
+ public:
+  TileRef() = default;
+  /// Adopts a block whose count is already 1 (a new SharedTile).
+  explicit TileRef(SharedTile* adopt) : p_(adopt) {}
+  TileRef(const TileRef& o) noexcept : p_(o.p_) {
+    if (p_) p_->refs.fetch_add(1, std::memory_order_relaxed);
+  }
+  TileRef(TileRef&& o) noexcept : p_(std::exchange(o.p_, nullptr)) {}
+  TileRef& operator=(const TileRef& o) noexcept {
+    if (o.p_) o.p_->refs.fetch_add(1, std::memory_order_relaxed);
+    Release();
+    p_ = o.p_;
+    return *this;
+  }
+  TileRef& operator=(TileRef&& o) noexcept {
+    if (this != &o) {
+      Release();
+      p_ = std::exchange(o.p_, nullptr);
+    }
+    return *this;
+  }
+  ~TileRef() { Release(); }
+
+  explicit operator bool() const { return p_ != nullptr; }
+  GridTile* get() const { return p_ ? &p_->tile : nullptr; }
+  /// True when this is the only reference (non-null), and every other holder's accesses to the tile
+  /// happen before the caller's next ones.
+  bool Unique() const { return p_->refs.load(std::memory_order_acquire) == 1; }
+
+ private:
+  void Release() noexcept {
+    if (p_ && p_->refs.fetch_sub(1, std::memory_order_acq_rel) == 1) delete p_;
+  }
+  SharedTile* p_ = nullptr;
+};
 
 /// Eq. (24) with l_0 = 0 (eq. (25)), fixed point: unobserved starts at 0; clamped to +-clamp_q
 /// (<= kMaxLogOddsQ). A positive delta (a return) marks the cell as hit.
@@ -165,7 +228,7 @@ class TiledGrid {
   double inv_resolution_;
   int tile_x0_ = 0, tile_y0_ = 0;  ///< tile coordinates of index_[0]
   int tiles_x_ = 0, tiles_y_ = 0;  ///< extent of the index in tiles
-  std::vector<std::shared_ptr<GridTile>> index_;
+  std::vector<TileRef> index_;
 };
 
 }  // namespace testbed::slam

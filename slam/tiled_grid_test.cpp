@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
+#include <vector>
 
 namespace testbed::slam {
 namespace {
@@ -84,6 +86,58 @@ TEST(TiledGrid, HitMeanAveragesTheReturns) {
   EXPECT_NEAR(t.cells[5].hit_x / 256.0, 0.4, 1.0 / 256);
   EXPECT_NEAR(t.cells[5].hit_y / 256.0, 0.5, 1.0 / 256);
   EXPECT_EQ(t.hits[5], 2);
+}
+
+}  // namespace
+}  // namespace testbed::slam
+
+namespace testbed::slam {
+namespace {
+
+// Copies of one grid, each read and then written by its own thread (as the filter's particles
+// after a resampling): every copy gets its own values, the original keeps its own, and under
+// ThreadSanitizer the copy-on-write protocol (TileRef's acquire/release count) must raise no report.
+TEST(TiledGrid, ConcurrentCopyOnWriteOfSharedTiles) {
+  constexpr int kCopies = 4, kSide = 3 * kTileSize, kRounds = 3;
+  TiledGrid base(0.05);
+  for (int y = 0; y < kSide; ++y) {
+    for (int x = 0; x < kSide; ++x) base.AddLogOdds(x, y, 0.5, 5.0);
+  }
+  std::vector<TiledGrid> grids(kCopies, base);
+  for (int round = 0; round < kRounds; ++round) {
+    std::vector<double> sums(kCopies, 0.0);
+    std::vector<std::thread> threads;
+    for (int k = 0; k < kCopies; ++k) {
+      threads.emplace_back([&, k] {
+        TiledGrid& g = grids[static_cast<std::size_t>(k)];
+        for (int y = 0; y < kSide; ++y) {
+          for (int x = 0; x < kSide; ++x) sums[static_cast<std::size_t>(k)] += g.Get(x, y);
+        }
+        // Grid k writes row k of every tile row: the last grid to write a tile finds itself its
+        // only holder (from round 1 on) and writes it in place, after the others read it.
+        for (int ty = 0; ty < 3; ++ty) {
+          for (int x = 0; x < kSide; ++x) g.AddLogOdds(x, ty * kTileSize + k, -0.4, 5.0);
+        }
+      });
+    }
+    for (std::thread& t : threads) t.join();
+    for (int k = 1; k < kCopies; ++k) EXPECT_EQ(sums[static_cast<std::size_t>(k)], sums[0]);
+    // Resample: every grid becomes a copy of grid `round` (tiles shared again between threads).
+    const TiledGrid parent = grids[static_cast<std::size_t>(round)];
+    for (TiledGrid& g : grids) g = parent;
+  }
+  // The original was never written through its copies.
+  for (int y = 0; y < kSide; ++y) {
+    for (int x = 0; x < kSide; ++x) ASSERT_FLOAT_EQ(base.Get(x, y), Q(0.5));
+  }
+  // Round r's parent is grid r, which inherited rows 0..r-1 (one write each) and wrote row r:
+  // in the end rows 0..kRounds-1 of every tile row hold one write, the others none.
+  for (const TiledGrid& g : grids) {
+    for (int y = 0; y < kSide; ++y) {
+      const float expected = (y & kTileMask) < kRounds ? Q(0.5) + Q(-0.4) : Q(0.5);
+      for (int x = 0; x < kSide; ++x) ASSERT_FLOAT_EQ(g.Get(x, y), expected) << x << ", " << y;
+    }
+  }
 }
 
 }  // namespace
