@@ -13,6 +13,7 @@ option(TESTBED_BUILD_SIM "Build the MuJoCo simulation (needs MuJoCo, OSMesa, Ope
 option(TESTBED_WERROR "Treat warnings as errors (on in CI)" OFF)
 set(TESTBED_WITH_OPENNI2 AUTO CACHE STRING "OpenNI2 depth-camera driver: AUTO (on when found), ON, OFF")
 set(TESTBED_SANITIZE "" CACHE STRING "Sanitizers, e.g. address,undefined")
+option(TESTBED_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; instruments every target)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -50,6 +51,10 @@ function(testbed_add_test name)
                        PROPERTIES ENVIRONMENT "TESTBED_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endfunction()
 
+if(TESTBED_FUZZ)
+  include(fuzz/instrument.cmake)  # before any library: all code is instrumented
+endif()
+
 add_subdirectory(slam)
 add_subdirectory(hal)
 
@@ -72,6 +77,9 @@ message(STATUS "testbed: simulation ${TESTBED_BUILD_SIM}, OpenNI2 driver ${TESTB
 add_subdirectory(drivers)
 add_subdirectory(tools)
 add_subdirectory(tests)
+if(TESTBED_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -215,5 +215,36 @@ TEST(TextNumber, SecondsToNanosecondsExactly) {
   EXPECT_EQ(FormatNsAsSeconds(-1500000000LL), "-1.5");
 }
 
+// Found with the CARMEN fuzz target (UBSan; fuzz/regressions/carmen/): ODOM stamps near -9.2e9 s
+// and +9.2e9 s are further apart than int64 nanoseconds hold; the gap between them overflowed and
+// came out negative, so the scan between them was "interpolated" far outside the two poses.
+TEST(CarmenLog, OdomStampsFurtherApartThanInt64DoNotInterpolate) {
+  const CarmenLog log = Parse(Odom("0 0 0", "-9000000000") + Odom("1 0 0", "9000000000") +
+                              Flaser({"1", "1"}, "0 0 0 3 4 -0.25 1 host 0"));
+  ASSERT_TRUE(log.warnings.empty()) << log.warnings[0];
+  ASSERT_EQ(log.scan_odometry.size(), 1u);
+  EXPECT_EQ(log.scan_odometry[0].pose.x, 3.0);  // the gap is beyond 0.5 s: the laser's triple
+  EXPECT_EQ(log.scan_odometry[0].pose.theta, -0.25);
+}
+
+// Found with the CARMEN fuzz target (UBSan): "+-9199999999" passed as -9199999999 and then
+// overflowed the exact seconds-to-nanoseconds conversion. A number has one sign.
+TEST(TextNumber, OneSignOnly) {
+  double d = 0.0;
+  long long i = 0;
+  std::int64_t ns = 0;
+  EXPECT_FALSE(ParseFiniteDouble("+-1", &d));
+  EXPECT_FALSE(ParseInt("+-1", &i));
+  EXPECT_FALSE(ParseSecondsToNs("+-9199999999", &ns));
+  EXPECT_FALSE(ParseFiniteDouble("+", &d));
+  ASSERT_TRUE(ParseFiniteDouble("+1.5", &d));
+  EXPECT_EQ(d, 1.5);
+  ASSERT_TRUE(ParseInt("+7", &i));
+  EXPECT_EQ(i, 7);
+  const CarmenLog log = Parse(Flaser({"1", "1"}, "0 0 0 0 0 0 +-9199999999 host 0"));
+  EXPECT_TRUE(log.scans.empty());
+  EXPECT_EQ(log.warnings.size(), 1u);
+}
+
 }  // namespace
 }  // namespace testbed::hal

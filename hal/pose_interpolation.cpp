@@ -16,9 +16,14 @@ bool InterpolatePose(const std::vector<slam::StampedPose>& poses, std::int64_t s
   if (it == poses.begin() || it == poses.end()) return false;
   const slam::StampedPose& a = *(it - 1);
   const slam::StampedPose& b = *it;
-  if (b.stamp_ns - a.stamp_ns > max_gap_ns) return false;
-  const double f =
-      static_cast<double>(stamp_ns - a.stamp_ns) / static_cast<double>(b.stamp_ns - a.stamp_ns);
+  // Differences of stamps as unsigned: stamps of opposite signs (CARMEN allows +-9.2e9 s) can be
+  // further apart than int64 holds, and b > a, so the unsigned difference is exact.
+  const auto since = [](std::int64_t from, std::int64_t to) {
+    return static_cast<std::uint64_t>(to) - static_cast<std::uint64_t>(from);
+  };
+  const std::uint64_t gap = since(a.stamp_ns, b.stamp_ns);
+  if (max_gap_ns < 0 || gap > static_cast<std::uint64_t>(max_gap_ns)) return false;
+  const double f = static_cast<double>(since(a.stamp_ns, stamp_ns)) / static_cast<double>(gap);
   pose->x = a.pose.x + f * (b.pose.x - a.pose.x);
   pose->y = a.pose.y + f * (b.pose.y - a.pose.y);
   pose->theta =

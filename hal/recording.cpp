@@ -292,7 +292,7 @@ ReadStatus RecordingReader::Next(Record* record) {
         ok = DecodeDepthRows(&p, w, hgt, &record->depth.depth_m) && p.left() == 0;
       } else if (ok && encoding == kDepthRaw) {
         ok = p.left() == static_cast<std::size_t>(w) * hgt * 2;
-        record->depth.depth_m.resize(static_cast<std::size_t>(w) * hgt);
+        record->depth.depth_m.resize(ok ? static_cast<std::size_t>(w) * hgt : 0);
         for (std::size_t i = 0; ok && i < record->depth.depth_m.size(); ++i) {
           std::uint64_t mm = 0;
           p.U(2, &mm);

@@ -32,6 +32,10 @@ void EncodeDepthRows(const std::vector<std::uint16_t>& mm, int width, std::strin
 }
 
 bool DecodeDepthRows(ByteReader* r, int width, int height, std::vector<float>* depth) {
+  // A byte codes at most 64 pixels of one row: refuse data too short for the frame before
+  // allocating it (a 167-byte file claiming 8192 x 8192 pixels allocated 256 MB).
+  if (r->left() < static_cast<std::size_t>(height) * ((static_cast<std::size_t>(width) + 63) / 64))
+    return false;
   depth->resize(static_cast<std::size_t>(width) * height);
   float* out = depth->data();
   for (int v = 0; v < height; ++v) {

@@ -11,6 +11,8 @@
 #include <random>
 #include <sstream>
 
+#include "hal/recording_codec.hpp"
+
 namespace testbed::hal {
 namespace {
 
@@ -233,6 +235,45 @@ TEST(Recording, TruncatedCorruptAndForeignFilesAreClearErrors) {
   EXPECT_NE(error.find("version 9"), std::string::npos) << error;
   std::remove(path.c_str());
   std::remove(bad.c_str());
+}
+
+// Found with the recording fuzz target (fuzz/regressions/recording/, -malloc_limit_mb): a 167-byte
+// file whose header says 8192 x 8192 and whose depth record holds nothing but that size made the
+// reader allocate the whole 256 MB frame before finding the pixels missing. A corrupt frame is now
+// refused before anything is allocated for it, raw or delta coded.
+TEST(Recording, ACorruptDepthFrameAllocatesNothing) {
+  const std::string path = TempPath("huge.tbrec");
+  RecordingHeader h = Header();
+  h.intrinsics.width = h.intrinsics.height = 8192;
+  std::string error;
+  auto w = RecordingWriter::Create(path, h, &error);
+  ASSERT_TRUE(w) << error;
+  ASSERT_TRUE(w->Finish()) << w->error();
+  const std::string bytes = ReadAll(path);
+  const std::size_t header_bytes = bytes.size() - 16 - 8;  // all but the end record
+  for (const std::uint64_t encoding : {0, 1}) {
+    std::string file = bytes.substr(0, header_bytes);
+    codec::PutU(&file, static_cast<std::uint8_t>(RecordType::kDepth), 1);
+    codec::PutU(&file, encoding, 1);
+    codec::PutU(&file, 0, 2);
+    codec::PutU(&file, 8, 4);  // payload: width and height only
+    codec::PutU(&file, 0, 8);
+    codec::PutU(&file, 8192, 4);
+    codec::PutU(&file, 8192, 4);
+    WriteAll(path, file);
+    auto r = RecordingReader::Open(path, &error);
+    ASSERT_TRUE(r) << error;
+    Record record;
+    EXPECT_EQ(r->Next(&record), ReadStatus::kError);
+    EXPECT_NE(r->error().find("corrupt depth frame"), std::string::npos) << r->error();
+    EXPECT_EQ(record.depth.depth_m.capacity(), 0u) << "encoding " << encoding;
+  }
+  std::vector<float> depth;
+  const std::string two_bytes = "\x80\x80";
+  codec::ByteReader reader(two_bytes);
+  EXPECT_FALSE(codec::DecodeDepthRows(&reader, 8192, 8192, &depth));
+  EXPECT_EQ(depth.capacity(), 0u);
+  std::remove(path.c_str());
 }
 
 }  // namespace

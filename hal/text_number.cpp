@@ -10,8 +10,9 @@ namespace testbed::hal {
 bool ParseFiniteDouble(std::string_view text, double* out) {
   if (text.empty()) return false;
   const char* begin = text.data();
-  if (*begin == '+') ++begin;  // from_chars refuses a leading '+', C's strtod accepts it
   const char* end = text.data() + text.size();
+  // from_chars refuses a leading '+', C's strtod accepts it; but one sign only ("+-1" is not -1).
+  if (*begin == '+' && ++begin != end && *begin == '-') return false;
   double value = 0.0;
   const auto result = std::from_chars(begin, end, value, std::chars_format::general);
   if (result.ec != std::errc() || result.ptr != end || !std::isfinite(value)) return false;
@@ -22,8 +23,8 @@ bool ParseFiniteDouble(std::string_view text, double* out) {
 bool ParseInt(std::string_view text, long long* out) {
   if (text.empty()) return false;
   const char* begin = text.data();
-  if (*begin == '+') ++begin;
   const char* end = text.data() + text.size();
+  if (*begin == '+' && ++begin != end && *begin == '-') return false;  // one sign: "+-1" is not -1
   long long value = 0;
   const auto result = std::from_chars(begin, end, value);
   if (result.ec != std::errc() || result.ptr != end) return false;

@@ -223,15 +223,22 @@ bool ParseScenario(const std::string& text, const std::string& file, const std::
 double RouteLength(const Scenario& scenario) {
   const std::vector<Point2>& w = scenario.route.waypoints;
   if (w.empty()) return 0.0;
-  double length = 0.0;
-  Point2 at = scenario.has_start ? Point2{scenario.start_x, scenario.start_y} : w.front();
-  for (int lap = 0; lap < scenario.route.laps; ++lap) {
+  // The first lap from the start, then laps - 1 times the lap from the last waypoint round: not a
+  // loop over the laps (a 70-byte scenario with `laps: 2147483647` made it run for seconds per
+  // waypoint: a timeout of the scenario fuzz target, fuzz/regressions/scenario/).
+  const auto lap_from = [&w](Point2 at) {
+    double length = 0.0;
     for (const Point2& p : w) {
       length += std::hypot(p.x - at.x, p.y - at.y);
       at = p;
     }
-  }
-  return length;
+    return length;
+  };
+  if (scenario.route.laps < 1) return 0.0;
+  const double first =
+      lap_from(scenario.has_start ? Point2{scenario.start_x, scenario.start_y} : w.front());
+  if (scenario.route.laps == 1) return first;
+  return first + (scenario.route.laps - 1) * lap_from(w.back());
 }
 
 bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {

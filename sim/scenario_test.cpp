@@ -73,6 +73,24 @@ faults:
   EXPECT_EQ(s.faults[1].kind, SensorFault::Kind::kCameraDrop);
 }
 
+// A timeout of the scenario fuzz target (fuzz/regressions/scenario/): RouteLength looped over the
+// laps, 2^31 times for `laps: 2147483647`; it is now the first lap plus laps - 1 further ones.
+TEST(ScenarioParse, RouteLengthOfManyLapsIsImmediate) {
+  Scenario s;
+  std::string error;
+  const char* text =
+      "scene: a.xml\n"
+      "start: {x: 0, y: -4}\n"
+      "route: {laps: 2147483647, waypoints: [[0, 0], [3, 4]]}\n";
+  ASSERT_TRUE(ParseScenario(text, "x.yaml", "", &s, &error)) << error;
+  // 4 m to the first waypoint and 5 m to the second; each further lap 5 m back and 5 m out.
+  EXPECT_EQ(RouteLength(s), 9.0 + 2147483646.0 * 10.0);
+  s.route.laps = 2;
+  EXPECT_EQ(RouteLength(s), 19.0);
+  s.route.laps = 1;
+  EXPECT_EQ(RouteLength(s), 9.0);
+}
+
 TEST(ScenarioParse, UnknownKeysNameFileLineAndKey) {
   std::string e = ParseError("scene: a.xml\nroute:\n  waypoints: [[0, 0]]\n  sped: 0.4\n");
   EXPECT_NE(e.find("bad.yaml:4:"), std::string::npos) << e;

@@ -1,0 +1,48 @@
+# The real robot: an ASUS Xtion PRO LIVE through OpenNI2 on a Kobuki base on /dev/ttyUSB0.
+#   testbed map --robot robots/xtion-kobuki.yaml --out out/live      (Ctrl-C ends and writes the map)
+# Measure and correct the geometry for your robot: the camera's optical centre above the floor
+# (geometry.camera.z) and its pitch matter most for the obstacle band.
+name: xtion-kobuki
+geometry:
+  wheel_radius: 0.035            # m, Kobuki
+  track_width: 0.230             # m, Kobuki wheel-to-wheel
+  ticks_per_revolution: 2578.33  # Kobuki: 2 pi / 0.002436916871363930 rad a tick
+  camera: {x: 0.10, y: 0.0, z: 0.45, roll: 0.0, pitch: 0.0, yaw: 0.0}   # m, rad (pitch > 0 looks down)
+camera:
+  backend: openni2
+  uri: ""            # "" any device; a serial number; a recording.oni; "Dummy" (OpenNI2's test device)
+  mode: 640x480@30   # or 320x240@60
+  color: true        # stream registered color too (recordings; loop-closure features)
+base:
+  backend: kobuki
+  port: /dev/ttyUSB0
+gyro:
+  backend: kobuki    # the Kobuki's factory-calibrated gyro (same port)
+scan:
+  mode: band
+  beams: 160
+  range_min: 0.45
+  range_max: 4.0
+  band_min_z: 0.05
+  band_max_z: 1.2
+odometry:
+  use_gyro: true
+  gyro_source: auto  # the Kobuki reports its integrated angle
+slam:
+  # The same profile as the simulated robot (robots/sim-restaurant.yaml: gyro-fused odometry noise,
+  # matching that keeps the odometry prior and does not sweep headings on a narrow 58-degree scan);
+  # the slam sections of the Xtion + Kobuki robot files are kept identical (robot_config_test checks
+  # it). Its motion noise models a factory-calibrated base with a MEMS gyro (sim/error_presets.hpp,
+  # `realistic`) with room to spare; on the simulated restaurant with those errors it scores ATE
+  # 0.081-0.104 m against 0.18-0.25 m for odometry alone (`testbed run`, seeds 1-3). Re-measure the
+  # motion noise on a recording of your own base.
+  particles: 30
+  linear_update: 0.25
+  angular_update: 0.2
+  max_range: 4.0
+  max_usable_range: 3.5
+  alpha_rot_from_rot: 0.03      # rad/rad
+  alpha_rot_from_trans: 0.015   # rad/m
+  alpha_trans_from_trans: 0.05  # m/m
+  match_prior_weight: 1
+  match_sweep_max: 0            # rad

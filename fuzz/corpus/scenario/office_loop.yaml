@@ -1,0 +1,29 @@
+# Around the office's open-plan desk block (about 30 m), past the meeting room and the kitchenette,
+# and on to close the loop; one person walking by the kitchenette.
+scene: ../scenes/office.xml
+robot: ../robots/sim-restaurant.yaml   # what `testbed run` maps it with (--robot to change)
+start: {x: -7.7, y: -1.0, yaw_deg: 0}
+route:
+  speed: 0.45
+  max_turn_rate: 0.8
+  waypoints:
+    - [2.0, -1.0]
+    - [2.0, 4.3]
+    - [-7.7, 4.3]
+    - [-7.7, -1.0]
+    - [-3.0, -1.0]
+people:
+  - body: person_1
+    path: [[2.0, -4.5], [8.0, -4.5]]
+    speed: 0.8
+    pingpong: true
+
+# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
+# 1-3 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.135 m, final error <= 0.058 m,
+# map precision >= 0.831 and recall >= 0.925 (within 2 cells); the limits leave 50 % on the errors
+# and 0.1 on the map fractions.
+expect:
+  ate_rmse_max_m: 0.2
+  final_error_max_m: 0.09
+  map_precision_min: 0.73
+  map_recall_min: 0.83

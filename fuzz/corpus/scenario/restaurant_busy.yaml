@@ -1,0 +1,50 @@
+# The restaurant loop with life in it: a waiter walking along the bar, a guest pacing by the east
+# wall, the free chair pushed next to the robot's lane after 45 s, 1.5 s of dropped camera frames and
+# 3 s of left-encoder slip (the encoder registers 70 % of the wheel's travel).
+scene: ../scenes/restaurant.xml
+robot: ../robots/sim-restaurant.yaml   # what `testbed run` maps it with (--robot to change)
+profile: ../models/profiles/default.yaml
+start: {x: -6.6, y: -1.65, yaw_deg: 0}
+route:
+  speed: 0.45
+  max_turn_rate: 0.8
+  tolerance: 0.15
+  waypoints:
+    - [5.9, -1.65]
+    - [5.9, 1.65]
+    - [-6.6, 1.65]
+    - [-6.6, -1.65]
+    - [0.0, -1.65]
+people:
+  - body: person_1
+    path: [[-6.0, 2.55], [-1.0, 2.55]]
+    speed: 0.9
+    pingpong: true
+  - body: person_2
+    path: [[6.9, -2.5], [6.9, 0.4]]
+    speed: 0.6
+    start_s: 5
+    pingpong: true
+moves:
+  - body: chair_free
+    at_s: 45
+    to: [2.6, -0.95, 30]   # x (m), y (m), yaw (deg)
+faults:
+  - type: camera_drop
+    from_s: 20
+    to_s: 21.5
+  - type: encoder_slip
+    wheel: left
+    scale: 0.7
+    from_s: 30
+    to_s: 33
+
+# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
+# 1-3 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.123 m, final error <= 0.090 m,
+# map precision >= 0.674 and recall >= 0.814 (within 2 cells); the limits leave 50 % on the errors
+# and 0.1 on the map fractions.
+expect:
+  ate_rmse_max_m: 0.18
+  final_error_max_m: 0.14
+  map_precision_min: 0.57
+  map_recall_min: 0.71

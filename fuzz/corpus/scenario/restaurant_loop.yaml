@@ -1,0 +1,27 @@
+# One loop around the middle row of tables of the restaurant, then on to the first lane's middle so
+# the loop closes with overlap: about 32 m in about 100 s of simulated time. Static scene (no people,
+# no faults): the default headless mapping run.
+scene: ../scenes/restaurant.xml
+robot: ../robots/sim-restaurant.yaml   # what `testbed run` maps it with (--robot to change)
+profile: ../models/profiles/default.yaml
+start: {x: -6.6, y: -1.65, yaw_deg: 0}
+route:
+  speed: 0.45          # m/s
+  max_turn_rate: 0.8   # rad/s
+  tolerance: 0.15      # m
+  waypoints:
+    - [5.9, -1.65]
+    - [5.9, 1.65]
+    - [-6.6, 1.65]
+    - [-6.6, -1.65]
+    - [0.0, -1.65]
+
+# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
+# 1-3 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.104 m, final error <= 0.075 m,
+# map precision >= 0.828 and recall >= 0.878 (within 2 cells); the limits leave 50 % on the errors
+# and 0.1 on the map fractions.
+expect:
+  ate_rmse_max_m: 0.16
+  final_error_max_m: 0.11
+  map_precision_min: 0.73
+  map_recall_min: 0.78
