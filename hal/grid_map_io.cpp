@@ -31,6 +31,15 @@ std::string FormatPgm(const slam::ProbabilityGrid& grid, const GridMapWriteOptio
   return out;
 }
 
+slam::ProbabilityGrid GridOrOneUnknownCell(const slam::ProbabilityGrid& grid) {
+  if (grid.width > 0 && grid.height > 0) return grid;
+  slam::ProbabilityGrid one;
+  one.resolution = grid.resolution > 0 ? grid.resolution : one.resolution;
+  one.width = one.height = 1;
+  one.probability = {-1.0f};
+  return one;
+}
+
 std::string FormatMapYaml(const slam::ProbabilityGrid& grid, const std::string& image,
                           const GridMapWriteOptions& options) {
   return "image: " + image + "\nresolution: " + FormatDouble(grid.resolution) + "\norigin: [" +

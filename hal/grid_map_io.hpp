@@ -16,6 +16,10 @@ struct GridMapWriteOptions {
   double free_thresh = 0.196;     ///< probability at or below which a cell is drawn free
 };
 
+/// `grid`, or, when it is empty (a run that mapped nothing: no scan had a return), one unknown cell
+/// at the origin, so that a run's map files always exist.
+slam::ProbabilityGrid GridOrOneUnknownCell(const slam::ProbabilityGrid& grid);
+
 /// The PGM bytes (header + pixels) for `grid`.
 std::string FormatPgm(const slam::ProbabilityGrid& grid, const GridMapWriteOptions& options = {});
 

@@ -66,5 +66,18 @@ TEST(GridMapIo, RefusesBadGridsAndMissingFolders) {
   EXPECT_NE(error.find("/nonexistent/m.pgm"), std::string::npos) << error;
 }
 
+TEST(GridMapIo, AnEmptyGridIsWrittenAsOneUnknownCell) {
+  const testbed::slam::ProbabilityGrid one = GridOrOneUnknownCell({});
+  EXPECT_EQ(one.width, 1);
+  EXPECT_EQ(one.height, 1);
+  ASSERT_EQ(one.probability.size(), 1u);
+  EXPECT_LT(one.probability[0], 0.0f);  // never observed
+  testbed::slam::ProbabilityGrid two;
+  two.width = 2;
+  two.height = 1;
+  two.probability = {0.0f, 1.0f};
+  EXPECT_EQ(GridOrOneUnknownCell(two).probability, two.probability);
+}
+
 }  // namespace
 }  // namespace testbed::hal

@@ -143,7 +143,7 @@ struct MappingResult {
   std::int64_t images_skipped = 0;  ///< frames read without image (ScanSource::ImagesSkipped)
   std::vector<double> update_ms;    ///< wall ms of every filter update
   std::vector<slam::UpdateReport> updates;  ///< the filter's report of every update but the first
-  bool stopped = false;  ///< ended by should_stop or the duration, not the stream's end
+  bool stopped = false;     ///< ended by should_stop or the duration, not the stream's end
   long stamps_dropped = 0;  ///< scans dropped for an implausible stamp (MappingOptions::bad_stamps)
 };
 

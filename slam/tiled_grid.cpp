@@ -95,8 +95,8 @@ bool TiledGrid::AllocatedCellBounds(int* min_cx, int* min_cy, int* max_cx, int* 
 }
 
 int TiledGrid::AllocatedTiles() const {
-  return static_cast<int>(std::count_if(index_.begin(), index_.end(),
-                                        [](const TileRef& t) { return !!t; }));
+  return static_cast<int>(
+      std::count_if(index_.begin(), index_.end(), [](const TileRef& t) { return !!t; }));
 }
 
 }  // namespace testbed::slam

@@ -96,7 +96,8 @@ namespace {
 
 // Copies of one grid, each read and then written by its own thread (as the filter's particles
 // after a resampling): every copy gets its own values, the original keeps its own, and under
-// ThreadSanitizer the copy-on-write protocol (TileRef's acquire/release count) must raise no report.
+// ThreadSanitizer the copy-on-write protocol (TileRef's acquire/release count) must raise no
+// report.
 TEST(TiledGrid, ConcurrentCopyOnWriteOfSharedTiles) {
   constexpr int kCopies = 4, kSide = 3 * kTileSize, kRounds = 3;
   TiledGrid base(0.05);

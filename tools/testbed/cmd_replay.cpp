@@ -144,10 +144,7 @@ int RunReplay(int argc, char** argv) {
     return 1;
   }
   if (!failure.empty()) args.PrintError(failure);
-  if (map.width <= 0) {  // nothing mapped: one unknown cell, so that every output exists
-    map.width = map.height = 1;
-    map.probability = {-1.0f};
-  }
+  map = hal::GridOrOneUnknownCell(map);  // nothing mapped: the map files still exist
 
   double mean_ms = 0.0;
   for (const double ms : update_ms) mean_ms += ms;

@@ -25,8 +25,10 @@ constexpr Command kCommands[] = {
     {"render", "render what the robot's camera sees in a scene (depth and color PNGs)", RunRender},
     {"simulate", "run a scenario in the simulation headless and write the sensor streams",
      RunSimulate},
-    {"run", "run a scenario in the simulation, map it, score it against the truth, check its "
-            "expectations", RunRun},
+    {"run",
+     "run a scenario in the simulation, map it, score it against the truth, check its "
+     "expectations",
+     RunRun},
     {"sweep", "`testbed run` over scenarios x seeds x options, here or as cluster jobs; summary",
      RunSweep},
 #endif

@@ -125,16 +125,6 @@ std::string MapMetrics(const MappingRunFigures& f) {
          std::to_string(m.within.size() > 1 ? m.within[1].truth_observed : 0) + "}";
 }
 
-// A run that mapped nothing (no return ever: an empty floor) still gets a map: one unknown cell.
-slam::ProbabilityGrid MapToWrite(const slam::ProbabilityGrid& map) {
-  if (map.width > 0 && map.height > 0) return map;
-  slam::ProbabilityGrid one;
-  one.resolution = map.resolution > 0 ? map.resolution : 0.05;
-  one.width = one.height = 1;
-  one.probability = {-1.0f};
-  return one;
-}
-
 }  // namespace
 
 void AddMappingRunOptions(Args* args, const std::string& set_example) {
@@ -322,7 +312,7 @@ int RunMappingAndWrite(const MappingRunRequest& request,
 
   const bool truth = !result.ground_truth.empty();
   std::string write_error;
-  const slam::ProbabilityGrid map = MapToWrite(result.map);
+  const slam::ProbabilityGrid map = hal::GridOrOneUnknownCell(result.map);
   bool written =
       outputs->Add("trajectory.txt", hal::FormatTrajectory(result.trajectory), &write_error) &&
       outputs->Add("odometry.txt", hal::FormatTrajectory(result.odometry), &write_error) &&

@@ -10,10 +10,12 @@
 namespace testbed::cli {
 namespace {
 
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGQUIT};
+
 sigset_t StopSignalSet() {
   sigset_t set;
   sigemptyset(&set);
-  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaddset(&set, s);
+  for (int s : kStopSignals) sigaddset(&set, s);
   return set;
 }
 
@@ -33,7 +35,7 @@ void BlockStopSignals() {
 bool StopRequested() {
   sigset_t pending;
   sigpending(&pending);
-  for (int s : {SIGINT, SIGTERM, SIGHUP, SIGQUIT})
+  for (int s : kStopSignals)
     if (sigismember(&pending, s) == 1) return true;
   return false;
 }
