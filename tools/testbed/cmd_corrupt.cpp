@@ -16,13 +16,19 @@ int RunCorrupt(int argc, char** argv) {
       "corrupt", "testbed corrupt --log X-corrected.log --out DIR [--seed S] [--crop] [...]",
       "Builds a benchmark case from a corrected CARMEN log as /work/shared/datasets/README.md "
       "describes:\nthe corrected laser poses are the ground truth; the relative motion between "
-      "consecutive scans\n(rot1, trans, rot2) gets seeded Gaussian noise and a systematic error "
-      "and is integrated into\nodometry. Writes DIR/log (CARMEN, laser poses = corrupted "
+      "consecutive scans\n(rot1, trans, rot2), or (dx, dy, dtheta) with --model gmapping, gets "
+      "seeded "
+      "Gaussian noise and a\nsystematic error and is integrated into odometry. Writes DIR/log "
+      "(CARMEN, laser poses = corrupted "
       "odometry), DIR/groundtruth.txt and\nDIR/odometry.txt (`t x y theta` lines).");
   const CorruptOptions d;
   args.AddOption("log", "corrected CARMEN log (FLASER/ROBOTLASER1 poses = ground truth)", "", true);
   args.AddOption("out", "output folder (created if missing)", "", true);
   args.AddOption("seed", "seed of the odometry noise", "1");
+  args.AddOption("model",
+                 "where the noise enters: rot1-trans-rot2 (the datasets README) or gmapping "
+                 "(GMapping's motion model: dx, dy, dtheta; a1..a4 = stt, srt, srr, str)",
+                 "rot1-trans-rot2");
   args.AddOption("a1", "rad/rad: rotation noise from rotation", "0.05");
   args.AddOption("a2", "rad/m: rotation noise from translation", "0.02");
   args.AddOption("a3", "m/m: translation noise from translation", "0.05");
@@ -67,6 +73,14 @@ int RunCorrupt(int argc, char** argv) {
     args.PrintError(
         "noise coefficients and --max-scans must be >= 0, --crop-fov in (0, 360], "
         "--crop-range > 0");
+    return 2;
+  }
+
+  const std::string model = args.Get("model");
+  if (model == "gmapping") {
+    options.model = NoiseModel::kGmapping;
+  } else if (model != "rot1-trans-rot2") {
+    args.PrintError("--model must be rot1-trans-rot2 or gmapping, got '" + model + "'");
     return 2;
   }
 

@@ -32,6 +32,20 @@ std::vector<slam::Pose2> CorruptOdometry(const std::vector<slam::Pose2>& truth,
   std::normal_distribution<double> normal(0.0, 1.0);
   odometry.push_back(truth[0]);
   for (std::size_t k = 1; k < truth.size(); ++k) {
+    if (o.model == NoiseModel::kGmapping) {
+      // The step in the frame of truth[k - 1], noised as GMapping samples it, then applied to the
+      // odometry's own last pose.
+      const slam::Pose2 d = slam::Between(truth[k - 1], truth[k]);
+      const double ax = std::fabs(d.x), ay = std::fabs(d.y), at = std::fabs(d.theta);
+      const double s_x = o.a3 * ax + o.a4 * at + 0.3 * o.a3 * ay;
+      const double s_y = o.a3 * ay + o.a4 * at + 0.3 * o.a3 * ax;
+      const double s_theta = o.a1 * at + o.a2 * std::hypot(d.x, d.y);
+      const double n_x = normal(rng), n_y = normal(rng), n_theta = normal(rng);
+      const slam::Pose2 noisy{(d.x + s_x * n_x) * o.trans_scale, (d.y + s_y * n_y) * o.trans_scale,
+                              slam::NormalizeAngle((d.theta + s_theta * n_theta) * o.rot_scale)};
+      odometry.push_back(slam::Compose(odometry.back(), noisy));
+      continue;
+    }
     const MotionDecomposition m = Decompose(truth[k - 1], truth[k], o.min_trans_for_rot1);
     const double r1 = std::fabs(m.rot1), r2 = std::fabs(m.rot2);
     const double s_rot1 = o.a1 * r1 + o.a2 * m.trans;

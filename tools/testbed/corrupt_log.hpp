@@ -12,10 +12,26 @@
 
 namespace testbed::cli {
 
+/// Where the noise enters the step between two scans.
+enum class NoiseModel {
+  /// The datasets README's generator: noise on the (rot1, trans, rot2) decomposition,
+  ///   sigma_rot   = a1 * |rot| + a2 * trans          (rot1 and rot2 each)
+  ///   sigma_trans = a3 * trans + a4 * (|rot1| + |rot2|).
+  /// A turn on the spot over a few centimetres has a rot1 of up to pi, so its noise is large.
+  kRot1TransRot2,
+  /// OpenSLAM GMapping's own model (gridfastslam/motionmodel.cpp, drawFromMotion from two poses):
+  /// noise on the step (dx, dy, dtheta) in the frame of the first pose, with a1..a4 in the roles
+  /// of GMapping's stt, srt, srr, str,
+  ///   sigma_x     = a3 * |dx| + a4 * |dtheta| + 0.3 * a3 * |dy|
+  ///   sigma_y     = a3 * |dy| + a4 * |dtheta| + 0.3 * a3 * |dx|
+  ///   sigma_theta = a1 * |dtheta| + a2 * sqrt(dx^2 + dy^2).
+  /// The ROS slam_gmapping defaults are a1 = stt = 0.2, a2 = srt = 0.2, a3 = srr = 0.1,
+  /// a4 = str = 0.1 in this form.
+  kGmapping,
+};
+
 struct CorruptOptions {
-  // Noise of the (rot1, trans, rot2) decomposition, as the datasets README defines it:
-  //   sigma_rot   = a1 * |rot| + a2 * trans          (rot1 and rot2 each)
-  //   sigma_trans = a3 * trans + a4 * (|rot1| + |rot2|)
+  NoiseModel model = NoiseModel::kRot1TransRot2;
   double a1 = 0.05;           ///< rad/rad
   double a2 = 0.02;           ///< rad/m
   double a3 = 0.05;           ///< m/m
@@ -39,7 +55,9 @@ MotionDecomposition Decompose(const slam::Pose2& a, const slam::Pose2& b,
 slam::Pose2 ApplyMotion(const slam::Pose2& a, const MotionDecomposition& m);
 
 /// Corrupted odometry for the ground-truth path `truth`, starting at truth[0]. Deterministic for a
-/// seed (std::mt19937_64 + std::normal_distribution; draws per step: rot1, trans, rot2).
+/// seed (std::mt19937_64 + std::normal_distribution; draws per step: rot1, trans, rot2, or for
+/// kGmapping x, y, theta). The systematic factors scale the translation (trans; dx and dy) and the
+/// rotations (rot1 and rot2; dtheta).
 std::vector<slam::Pose2> CorruptOdometry(const std::vector<slam::Pose2>& truth,
                                          const CorruptOptions& options, std::uint64_t seed);
 

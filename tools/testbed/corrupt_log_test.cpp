@@ -80,6 +80,39 @@ TEST(CorruptLog, NoiseAndSystematicErrorMatchTheReadmeModel) {
   }
 }
 
+TEST(CorruptLog, GmappingModelNoisesTheStepInTheFirstPosesFrame) {
+  CorruptOptions o;
+  o.model = NoiseModel::kGmapping;
+  o.a1 = 0.2, o.a2 = 0.2, o.a3 = 0.1, o.a4 = 0.1;  // slam_gmapping's stt, srt, srr, str
+  const slam::Pose2 step{0.8, 0.2, 0.3};
+  const int n = 20000;
+  std::vector<slam::Pose2> truth = {{1.0, -2.0, 0.5}};
+  for (int i = 0; i < n; ++i) truth.push_back(slam::Compose(truth.back(), step));
+  const auto odom = CorruptOdometry(truth, o, 42);
+  std::vector<double> dx, dy, dtheta;
+  for (int i = 1; i <= n; ++i) {
+    const slam::Pose2 d = slam::Between(odom[i - 1], odom[i]);
+    dx.push_back(d.x);
+    dy.push_back(d.y);
+    dtheta.push_back(d.theta);
+  }
+  // GMapping's drawFromMotion: sigma_x = srr |dx| + str |dtheta| + 0.3 srr |dy|, and so on.
+  const double s_x = 0.1 * 0.8 + 0.1 * 0.3 + 0.03 * 0.2;
+  const double s_y = 0.1 * 0.2 + 0.1 * 0.3 + 0.03 * 0.8;
+  const double s_theta = 0.2 * 0.3 + 0.2 * std::hypot(0.8, 0.2);
+  const struct {
+    const std::vector<double>& samples;
+    double mean, sigma;
+  } cases[] = {{dx, 0.8 * o.trans_scale, s_x * o.trans_scale},
+               {dy, 0.2 * o.trans_scale, s_y * o.trans_scale},
+               {dtheta, 0.3 * o.rot_scale, s_theta * o.rot_scale}};
+  for (const auto& c : cases) {
+    const Moments m = MomentsOf(c.samples);
+    EXPECT_NEAR(m.mean, c.mean, 5 * c.sigma / std::sqrt(n));
+    EXPECT_NEAR(m.std_dev, c.sigma, 5 * c.sigma / std::sqrt(2.0 * (n - 1)));
+  }
+}
+
 TEST(CorruptLog, SeededAndDeterministic) {
   const CorruptOptions o;
   const auto truth = RepeatedSteps({0.1, 0.5, 0.1}, 20);
