@@ -35,5 +35,5 @@ target_sources(testbed_hal PRIVATE
 )
 testbed_add_test(hal_io_tests
   SOURCES carmen_log_test.cpp grid_map_io_test.cpp options_text_test.cpp trajectory_io_test.cpp
-          output_set_test.cpp
+          output_set_test.cpp file_paths_test.cpp
   LIBS testbed::hal)

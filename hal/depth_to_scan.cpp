@@ -212,7 +212,8 @@ bool DepthToScan::Convert(const DepthFrame& frame, slam::LaserScan* scan,
   // rejects 0 (no measurement), NaN, infinities and negative values without a floating-point
   // branch.
   const auto key_of = [&](float z, float r2, bool inside) {
-    const bool valid = (Bits(z) > 0) & (Bits(z) < kTooClose) & inside;
+    // Ints, not bools: `&` keeps it branch-free, and on ints it says so (clang warns on bools).
+    const int valid = int{Bits(z) > 0} & int{Bits(z) < kTooClose} & int{inside};
     const std::int32_t k = r2 < r2_min ? kTooClose : r2 > r2_max ? kTooFar : Bits(r2);
     return valid ? k : kNothing;
   };

@@ -9,16 +9,12 @@
 #include <set>
 #include <sstream>
 
+#include "hal/file_paths.hpp"
 #include "hal/options_text.hpp"
 #include "hal/text_number.hpp"
 
 namespace testbed::hal {
 namespace {
-
-std::string DirectoryOf(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash);
-}
 
 bool Fail(const ConfigEntry& e, const std::string& what, std::string* error) {
   *error = e.Where() + ": " + what;
@@ -220,10 +216,7 @@ std::string ConfigEntry::Name() const {
   return dot == std::string::npos ? key : key.substr(dot + 1);
 }
 
-std::string ConfigEntry::Path() const {
-  if (value.empty() || value[0] == '/' || base_dir.empty()) return value;
-  return base_dir + "/" + value;
-}
+std::string ConfigEntry::Path() const { return ResolvePath(base_dir, value); }
 
 bool ParseRobotConfig(const std::string& text, const std::string& path,
                       const std::vector<std::string>& overrides, RobotConfig* config,
@@ -241,13 +234,13 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
   }
   std::vector<ConfigEntry> entries;
   std::set<std::string> seen;
-  if (!Flatten(root, "", path, DirectoryOf(path), &entries, &seen, error)) return false;
+  if (!Flatten(root, "", path, ParentDirectory(path), &entries, &seen, error)) return false;
   RobotConfig c;
   c.path = path;
   if (const YAML::Node& const_root = root; const_root["sim"]) {
     c.sim = const_root["sim"];  // keeps the marks (lines) for the simulation's error messages
     c.has_sim = true;
-    c.sim_base_dir = DirectoryOf(path);
+    c.sim_base_dir = ParentDirectory(path);
   }
   std::set<std::string> override_keys;
   for (const std::string& o : overrides) {
@@ -268,7 +261,7 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
       if (!c.has_sim) {
         c.has_sim = true;
         c.sim = YAML::Node(YAML::NodeType::Map);
-        c.sim_base_dir = DirectoryOf(path);
+        c.sim_base_dir = ParentDirectory(path);
       }
       std::vector<std::string> parts;
       for (size_t start = 4, dot; start <= key.size(); start = dot + 1) {

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "hal/file_paths.hpp"
 #include "sim/yaml_fields.hpp"
 
 namespace testbed::sim {
@@ -196,9 +197,9 @@ bool ParseScenario(const std::string& text, const std::string& file, const std::
   const YAML::Node moves = f.Node("moves");
   const YAML::Node faults = f.Node("faults");
   if (!f.Finish()) return Fail(f, error);
-  s.scene = ResolvePath(base_dir, s.scene);
-  if (!s.profile.empty()) s.profile = ResolvePath(base_dir, s.profile);
-  if (!s.robot.empty()) s.robot = ResolvePath(base_dir, s.robot);
+  s.scene = hal::ResolvePath(base_dir, s.scene);
+  if (!s.profile.empty()) s.profile = hal::ResolvePath(base_dir, s.profile);
+  if (!s.robot.empty()) s.robot = hal::ResolvePath(base_dir, s.robot);
   if (expect && !ParseExpectations(expect, file, &s.expect, error)) return false;
   if (start) {
     YamlFields g(start, file, "start");
@@ -260,7 +261,7 @@ bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
   char buffer[4096];
   for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), f)) > 0;) text.append(buffer, n);
   std::fclose(f);
-  return ParseScenario(text, path, DirName(path), out, error);
+  return ParseScenario(text, path, hal::ParentDirectory(path), out, error);
 }
 
 }  // namespace testbed::sim

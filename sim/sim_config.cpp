@@ -1,5 +1,6 @@
 #include "sim/sim_config.hpp"
 
+#include "hal/file_paths.hpp"
 #include "sim/error_presets.hpp"
 #include "sim/yaml_fields.hpp"
 
@@ -115,9 +116,9 @@ bool ParseSimRobotOptions(const YAML::Node& node, const std::string& file,
   if (encoders && !ParseEncoders(encoders, file, &o.encoders, error)) return false;
   if (gyro && !ParseGyro(gyro, file, &o.gyro, error)) return false;
   o.seed = seed;
-  if (node["scene"]) o.scene_file = ResolvePath(base_dir, o.scene_file);
-  if (node["scenario"]) o.scenario_file = ResolvePath(base_dir, o.scenario_file);
-  if (node["profile"]) o.profile_file = ResolvePath(base_dir, o.profile_file);
+  if (node["scene"]) o.scene_file = hal::ResolvePath(base_dir, o.scene_file);
+  if (node["scenario"]) o.scenario_file = hal::ResolvePath(base_dir, o.scenario_file);
+  if (node["profile"]) o.profile_file = hal::ResolvePath(base_dir, o.profile_file);
   if (o.scene_file.empty() && o.scenario_file.empty()) {
     *error = YamlLocation(file, node) + "simulation: needs a 'scene' or a 'scenario'";
     return false;

@@ -33,16 +33,6 @@ bool LoadYamlFile(const std::string& path, YAML::Node* out, std::string* error) 
   return true;
 }
 
-std::string DirName(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string() : path.substr(0, slash);
-}
-
-std::string ResolvePath(const std::string& base_dir, const std::string& path) {
-  if (path.empty() || path[0] == '/' || base_dir.empty()) return path;
-  return base_dir + "/" + path;
-}
-
 YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string where)
     : node_(node), file_(std::move(file)), where_(std::move(where)) {
   if (!node_.IsMap()) {

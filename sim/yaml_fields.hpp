@@ -55,9 +55,4 @@ std::string YamlLocation(const std::string& file, const YAML::Node& node);
 /// Loads a YAML file; false with *error (file and parser message, with line) on failure.
 bool LoadYamlFile(const std::string& path, YAML::Node* out, std::string* error);
 
-/// `path` resolved against the folder `base_dir` unless absolute or base_dir is empty.
-std::string ResolvePath(const std::string& base_dir, const std::string& path);
-/// The folder of a file path ("" for a bare name).
-std::string DirName(const std::string& path);
-
 }  // namespace testbed::sim

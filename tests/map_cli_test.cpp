@@ -21,12 +21,7 @@ using testbed::testing::RunTestbed;
 
 const std::string kSource = TESTBED_SOURCE_DIR_DEFAULT;
 
-std::string Dir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "/map_cli_" + name;
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::string Dir(const std::string& name) { return testbed::testing::FreshDir("map_cli_" + name); }
 
 TEST(MapCli, ReplaysACarmenLogWithGroundTruth) {
   const std::string dir = Dir("carmen");

@@ -2,10 +2,12 @@
 // read files it wrote.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -30,6 +32,16 @@ inline Result RunTestbed(const std::string& arguments) {
   const int status = pclose(pipe);
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+/// An empty folder `name` under the test temporary directory (removed first if it exists), as a
+/// normalised path: the commands normalise theirs, so the tests compare like with like.
+inline std::string FreshDir(const std::string& name) {
+  const std::string dir =
+      (std::filesystem::path(::testing::TempDir()) / name).lexically_normal().string();
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
 }
 
 inline std::string ReadAll(const std::string& path) {

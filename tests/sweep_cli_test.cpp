@@ -19,14 +19,7 @@ using testbed::testing::RunTestbed;
 
 const std::string kSource = TESTBED_SOURCE_DIR_DEFAULT;
 
-std::string Dir(const std::string& name) {
-  // Normalised as the command normalises its paths (TempDir() ends with a '/').
-  const std::string dir =
-      (std::filesystem::path(::testing::TempDir()) / ("sweep_cli_" + name)).lexically_normal();
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+std::string Dir(const std::string& name) { return testbed::testing::FreshDir("sweep_cli_" + name); }
 
 int CountLines(const std::string& text) {
   int n = 0;

@@ -11,6 +11,7 @@
 #include <set>
 #include <utility>
 
+#include "hal/file_paths.hpp"
 #include "sim/yaml_fields.hpp"
 
 namespace testbed::cli {
@@ -130,7 +131,7 @@ bool ReadSet(const std::string& file, const YAML::Node& node, SweepSpec* spec, s
 }
 
 std::string Absolute(const std::string& base_dir, const std::string& path) {
-  const std::filesystem::path p(sim::ResolvePath(base_dir, path));
+  const std::filesystem::path p(hal::ResolvePath(base_dir, path));
   return std::filesystem::absolute(p).lexically_normal().string();
 }
 
@@ -180,7 +181,7 @@ bool LoadSweepSpec(const std::string& path, SweepSpec* spec, std::string* error)
     *error = f.error();
     return false;
   }
-  const std::string base = sim::DirName(path);
+  const std::string base = hal::ParentDirectory(path);
   if (!ReadScalars(path, scenarios, "scenarios", false, &spec->scenarios, error) ||
       !ReadSeeds(path, seeds, spec, error) || (set && !ReadSet(path, set, spec, error)))
     return false;
