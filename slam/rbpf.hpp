@@ -1,4 +1,4 @@
-// Rao-Blackwellized particle filter SLAM (METHOD.md, eq. (10)-(26), Algorithm 1): the library's
+// Rao-Blackwellized particle filter SLAM (docs/METHOD.md, eq. (10)-(26), Algorithm 1): the library's
 // entry point. Feed it one scan with the odometry reading taken at the scan's time; read the
 // estimate, the best particle's path and its map.
 //
