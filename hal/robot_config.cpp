@@ -78,6 +78,27 @@ bool Flatten(const YAML::Node& node, const std::string& prefix, const std::strin
   return true;
 }
 
+// The gyro goes with the device that carries it: the simulated one with the simulated world (its
+// camera), the Kobuki's with a Kobuki base. Neither it nor 'none' takes options (the simulated
+// gyro's are under sim.gyro, the replayed one is in the recording), so a key under gyro: would be
+// ignored: an error instead.
+bool CheckGyroCombination(const RobotConfig& c, std::string* error) {
+  const Backend gyro = c.gyro.backend;
+  if (gyro == Backend::kSim && c.camera.backend != Backend::kSim)
+    return Fail(c.gyro.backend_entry,
+                "the simulated gyro turns with the simulated world: it needs camera backend 'sim'",
+                error);
+  if (gyro == Backend::kKobuki && c.base.backend != Backend::kKobuki)
+    return Fail(c.gyro.backend_entry, "the Kobuki gyro comes with a kobuki base", error);
+  if (!c.gyro.entries.empty() && gyro != Backend::kReplay) {
+    const char* why = gyro == Backend::kSim      ? "the simulated gyro is set under sim.gyro"
+                      : gyro == Backend::kKobuki ? "the Kobuki gyro has no options"
+                                                 : "no gyro has no options";
+    return Fail(c.gyro.entries.front(), std::string("unknown key: ") + why, error);
+  }
+  return true;
+}
+
 bool ParseBackend(const ConfigEntry& e, const std::string& device, Backend* out,
                   std::string* error) {
   const std::map<std::string, std::set<std::string>> allowed = {
@@ -361,6 +382,7 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
       if (e.key.rfind("replay.", 0) == 0)
         return Fail(e, "no device uses the replay backend", error);
   }
+  if (!CheckGyroCombination(c, error)) return false;
   const bool sim = c.camera.backend == Backend::kSim || c.base.backend == Backend::kSim ||
                    c.gyro.backend == Backend::kSim;
   if (!sim && c.has_sim) {

@@ -144,6 +144,41 @@ TEST(RobotConfig, ErrorsNameFileLineAndKey) {
   }
 }
 
+TEST(RobotConfig, AGyroWithoutItsDeviceOrWithIgnoredKeysIsAnError) {
+  const struct {
+    std::string text, expected;
+  } cases[] = {
+      // The simulated gyro without the simulated world (camera).
+      {With("camera: {backend: sim}", "camera: {backend: openni2}") + "",
+       "needs camera backend 'sim'"},
+      // The Kobuki gyro without a Kobuki base.
+      {With("gyro: {backend: sim}", "gyro: {backend: kobuki}"), "comes with a kobuki base"},
+      // Keys that no backend would read.
+      {With("gyro: {backend: sim}", "gyro: {backend: none, rate_hz: 100}"),
+       "no gyro has no options"},
+      {With("gyro: {backend: sim}", "gyro: {backend: sim, bias: 0.1}"), "set under sim.gyro"},
+      {With("base: {backend: sim}\ngyro: {backend: sim}",
+            "base: {backend: kobuki, port: emulator}\ngyro: {backend: kobuki, port: x}"),
+       "the Kobuki gyro has no options"},
+  };
+  for (const auto& c : cases) {
+    RobotConfig config;
+    std::string error;
+    EXPECT_FALSE(Parse(c.text, &config, &error)) << c.text;
+    EXPECT_NE(error.find("robots/t.yaml:"), std::string::npos) << error;
+    EXPECT_NE(error.find(c.expected), std::string::npos) << error;
+  }
+  // The valid ones: sim camera + Kobuki (emulator) base + its gyro; no gyro.
+  RobotConfig config;
+  std::string error;
+  EXPECT_TRUE(Parse(With("base: {backend: sim}\ngyro: {backend: sim}",
+                         "base: {backend: kobuki, port: emulator}\ngyro: {backend: kobuki}"),
+                    &config, &error))
+      << error;
+  EXPECT_TRUE(Parse(With("gyro: {backend: sim}", "gyro: {backend: none}"), &config, &error))
+      << error;
+}
+
 TEST(RobotConfig, ReplayNeedsAFileAndMakesGeometryOptional) {
   const std::string replay =
       "camera: {backend: replay}\nbase: {backend: replay}\n"

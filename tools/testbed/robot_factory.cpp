@@ -304,11 +304,7 @@ std::unique_ptr<Robot> MakeRobot(const hal::RobotConfig& c, std::string* error) 
       if (!NoEntries(c.base, "the simulated base is set in the sim section", error)) return nullptr;
       r->base_ = &r->sim->base();
     }
-    if (gyro == Backend::kSim) {
-      if (!NoEntries(c.gyro, "the simulated gyro is set in the sim section: sim.gyro.*", error))
-        return nullptr;
-      r->gyro_ = &r->sim->gyro();
-    }
+    if (gyro == Backend::kSim) r->gyro_ = &r->sim->gyro();  // combinations: ParseRobotConfig
     if (base == Backend::kKobuki) {
       drivers::KobukiOptions options;
       bool emulator = false;
@@ -340,10 +336,6 @@ std::unique_ptr<Robot> MakeRobot(const hal::RobotConfig& c, std::string* error) 
                Stat("bad checksums", static_cast<long long>(k.bad_checksums)) + ", " +
                Stat("discarded bytes", static_cast<long long>(k.discarded_bytes));
       };
-    }
-    if (gyro == Backend::kKobuki && base != Backend::kKobuki) {
-      *error = c.gyro.backend_entry.Where() + ": the Kobuki gyro comes with a kobuki base";
-      return nullptr;
     }
 #else
     *error = c.camera.backend_entry.Where() +
