@@ -267,13 +267,158 @@ bool BuildSim(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
 }
 #endif
 
+// A simulated camera with the simulated base, or the Kobuki driver on the emulator's pty; the
+// simulated or the Kobuki gyro.
+bool BuildSimRobot(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
+  [[maybe_unused]] const Backend base = c.base.backend, gyro = c.gyro.backend;
+#ifdef TESTBED_HAVE_SIM
+  if (!NoEntries(c.camera, "the simulated camera is set in the sim section: sim.camera.*", error))
+    return false;
+  if (base == Backend::kOpenNi2 || (base != Backend::kSim && base != Backend::kKobuki)) {
+    *error = c.base.backend_entry.Where() +
+             ": a simulated camera needs a simulated base (sim, or kobuki "
+             "with port: emulator)";
+    return false;
+  }
+  if (!BuildSim(c, r, error)) return false;
+  r->camera_ = &r->sim->camera();
+  if (base == Backend::kSim) {
+    if (!NoEntries(c.base, "the simulated base is set in the sim section", error)) return false;
+    r->base_ = &r->sim->base();
+  }
+  if (gyro == Backend::kSim) r->gyro_ = &r->sim->gyro();  // combinations: ParseRobotConfig
+  if (base == Backend::kKobuki) {
+    drivers::KobukiOptions options;
+    bool emulator = false;
+    if (!ParseKobuki(c.base, &options, &emulator, error)) return false;
+    if (!emulator) {
+      *error = c.base.backend_entry.Where() +
+               ": a simulated camera with a real Kobuki base cannot map "
+               "one world: use port: emulator";
+      return false;
+    }
+    if (!r->sim_realtime) {
+      *error = c.base.backend_entry.Where() +
+               ": the Kobuki emulator runs on the wall clock: set "
+               "sim.realtime: true";
+      return false;
+    }
+    r->kobuki_loop = SimKobukiLoop::Start(r->sim.get(), options, error);
+    if (!r->kobuki_loop) return false;
+    r->camera_ = &r->kobuki_loop->camera();
+    r->base_ = &r->kobuki_loop->base();
+    if (gyro == Backend::kKobuki) r->gyro_ = &r->kobuki_loop->gyro();
+    r->description_ +=
+        ", wheels and gyro through the Kobuki driver and emulator on " + r->kobuki_loop->pty_path();
+    SimKobukiLoop* loop = r->kobuki_loop.get();
+    r->summary_ = [loop, sim_summary = r->summary_]() {
+      const drivers::KobukiStats k = loop->driver_stats();
+      return sim_summary() +
+             "; Kobuki driver: " + Stat("packets", static_cast<long long>(k.packets)) + ", " +
+             Stat("bad checksums", static_cast<long long>(k.bad_checksums)) + ", " +
+             Stat("discarded bytes", static_cast<long long>(k.discarded_bytes));
+    };
+  }
+#else
+  *error = c.camera.backend_entry.Where() +
+           ": this testbed was built without the simulation "
+           "(TESTBED_BUILD_SIM=OFF)";
+  return false;
+#endif
+  return true;
+}
+
+// The Xtion through OpenNI2, with a real Kobuki base (and its gyro).
+bool BuildOpenNI2Robot(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
+  [[maybe_unused]] const Backend base = c.base.backend, gyro = c.gyro.backend;
+#ifdef TESTBED_HAVE_OPENNI2
+  drivers::OpenNI2CameraOptions options;
+  for (const ConfigEntry& e : c.camera.entries) {
+    const std::string name = e.Name();
+    bool ok = true;
+    if (name == "uri") {
+      options.uri = e.value;
+    } else if (name == "mode") {
+      char tail = 0;
+      if (std::sscanf(e.value.c_str(), "%dx%d@%d%c", &options.width, &options.height, &options.fps,
+                      &tail) != 3 ||
+          options.width <= 0 || options.height <= 0 || options.fps <= 0)
+        ok = Fail(e, "expected WIDTHxHEIGHT@FPS (640x480@30 or 320x240@60), got '" + e.value + "'",
+                  error);
+    } else if (name == "color") {
+      ok = EntryBool(e, &options.color, error);
+    } else if (name == "registration") {
+      ok = EntryBool(e, &options.registration, error);
+    } else if (name == "read_timeout_ms") {
+      ok = EntryInt(e, &options.read_timeout_ms, error);
+    } else {
+      ok = Fail(
+          e,
+          "unknown key for the openni2 backend (uri, mode, color, registration, read_timeout_ms)",
+          error);
+    }
+    if (!ok) return false;
+  }
+  if (base == Backend::kSim) {
+    *error =
+        c.base.backend_entry.Where() + ": a real camera with a simulated base cannot map one world";
+    return false;
+  }
+  r->openni2 = drivers::MakeOpenNI2Camera(options, nullptr, error);
+  if (!r->openni2) {
+    *error = c.camera.backend_entry.Where() + ": " + *error;
+    return false;
+  }
+  r->camera_ = r->openni2.get();
+  r->description_ =
+      "OpenNI2 camera " + r->openni2->info().name + " (" + r->openni2->info().depth_mode + ")";
+  drivers::OpenNI2Camera* cam = r->openni2.get();
+  r->summary_ = [cam]() {
+    const auto s = cam->stats();
+    return Stat("frames", s.frames) + ", " + Stat("dropped", s.frames_dropped) + ", " +
+           Stat("reconnects", s.reconnects) + ", " + Stat("timeouts", s.timeouts);
+  };
+  if (base == Backend::kKobuki) {
+    drivers::KobukiOptions options_k;
+    bool emulator = false;
+    if (!ParseKobuki(c.base, &options_k, &emulator, error)) return false;
+    if (emulator) {
+      *error = c.base.backend_entry.Where() + ": port: emulator needs a simulated camera";
+      return false;
+    }
+    r->kobuki = drivers::MakeKobukiBase(options_k, nullptr, error);
+    if (!r->kobuki) {
+      *error = c.base.backend_entry.Where() + ": " + *error;
+      return false;
+    }
+    r->base_ = r->kobuki.get();
+    if (gyro == Backend::kKobuki) {
+      r->kobuki_gyro = r->kobuki->MakeGyro();
+      r->gyro_ = r->kobuki_gyro.get();
+    }
+    r->description_ += ", Kobuki base on " + options_k.port;
+    drivers::KobukiBase* kobuki = r->kobuki.get();
+    r->summary_ = [kobuki, camera_summary = r->summary_]() {
+      const drivers::KobukiStats k = kobuki->Stats();
+      return camera_summary() + "; Kobuki: " + Stat("packets", static_cast<long long>(k.packets)) +
+             ", " + Stat("bad checksums", static_cast<long long>(k.bad_checksums)) + ", " +
+             Stat("dropped samples", static_cast<long long>(k.dropped_samples));
+    };
+  }
+#else
+  *error = c.camera.backend_entry.Where() +
+           ": this testbed was built without OpenNI2 (install "
+           "libopenni2-dev and reconfigure)";
+  return false;
+#endif
+  return true;
+}
+
 }  // namespace
 
 std::unique_ptr<Robot> MakeRobot(const hal::RobotConfig& c, std::string* error) {
   auto r = std::make_unique<RobotImpl>();
   const Backend camera = c.camera.backend;
-  // Unused when neither the simulation nor OpenNI2 is built.
-  [[maybe_unused]] const Backend base = c.base.backend, gyro = c.gyro.backend;
   if (!c.has_geometry && camera != Backend::kSim && camera != Backend::kReplay) {
     *error = c.path +
              ": missing the geometry section: a real robot's wheel radius, track width, ticks "
@@ -289,143 +434,9 @@ std::unique_ptr<Robot> MakeRobot(const hal::RobotConfig& c, std::string* error) 
       return nullptr;
     if (r->carmen) return r;
   } else if (camera == Backend::kSim) {
-#ifdef TESTBED_HAVE_SIM
-    if (!NoEntries(c.camera, "the simulated camera is set in the sim section: sim.camera.*", error))
-      return nullptr;
-    if (base == Backend::kOpenNi2 || (base != Backend::kSim && base != Backend::kKobuki)) {
-      *error = c.base.backend_entry.Where() +
-               ": a simulated camera needs a simulated base (sim, or kobuki "
-               "with port: emulator)";
-      return nullptr;
-    }
-    if (!BuildSim(c, r.get(), error)) return nullptr;
-    r->camera_ = &r->sim->camera();
-    if (base == Backend::kSim) {
-      if (!NoEntries(c.base, "the simulated base is set in the sim section", error)) return nullptr;
-      r->base_ = &r->sim->base();
-    }
-    if (gyro == Backend::kSim) r->gyro_ = &r->sim->gyro();  // combinations: ParseRobotConfig
-    if (base == Backend::kKobuki) {
-      drivers::KobukiOptions options;
-      bool emulator = false;
-      if (!ParseKobuki(c.base, &options, &emulator, error)) return nullptr;
-      if (!emulator) {
-        *error = c.base.backend_entry.Where() +
-                 ": a simulated camera with a real Kobuki base cannot map "
-                 "one world: use port: emulator";
-        return nullptr;
-      }
-      if (!r->sim_realtime) {
-        *error = c.base.backend_entry.Where() +
-                 ": the Kobuki emulator runs on the wall clock: set "
-                 "sim.realtime: true";
-        return nullptr;
-      }
-      r->kobuki_loop = SimKobukiLoop::Start(r->sim.get(), options, error);
-      if (!r->kobuki_loop) return nullptr;
-      r->camera_ = &r->kobuki_loop->camera();
-      r->base_ = &r->kobuki_loop->base();
-      if (gyro == Backend::kKobuki) r->gyro_ = &r->kobuki_loop->gyro();
-      r->description_ += ", wheels and gyro through the Kobuki driver and emulator on " +
-                         r->kobuki_loop->pty_path();
-      SimKobukiLoop* loop = r->kobuki_loop.get();
-      r->summary_ = [loop, sim_summary = r->summary_]() {
-        const drivers::KobukiStats k = loop->driver_stats();
-        return sim_summary() +
-               "; Kobuki driver: " + Stat("packets", static_cast<long long>(k.packets)) + ", " +
-               Stat("bad checksums", static_cast<long long>(k.bad_checksums)) + ", " +
-               Stat("discarded bytes", static_cast<long long>(k.discarded_bytes));
-      };
-    }
-#else
-    *error = c.camera.backend_entry.Where() +
-             ": this testbed was built without the simulation "
-             "(TESTBED_BUILD_SIM=OFF)";
-    return nullptr;
-#endif
+    if (!BuildSimRobot(c, r.get(), error)) return nullptr;
   } else if (camera == Backend::kOpenNi2) {
-#ifdef TESTBED_HAVE_OPENNI2
-    drivers::OpenNI2CameraOptions options;
-    for (const ConfigEntry& e : c.camera.entries) {
-      const std::string name = e.Name();
-      bool ok = true;
-      if (name == "uri") {
-        options.uri = e.value;
-      } else if (name == "mode") {
-        char tail = 0;
-        if (std::sscanf(e.value.c_str(), "%dx%d@%d%c", &options.width, &options.height,
-                        &options.fps, &tail) != 3 ||
-            options.width <= 0 || options.height <= 0 || options.fps <= 0)
-          ok =
-              Fail(e, "expected WIDTHxHEIGHT@FPS (640x480@30 or 320x240@60), got '" + e.value + "'",
-                   error);
-      } else if (name == "color") {
-        ok = EntryBool(e, &options.color, error);
-      } else if (name == "registration") {
-        ok = EntryBool(e, &options.registration, error);
-      } else if (name == "read_timeout_ms") {
-        ok = EntryInt(e, &options.read_timeout_ms, error);
-      } else {
-        ok = Fail(
-            e,
-            "unknown key for the openni2 backend (uri, mode, color, registration, read_timeout_ms)",
-            error);
-      }
-      if (!ok) return nullptr;
-    }
-    if (base == Backend::kSim) {
-      *error = c.base.backend_entry.Where() +
-               ": a real camera with a simulated base cannot map one world";
-      return nullptr;
-    }
-    r->openni2 = drivers::MakeOpenNI2Camera(options, nullptr, error);
-    if (!r->openni2) {
-      *error = c.camera.backend_entry.Where() + ": " + *error;
-      return nullptr;
-    }
-    r->camera_ = r->openni2.get();
-    r->description_ =
-        "OpenNI2 camera " + r->openni2->info().name + " (" + r->openni2->info().depth_mode + ")";
-    drivers::OpenNI2Camera* cam = r->openni2.get();
-    r->summary_ = [cam]() {
-      const auto s = cam->stats();
-      return Stat("frames", s.frames) + ", " + Stat("dropped", s.frames_dropped) + ", " +
-             Stat("reconnects", s.reconnects) + ", " + Stat("timeouts", s.timeouts);
-    };
-    if (base == Backend::kKobuki) {
-      drivers::KobukiOptions options_k;
-      bool emulator = false;
-      if (!ParseKobuki(c.base, &options_k, &emulator, error)) return nullptr;
-      if (emulator) {
-        *error = c.base.backend_entry.Where() + ": port: emulator needs a simulated camera";
-        return nullptr;
-      }
-      r->kobuki = drivers::MakeKobukiBase(options_k, nullptr, error);
-      if (!r->kobuki) {
-        *error = c.base.backend_entry.Where() + ": " + *error;
-        return nullptr;
-      }
-      r->base_ = r->kobuki.get();
-      if (gyro == Backend::kKobuki) {
-        r->kobuki_gyro = r->kobuki->MakeGyro();
-        r->gyro_ = r->kobuki_gyro.get();
-      }
-      r->description_ += ", Kobuki base on " + options_k.port;
-      drivers::KobukiBase* kobuki = r->kobuki.get();
-      r->summary_ = [kobuki, camera_summary = r->summary_]() {
-        const drivers::KobukiStats k = kobuki->Stats();
-        return camera_summary() +
-               "; Kobuki: " + Stat("packets", static_cast<long long>(k.packets)) + ", " +
-               Stat("bad checksums", static_cast<long long>(k.bad_checksums)) + ", " +
-               Stat("dropped samples", static_cast<long long>(k.dropped_samples));
-      };
-    }
-#else
-    *error = c.camera.backend_entry.Where() +
-             ": this testbed was built without OpenNI2 (install "
-             "libopenni2-dev and reconfigure)";
-    return nullptr;
-#endif
+    if (!BuildOpenNI2Robot(c, r.get(), error)) return nullptr;
   }
   if (!r->camera_ || !r->base_) {
     *error = c.path + ": no backend combination serves both the camera and the base";
