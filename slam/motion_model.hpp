@@ -15,11 +15,12 @@ namespace testbed::slam {
 ///   sigma_trans = trans_from_trans * |trans| + trans_from_rot * (|rot1| + |rot2|),
 /// each floored at the min_* values (a robot standing still still has some uncertainty, and the
 /// likelihood needs a proper density).
+/// The defaults are RbpfOptions' (ROS slam_gmapping's stt, srt, srr, str), not any benchmark's.
 struct MotionNoise {
-  double rot_from_rot = 0.05;      ///< rad/rad
-  double rot_from_trans = 0.02;    ///< rad/m
-  double trans_from_trans = 0.05;  ///< m/m
-  double trans_from_rot = 0.01;    ///< m/rad
+  double rot_from_rot = 0.2;       ///< rad/rad
+  double rot_from_trans = 0.2;     ///< rad/m
+  double trans_from_trans = 0.1;   ///< m/m
+  double trans_from_rot = 0.1;     ///< m/rad
   double min_sigma_rot = 0.002;    ///< rad
   double min_sigma_trans = 0.005;  ///< m
 };

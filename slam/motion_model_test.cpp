@@ -7,6 +7,8 @@
 #include <cmath>
 #include <vector>
 
+#include "slam/rbpf_options.hpp"
+
 namespace testbed::slam {
 namespace {
 
@@ -108,6 +110,17 @@ TEST(MotionModel, LikelihoodOfAStraightMotionByHand) {
   // The likelihood peaks at the noise-free prediction.
   EXPECT_GT(model.LogLikelihood(previous, {1.0, 2.0 + t, M_PI / 2}, u),
             model.LogLikelihood(previous, {1.01, 2.0 + t, M_PI / 2 + 0.01}, u));
+}
+
+TEST(MotionModel, DefaultNoiseIsTheFiltersDefault) {
+  const MotionNoise n;
+  const RbpfOptions o;
+  EXPECT_EQ(n.rot_from_rot, o.alpha_rot_from_rot);
+  EXPECT_EQ(n.rot_from_trans, o.alpha_rot_from_trans);
+  EXPECT_EQ(n.trans_from_trans, o.alpha_trans_from_trans);
+  EXPECT_EQ(n.trans_from_rot, o.alpha_trans_from_rot);
+  EXPECT_EQ(n.min_sigma_rot, o.motion_min_sigma_rot);
+  EXPECT_EQ(n.min_sigma_trans, o.motion_min_sigma_trans);
 }
 
 TEST(MotionModel, StandingStillStillHasAProperDensity) {
