@@ -88,6 +88,28 @@ TEST(MapCli, RecordThenMapTheRecording) {
   EXPECT_EQ(replayed, ReadAll(dir + "/live/groundtruth.txt"));  // same scans, same true poses
   EXPECT_EQ(ReadAll(dir + "/replayed/odometry.txt"), ReadAll(dir + "/live/odometry.txt"));
 }
+
+// `testbed simulate` of a scenario (the 3 m square, 2 laps) with a robot file's sensor errors,
+// without rendering: every stream and the summary
+// are written and the route is driven to its end; the robot file is read by the strict reader
+// (a duplicate key names the file and line).
+TEST(MapCli, SimulateARobotFilesScenarioWithoutRendering) {
+  const std::string dir = Dir("simulate");
+  Result r =
+      RunTestbed("simulate --robot " + kSource + "/robots/sim-restaurant.yaml --scenario " +
+                 kSource + "/scenarios/kobuki_square.yaml --no-render --out " + dir + "/out");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"groundtruth", "odometry", "encoders", "gyro", "frames", "summary"})
+    EXPECT_FALSE(ReadAll(dir + "/out/" + f + ".txt").empty()) << f;
+  const std::string summary = ReadAll(dir + "/out/summary.txt");
+  EXPECT_NE(summary.find("route_done: true"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("scenario: "), std::string::npos) << summary;
+
+  std::ofstream(dir + "/twice.yaml") << "name: x\nname: y\n";
+  r = RunTestbed("simulate --robot " + dir + "/twice.yaml --no-render --out " + dir + "/bad");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find(dir + "/twice.yaml:2"), std::string::npos) << r.output;
+}
 #endif
 
 }  // namespace

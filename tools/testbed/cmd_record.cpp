@@ -19,7 +19,59 @@
 #include "tools/testbed/stop_signals.hpp"
 
 namespace testbed::cli {
-namespace {}  // namespace
+namespace {
+
+struct RecordCounts {
+  long frames = 0, colors = 0, encoder_samples = 0, gyro_samples = 0;
+};
+
+// One depth frame into the recording: the encoder and gyro samples up to its stamp, in stamp
+// order, its ground truth (from a simulation), the frame, and its color when `color` is given
+// and was read (docs/RECORDING.md). False with *error when a device or the writer fails.
+bool WriteFrame(Robot& robot, const hal::DepthFrame& depth, const hal::ColorFrame* color,
+                hal::RecordingWriter* writer, RecordCounts* counts, std::string* error) {
+  std::vector<hal::WheelEncoderSample> encoders;
+  std::vector<hal::GyroSample> gyros;
+  if (robot.gyro() && robot.gyro()->Read(depth.stamp_ns, &gyros) == hal::ReadStatus::kError) {
+    *error = "gyro: " + robot.gyro()->LastError();
+    return false;
+  }
+  if (robot.base()->ReadEncoders(depth.stamp_ns, &encoders) == hal::ReadStatus::kError) {
+    *error = "base: " + robot.base()->LastError();
+    return false;
+  }
+  struct Timed {
+    std::int64_t stamp_ns;
+    int kind;  // 0 encoder, 1 gyro
+    std::size_t index;
+  };
+  std::vector<Timed> order;
+  for (std::size_t i = 0; i < encoders.size(); ++i) order.push_back({encoders[i].stamp_ns, 0, i});
+  for (std::size_t i = 0; i < gyros.size(); ++i) order.push_back({gyros[i].stamp_ns, 1, i});
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Timed& a, const Timed& b) { return a.stamp_ns < b.stamp_ns; });
+  bool ok = true;
+  for (const Timed& t : order)
+    ok = ok && (t.kind == 0 ? writer->WriteEncoders(encoders[t.index])
+                            : writer->WriteGyro(gyros[t.index]));
+  slam::Pose2 truth;
+  if (robot.GroundTruthAt(depth.stamp_ns, &truth))
+    ok = ok && writer->WriteGroundTruth({depth.stamp_ns, truth});
+  ok = ok && writer->WriteDepth(depth);
+  if (ok && color && !color->rgb.empty()) {
+    ok = writer->WriteColor(*color);
+    ++counts->colors;
+  }
+  if (!ok) {
+    *error = writer->error();
+    return false;
+  }
+  counts->encoder_samples += static_cast<long>(encoders.size());
+  counts->gyro_samples += static_cast<long>(gyros.size());
+  return true;
+}
+
+}  // namespace
 
 int RunRecord(int argc, char** argv) {
   Args args(
@@ -87,17 +139,10 @@ int RunRecord(int argc, char** argv) {
     return 1;
   }
 
-  struct Timed {
-    std::int64_t stamp_ns;
-    int kind;  // 0 encoder, 1 gyro
-    std::size_t index;
-  };
   hal::DepthFrame depth;
   hal::ColorFrame color;
-  std::vector<hal::WheelEncoderSample> encoders;
-  std::vector<hal::GyroSample> gyros;
-  std::vector<Timed> order;
-  long frames = 0, colors = 0, encoder_samples = 0, gyro_samples = 0;
+  RecordCounts counts;
+  long& frames = counts.frames;
   std::int64_t first_stamp = 0;
   std::string stop_reason = "end of stream";
   bool failed = false;
@@ -120,44 +165,11 @@ int RunRecord(int argc, char** argv) {
       stop_reason = "--duration reached";
       break;
     }
-    // The samples up to the frame's stamp, in stamp order, then the frame (docs/RECORDING.md).
-    encoders.clear();
-    gyros.clear();
-    if (robot->gyro() && robot->gyro()->Read(depth.stamp_ns, &gyros) == hal::ReadStatus::kError) {
-      error = "gyro: " + robot->gyro()->LastError();
-      failed = true;
-      break;
-    }
-    if (robot->base()->ReadEncoders(depth.stamp_ns, &encoders) == hal::ReadStatus::kError) {
-      error = "base: " + robot->base()->LastError();
-      failed = true;
-      break;
-    }
-    order.clear();
-    for (std::size_t i = 0; i < encoders.size(); ++i) order.push_back({encoders[i].stamp_ns, 0, i});
-    for (std::size_t i = 0; i < gyros.size(); ++i) order.push_back({gyros[i].stamp_ns, 1, i});
-    std::stable_sort(order.begin(), order.end(),
-                     [](const Timed& a, const Timed& b) { return a.stamp_ns < b.stamp_ns; });
-    bool ok = true;
-    for (const Timed& t : order)
-      ok = ok && (t.kind == 0 ? writer->WriteEncoders(encoders[t.index])
-                              : writer->WriteGyro(gyros[t.index]));
-    slam::Pose2 truth;
-    if (robot->GroundTruthAt(depth.stamp_ns, &truth))
-      ok = ok && writer->WriteGroundTruth({depth.stamp_ns, truth});
-    ok = ok && writer->WriteDepth(depth);
-    if (ok && this_color && !color.rgb.empty()) {
-      ok = writer->WriteColor(color);
-      ++colors;
-    }
-    if (!ok) {
-      error = writer->error();
+    if (!WriteFrame(*robot, depth, this_color ? &color : nullptr, writer.get(), &counts, &error)) {
       failed = true;
       break;
     }
     ++frames;
-    encoder_samples += static_cast<long>(encoders.size());
-    gyro_samples += static_cast<long>(gyros.size());
     if (frames % 300 == 0)
       std::fprintf(stderr, "testbed record: %ld frames, %.1f MB\n", frames, writer->bytes() / 1e6);
   }
@@ -179,8 +191,9 @@ int RunRecord(int argc, char** argv) {
       "testbed record: %s after %ld depth frames (%.1f s of sensor time, %.1f s wall), %ld color "
       "frames, %ld encoder and %ld gyro samples%s -> %s (%.1f MB; raw 16-bit depth alone would "
       "be %.1f MB)\n",
-      stop_reason.c_str(), frames, sensor_s, wall_s, colors, encoder_samples, gyro_samples,
-      header.has_ground_truth ? ", ground truth" : "", out.c_str(), writer->bytes() / 1e6, raw_mb);
+      stop_reason.c_str(), frames, sensor_s, wall_s, counts.colors, counts.encoder_samples,
+      counts.gyro_samples, header.has_ground_truth ? ", ground truth" : "", out.c_str(),
+      writer->bytes() / 1e6, raw_mb);
   return failed ? 1 : 0;
 }
 
