@@ -12,6 +12,30 @@
 #include "tools/testbed/run_report.hpp"
 
 namespace testbed::cli {
+namespace {
+
+// The trajectories to score, each with one pose per scan of `log`; false with *error naming the
+// file otherwise.
+bool ReadTrajectories(const std::vector<std::string>& files, const hal::CarmenLog& log,
+                      const std::string& log_path, std::vector<std::string>* names,
+                      std::vector<std::vector<slam::Pose2>>* trajectories, std::string* error) {
+  for (const std::string& file : files) {
+    std::vector<slam::StampedPose> poses;
+    if (!hal::ReadTrajectory(file, &poses, error)) return false;
+    if (poses.size() != log.scans.size()) {
+      *error = file + ": " + std::to_string(poses.size()) + " poses for the " +
+               std::to_string(log.scans.size()) + " scans of " + log_path +
+               " (expected one pose per scan)";
+      return false;
+    }
+    names->push_back(file);
+    trajectories->emplace_back();
+    for (const slam::StampedPose& p : poses) trajectories->back().push_back(p.pose);
+  }
+  return true;
+}
+
+}  // namespace
 
 int RunConsistency(int argc, char** argv) {
   Args args("consistency",
@@ -55,21 +79,9 @@ int RunConsistency(int argc, char** argv) {
   PrintLogWarnings(log.warnings);
   std::vector<std::string> names;
   std::vector<std::vector<slam::Pose2>> trajectories;
-  for (const std::string& file : files) {
-    std::vector<slam::StampedPose> poses;
-    if (!hal::ReadTrajectory(file, &poses, &error)) {
-      args.PrintError(error);
-      return 1;
-    }
-    if (poses.size() != log.scans.size()) {
-      args.PrintError(file + ": " + std::to_string(poses.size()) + " poses for the " +
-                      std::to_string(log.scans.size()) + " scans of " + log_path +
-                      " (expected one pose per scan)");
-      return 1;
-    }
-    names.push_back(file);
-    trajectories.emplace_back();
-    for (const slam::StampedPose& p : poses) trajectories.back().push_back(p.pose);
+  if (!ReadTrajectories(files, log, log_path, &names, &trajectories, &error)) {
+    args.PrintError(error);
+    return 1;
   }
   if (args.Flag("log-poses")) {
     names.push_back(log_path + " (its pose triples)");
