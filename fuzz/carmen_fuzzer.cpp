@@ -16,17 +16,10 @@
 #include <sstream>
 #include <string>
 
+#include "fuzz/check.hpp"
 #include "hal/carmen_log.hpp"
 
-namespace {
-
-void Check(bool ok, const char* what) {
-  if (ok) return;
-  std::fprintf(stderr, "carmen_fuzzer: property violated: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
+using testbed::fuzz::Check;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using testbed::hal::CarmenLog;

@@ -14,16 +14,13 @@
 #include <vector>
 
 #include "drivers/kobuki/kobuki_codec.hpp"
+#include "fuzz/check.hpp"
 
 namespace {
 
-namespace kobuki = testbed::drivers::kobuki;
+using testbed::fuzz::Check;
 
-void Check(bool ok, const char* what) {
-  if (ok) return;
-  std::fprintf(stderr, "kobuki_fuzzer: property violated: %s\n", what);
-  std::abort();
-}
+namespace kobuki = testbed::drivers::kobuki;
 
 // The largest frame: 2 header bytes, the length byte, 255 payload bytes, the checksum.
 constexpr std::size_t kMaxFrame = 3 + 255 + 1;

@@ -19,16 +19,13 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/check.hpp"
 #include "hal/recording.hpp"
 #include "hal/recording_codec.hpp"
 
 namespace {
 
-void Check(bool ok, const char* what) {
-  if (ok) return;
-  std::fprintf(stderr, "recording_fuzzer: property violated: %s\n", what);
-  std::abort();
-}
+using testbed::fuzz::Check;
 
 // The in-memory file holding the current input; created once per process.
 const std::string& InputPath(const std::uint8_t* data, std::size_t size) {

@@ -11,15 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/check.hpp"
 #include "hal/robot_config.hpp"
 
 namespace {
 
-void Check(bool ok, const char* what) {
-  if (ok) return;
-  std::fprintf(stderr, "robot_config_fuzzer: property violated: %s\n", what);
-  std::abort();
-}
+using testbed::fuzz::Check;
 
 // Touches every string an entry's users build from it.
 std::size_t Visit(const testbed::hal::ConfigEntry& e) {

@@ -9,17 +9,10 @@
 #include <cstdlib>
 #include <string>
 
+#include "fuzz/check.hpp"
 #include "sim/scenario.hpp"
 
-namespace {
-
-void Check(bool ok, const char* what) {
-  if (ok) return;
-  std::fprintf(stderr, "scenario_fuzzer: property violated: %s\n", what);
-  std::abort();
-}
-
-}  // namespace
+using testbed::fuzz::Check;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace testbed::sim;

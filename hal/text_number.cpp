@@ -6,13 +6,23 @@
 #include <system_error>
 
 namespace testbed::hal {
+namespace {
+
+// Where from_chars should start in `text`: after a leading '+', which from_chars refuses and C's
+// strtod accepts; nullptr for empty text or two signs ("+-1" is not -1).
+const char* NumberStart(std::string_view text) {
+  if (text.empty()) return nullptr;
+  const char* begin = text.data();
+  if (*begin == '+' && ++begin != text.data() + text.size() && *begin == '-') return nullptr;
+  return begin;
+}
+
+}  // namespace
 
 bool ParseFiniteDouble(std::string_view text, double* out) {
-  if (text.empty()) return false;
-  const char* begin = text.data();
+  const char* begin = NumberStart(text);
+  if (!begin) return false;
   const char* end = text.data() + text.size();
-  // from_chars refuses a leading '+', C's strtod accepts it; but one sign only ("+-1" is not -1).
-  if (*begin == '+' && ++begin != end && *begin == '-') return false;
   double value = 0.0;
   const auto result = std::from_chars(begin, end, value, std::chars_format::general);
   if (result.ec != std::errc() || result.ptr != end || !std::isfinite(value)) return false;
@@ -21,10 +31,9 @@ bool ParseFiniteDouble(std::string_view text, double* out) {
 }
 
 bool ParseInt(std::string_view text, long long* out) {
-  if (text.empty()) return false;
-  const char* begin = text.data();
+  const char* begin = NumberStart(text);
+  if (!begin) return false;
   const char* end = text.data() + text.size();
-  if (*begin == '+' && ++begin != end && *begin == '-') return false;  // one sign: "+-1" is not -1
   long long value = 0;
   const auto result = std::from_chars(begin, end, value);
   if (result.ec != std::errc() || result.ptr != end) return false;

@@ -1,6 +1,6 @@
-// Rao-Blackwellized particle filter SLAM (docs/METHOD.md, eq. (10)-(26), Algorithm 1): the library's
-// entry point. Feed it one scan with the odometry reading taken at the scan's time; read the
-// estimate, the best particle's path and its map.
+// Rao-Blackwellized particle filter SLAM (docs/METHOD.md, eq. (10)-(26), Algorithm 1): the
+// library's entry point. Feed it one scan with the odometry reading taken at the scan's time; read
+// the estimate, the best particle's path and its map.
 //
 // CONTRACT (shared with tools/ and hal/; the implementation may add members, not change these):
 //   RbpfSlam slam(options, seed, threads);

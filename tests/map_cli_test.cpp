@@ -90,9 +90,8 @@ TEST(MapCli, RecordThenMapTheRecording) {
 }
 
 // `testbed simulate` of a scenario (the 3 m square, 2 laps) with a robot file's sensor errors,
-// without rendering: every stream and the summary
-// are written and the route is driven to its end; the robot file is read by the strict reader
-// (a duplicate key names the file and line).
+// without rendering: every stream and the summary are written and the route is driven to its
+// end; the robot file is read by the strict reader (a duplicate key names the file and line).
 TEST(MapCli, SimulateARobotFilesScenarioWithoutRendering) {
   const std::string dir = Dir("simulate");
   Result r =

@@ -86,18 +86,15 @@ CorruptCase BuildCase(const hal::CarmenLog& log, const CorruptRequest& r) {
     odometry = CorruptOdometry(kept_truth, r.options, r.seed);
   }
   CorruptCase c;
-  hal::CarmenLog& corrupted = c.log;
-  std::vector<slam::StampedPose>& truth = c.truth;
-  std::vector<slam::StampedPose>& odom = c.odometry;
   for (std::size_t k = 0; k < kept.size(); ++k) {
     const std::size_t i = kept[k];
     slam::LaserScan scan = log.scans[i];
     if (r.crop) scan = CropScan(scan, r.fov_rad, r.crop_range);
-    corrupted.scans.push_back(scan);
-    corrupted.scan_odometry.push_back({scan.stamp_ns, odometry[k]});
-    corrupted.scan_poses.push_back(odometry[k]);
-    truth.push_back({scan.stamp_ns, log.scan_poses[i]});
-    odom.push_back({scan.stamp_ns, odometry[k]});
+    c.log.scans.push_back(scan);
+    c.log.scan_odometry.push_back({scan.stamp_ns, odometry[k]});
+    c.log.scan_poses.push_back(odometry[k]);
+    c.truth.push_back({scan.stamp_ns, log.scan_poses[i]});
+    c.odometry.push_back({scan.stamp_ns, odometry[k]});
   }
   return c;
 }
@@ -159,8 +156,7 @@ int RunCorrupt(int argc, char** argv) {
   }
 
   const CorruptCase c = BuildCase(log, request);
-  const hal::CarmenLog& corrupted = c.log;
-  if (!hal::MakeDirectories(out, &error) || !hal::WriteCarmenLog(out + "/log", corrupted, &error) ||
+  if (!hal::MakeDirectories(out, &error) || !hal::WriteCarmenLog(out + "/log", c.log, &error) ||
       !hal::WriteTrajectory(out + "/groundtruth.txt", c.truth, &error) ||
       !hal::WriteTrajectory(out + "/odometry.txt", c.odometry, &error)) {
     args.PrintError(error);
@@ -169,7 +165,7 @@ int RunCorrupt(int argc, char** argv) {
   std::fprintf(stderr,
                "testbed corrupt: %zu of %zu scans (%zu beams each%s), seed %llu -> %s/{log,"
                "groundtruth.txt,odometry.txt}\n",
-               corrupted.scans.size(), log.scans.size(), corrupted.scans[0].ranges.size(),
+               c.log.scans.size(), log.scans.size(), c.log.scans[0].ranges.size(),
                request.crop ? ", cropped" : "", request.seed, out.c_str());
   return 0;
 }

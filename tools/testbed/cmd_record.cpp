@@ -66,6 +66,7 @@ bool WriteFrame(Robot& robot, const hal::DepthFrame& depth, const hal::ColorFram
     *error = writer->error();
     return false;
   }
+  ++counts->frames;
   counts->encoder_samples += static_cast<long>(encoders.size());
   counts->gyro_samples += static_cast<long>(gyros.size());
   return true;
@@ -141,8 +142,7 @@ int RunRecord(int argc, char** argv) {
 
   hal::DepthFrame depth;
   hal::ColorFrame color;
-  RecordCounts counts;
-  long& frames = counts.frames;
+  RecordCounts counts;  // WriteFrame counts what it wrote
   std::int64_t first_stamp = 0;
   std::string stop_reason = "end of stream";
   bool failed = false;
@@ -152,7 +152,7 @@ int RunRecord(int argc, char** argv) {
       stop_reason = "interrupted";
       break;
     }
-    const bool this_color = want_color && frames % color_every == 0;
+    const bool this_color = want_color && counts.frames % color_every == 0;
     const hal::ReadStatus status = robot->camera()->Read(&depth, this_color ? &color : nullptr);
     if (status == hal::ReadStatus::kEndOfStream) break;
     if (status == hal::ReadStatus::kError) {
@@ -160,7 +160,7 @@ int RunRecord(int argc, char** argv) {
       failed = true;
       break;
     }
-    if (frames == 0) first_stamp = depth.stamp_ns;
+    if (counts.frames == 0) first_stamp = depth.stamp_ns;
     if (duration_s > 0 && (depth.stamp_ns - first_stamp) * 1e-9 > duration_s) {
       stop_reason = "--duration reached";
       break;
@@ -169,9 +169,9 @@ int RunRecord(int argc, char** argv) {
       failed = true;
       break;
     }
-    ++frames;
-    if (frames % 300 == 0)
-      std::fprintf(stderr, "testbed record: %ld frames, %.1f MB\n", frames, writer->bytes() / 1e6);
+    if (counts.frames % 300 == 0)
+      std::fprintf(stderr, "testbed record: %ld frames, %.1f MB\n", counts.frames,
+                   writer->bytes() / 1e6);
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -183,15 +183,15 @@ int RunRecord(int argc, char** argv) {
     args.PrintError(writer->error());
     return 1;
   }
-  const double sensor_s = frames > 0 ? (depth.stamp_ns - first_stamp) * 1e-9 : 0.0;
-  const double raw_mb =
-      frames * static_cast<double>(header.intrinsics.width) * header.intrinsics.height * 2 / 1e6;
+  const double sensor_s = counts.frames > 0 ? (depth.stamp_ns - first_stamp) * 1e-9 : 0.0;
+  const double raw_mb = counts.frames * static_cast<double>(header.intrinsics.width) *
+                        header.intrinsics.height * 2 / 1e6;
   std::fprintf(
       stderr,
       "testbed record: %s after %ld depth frames (%.1f s of sensor time, %.1f s wall), %ld color "
       "frames, %ld encoder and %ld gyro samples%s -> %s (%.1f MB; raw 16-bit depth alone would "
       "be %.1f MB)\n",
-      stop_reason.c_str(), frames, sensor_s, wall_s, counts.colors, counts.encoder_samples,
+      stop_reason.c_str(), counts.frames, sensor_s, wall_s, counts.colors, counts.encoder_samples,
       counts.gyro_samples, header.has_ground_truth ? ", ground truth" : "", out.c_str(),
       writer->bytes() / 1e6, raw_mb);
   return failed ? 1 : 0;

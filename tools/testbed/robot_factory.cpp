@@ -269,12 +269,17 @@ bool BuildSim(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
 
 // A simulated camera with the simulated base, or the Kobuki driver on the emulator's pty; the
 // simulated or the Kobuki gyro.
-bool BuildSimRobot(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
-  [[maybe_unused]] const Backend base = c.base.backend, gyro = c.gyro.backend;
-#ifdef TESTBED_HAVE_SIM
+bool BuildWithSimCamera(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
+#ifndef TESTBED_HAVE_SIM
+  (void)r;
+  *error = c.camera.backend_entry.Where() +
+           ": this testbed was built without the simulation (TESTBED_BUILD_SIM=OFF)";
+  return false;
+#else
+  const Backend base = c.base.backend, gyro = c.gyro.backend;
   if (!NoEntries(c.camera, "the simulated camera is set in the sim section: sim.camera.*", error))
     return false;
-  if (base == Backend::kOpenNi2 || (base != Backend::kSim && base != Backend::kKobuki)) {
+  if (base != Backend::kSim && base != Backend::kKobuki) {
     *error = c.base.backend_entry.Where() +
              ": a simulated camera needs a simulated base (sim, or kobuki "
              "with port: emulator)";
@@ -319,19 +324,19 @@ bool BuildSimRobot(const hal::RobotConfig& c, RobotImpl* r, std::string* error) 
              Stat("discarded bytes", static_cast<long long>(k.discarded_bytes));
     };
   }
-#else
-  *error = c.camera.backend_entry.Where() +
-           ": this testbed was built without the simulation "
-           "(TESTBED_BUILD_SIM=OFF)";
-  return false;
-#endif
   return true;
+#endif
 }
 
 // The Xtion through OpenNI2, with a real Kobuki base (and its gyro).
-bool BuildOpenNI2Robot(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
-  [[maybe_unused]] const Backend base = c.base.backend, gyro = c.gyro.backend;
-#ifdef TESTBED_HAVE_OPENNI2
+bool BuildWithOpenNI2Camera(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
+#ifndef TESTBED_HAVE_OPENNI2
+  (void)r;
+  *error = c.camera.backend_entry.Where() +
+           ": this testbed was built without OpenNI2 (install libopenni2-dev and reconfigure)";
+  return false;
+#else
+  const Backend base = c.base.backend, gyro = c.gyro.backend;
   drivers::OpenNI2CameraOptions options;
   for (const ConfigEntry& e : c.camera.entries) {
     const std::string name = e.Name();
@@ -405,13 +410,8 @@ bool BuildOpenNI2Robot(const hal::RobotConfig& c, RobotImpl* r, std::string* err
              Stat("dropped samples", static_cast<long long>(k.dropped_samples));
     };
   }
-#else
-  *error = c.camera.backend_entry.Where() +
-           ": this testbed was built without OpenNI2 (install "
-           "libopenni2-dev and reconfigure)";
-  return false;
-#endif
   return true;
+#endif
 }
 
 }  // namespace
@@ -434,9 +434,9 @@ std::unique_ptr<Robot> MakeRobot(const hal::RobotConfig& c, std::string* error) 
       return nullptr;
     if (r->carmen) return r;
   } else if (camera == Backend::kSim) {
-    if (!BuildSimRobot(c, r.get(), error)) return nullptr;
+    if (!BuildWithSimCamera(c, r.get(), error)) return nullptr;
   } else if (camera == Backend::kOpenNi2) {
-    if (!BuildOpenNI2Robot(c, r.get(), error)) return nullptr;
+    if (!BuildWithOpenNI2Camera(c, r.get(), error)) return nullptr;
   }
   if (!r->camera_ || !r->base_) {
     *error = c.path + ": no backend combination serves both the camera and the base";
