@@ -12,6 +12,7 @@ target_sources(testbed_hal PRIVATE
   depth_to_scan.cpp
   odometry.cpp
   mapping_loop.cpp
+  run_mapping.cpp
   recording.cpp
   recording_codec.cpp
   pose_interpolation.cpp
@@ -28,12 +29,13 @@ target_sources(testbed_hal PRIVATE
   atomic_file.cpp
   output_set.cpp
   carmen_log.cpp
+  carmen_stream.cpp
   grid_map_io.cpp
   options_text.cpp
   text_number.cpp
   trajectory_io.cpp
 )
 testbed_add_test(hal_io_tests
-  SOURCES carmen_log_test.cpp grid_map_io_test.cpp options_text_test.cpp trajectory_io_test.cpp
+  SOURCES carmen_log_test.cpp carmen_stream_test.cpp grid_map_io_test.cpp options_text_test.cpp trajectory_io_test.cpp
           output_set_test.cpp file_paths_test.cpp
   LIBS testbed::hal)

@@ -17,180 +17,6 @@ namespace {
 
 constexpr float kNoReturn = std::numeric_limits<float>::infinity();
 
-std::vector<std::string_view> SplitFields(std::string_view line) {
-  std::vector<std::string_view> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    if (i > start) fields.push_back(line.substr(start, i - start));
-  }
-  return fields;
-}
-
-// Reads the next line (without its newline) into `*buffer`, viewed by `*line`; a line longer than
-// buffer->size() - 2 bytes is skipped to its end with `*too_long` set. False at the end.
-bool ReadBoundedLine(std::istream& in, std::vector<char>* buffer, std::string_view* line,
-                     bool* too_long) {
-  *too_long = false;
-  in.getline(buffer->data(), static_cast<std::streamsize>(buffer->size() - 1));
-  const std::streamsize n = in.gcount();
-  if (in.bad() || (n == 0 && in.fail())) return false;  // the end (or an I/O error)
-  if (in.fail() && !in.eof()) {                         // no newline within the buffer: too long
-    in.clear();
-    in.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
-    *too_long = true;
-    *line = {};
-    return true;
-  }
-  // gcount counts the newline when there was one (not at the end of the file).
-  const std::size_t length = static_cast<std::size_t>(n) - (in.eof() ? 0 : 1);
-  *line = std::string_view(buffer->data(), length);
-  if (in.eof()) in.clear(std::ios::eofbit);
-  return true;
-}
-
-// Parses one message line; on a problem sets `*what` to what was expected and returns false.
-class LineParser {
- public:
-  LineParser(const std::vector<std::string_view>& f, std::string* what) : f_(f), what_(what) {}
-
-  bool Double(std::size_t i, const char* name, double* out) {
-    if (i >= f_.size() || !ParseFiniteDouble(f_[i], out)) return Fail(i, name, "a number");
-    return true;
-  }
-  bool Count(std::size_t i, const char* name, int* out) {
-    long long v = 0;
-    if (i >= f_.size() || !ParseInt(f_[i], &v) || v < 0 || v > 100000)
-      return Fail(i, name, "a count in [0, 100000]");
-    *out = static_cast<int>(v);
-    return true;
-  }
-  bool Stamp(std::size_t i, std::int64_t* ns) {
-    if (i >= f_.size() || !ParseSecondsToNs(f_[i], ns)) return Fail(i, "timestamp", "seconds");
-    return true;
-  }
-  bool Pose(std::size_t i, const char* name, slam::Pose2* p) {
-    return Double(i, name, &p->x) && Double(i + 1, name, &p->y) && Double(i + 2, name, &p->theta);
-  }
-  // Ranges f_[i, i + n): 0 or >= max_range -> +inf (REP 117); negative is malformed.
-  bool Ranges(std::size_t i, int n, double max_range, std::vector<float>* out) {
-    out->resize(static_cast<std::size_t>(n));
-    for (int k = 0; k < n; ++k) {
-      double r = 0.0;
-      if (!Double(i + static_cast<std::size_t>(k), "range", &r)) return false;
-      if (r < 0.0) return Fail(i + static_cast<std::size_t>(k), "range", "a range >= 0");
-      (*out)[static_cast<std::size_t>(k)] =
-          (r == 0.0 || r >= max_range) ? kNoReturn : static_cast<float>(r);
-    }
-    return true;
-  }
-  // The message ends with timestamp [hostname [logger_timestamp]] starting at field i.
-  bool Tail(std::size_t i, std::int64_t* ns) {
-    if (f_.size() < i + 1 || f_.size() > i + 3) {
-      std::ostringstream m;
-      m << f_[0] << ": expected " << i + 1 << " to " << i + 3
-        << " fields (from the beam count), got " << f_.size();
-      *what_ = m.str();
-      return false;
-    }
-    return Stamp(i, ns);
-  }
-
- private:
-  bool Fail(std::size_t i, const char* name, const char* expected) {
-    std::ostringstream m;
-    m << f_[0] << ": field " << i + 1 << " (" << name << "): expected " << expected << ", got ";
-    if (i < f_.size()) {
-      m << "'" << f_[i] << "'";
-    } else {
-      m << "end of line (" << f_.size() << " fields)";
-    }
-    *what_ = m.str();
-    return false;
-  }
-  const std::vector<std::string_view>& f_;
-  std::string* what_;
-};
-
-bool ParseFlaser(const std::vector<std::string_view>& f, const CarmenReadOptions& options,
-                 CarmenLog* log, std::string* what) {
-  LineParser p(f, what);
-  int n = 0;
-  if (!p.Count(1, "number of readings", &n)) return false;
-  if (n < 2) {
-    *what = "FLASER: expected at least 2 readings, got " + std::to_string(n);
-    return false;
-  }
-  const std::size_t at = 2 + static_cast<std::size_t>(n);
-  slam::LaserScan scan;
-  slam::Pose2 pose, odom;
-  std::int64_t stamp = 0;
-  if (!p.Ranges(2, n, options.flaser_max_range, &scan.ranges) || !p.Pose(at, "x y theta", &pose) ||
-      !p.Pose(at + 3, "odom_x odom_y odom_theta", &odom) || !p.Tail(at + 6, &stamp))
-    return false;
-  scan.stamp_ns = stamp;
-  scan.angle_increment = FlaserAngleIncrement(n);
-  scan.angle_min = -M_PI / 2.0;
-  scan.range_min = 0.0;
-  scan.range_max = options.flaser_max_range;
-  log->scans.push_back(std::move(scan));
-  log->scan_odometry.push_back({stamp, odom});
-  log->scan_poses.push_back(pose);
-  return true;
-}
-
-bool ParseRobotLaser(const std::vector<std::string_view>& f, CarmenLog* log, std::string* what) {
-  LineParser p(f, what);
-  double start = 0, fov = 0, res = 0, max_range = 0, accuracy = 0, laser_type = 0, mode = 0;
-  int n = 0, m = 0;
-  if (!p.Double(1, "laser_type", &laser_type) || !p.Double(2, "start_angle", &start) ||
-      !p.Double(3, "field_of_view", &fov) || !p.Double(4, "angular_resolution", &res) ||
-      !p.Double(5, "maximum_range", &max_range) || !p.Double(6, "accuracy", &accuracy) ||
-      !p.Double(7, "remission_mode", &mode) || !p.Count(8, "num_readings", &n))
-    return false;
-  if (res <= 0.0 || max_range <= 0.0) {
-    *what = "ROBOTLASER1: expected angular_resolution > 0 and maximum_range > 0";
-    return false;
-  }
-  slam::LaserScan scan;
-  if (!p.Ranges(9, n, max_range, &scan.ranges)) return false;
-  const std::size_t rem = 9 + static_cast<std::size_t>(n);
-  if (!p.Count(rem, "num_remissions", &m)) return false;
-  const std::size_t at = rem + 1 + static_cast<std::size_t>(m);
-  slam::Pose2 laser, robot;
-  double ignored = 0.0;
-  std::int64_t stamp = 0;
-  if (!p.Pose(at, "laser_pose", &laser) || !p.Pose(at + 3, "robot_pose", &robot)) return false;
-  for (std::size_t k = at + 6; k < at + 11; ++k) {
-    if (!p.Double(k, "tv rv forward_safety side_safety turn_axis", &ignored)) return false;
-  }
-  if (!p.Tail(at + 11, &stamp)) return false;
-  scan.stamp_ns = stamp;
-  scan.angle_min = start;
-  scan.angle_increment = res;
-  scan.range_min = 0.0;
-  scan.range_max = max_range;
-  scan.sensor_pose = slam::Between(robot, laser);
-  log->scans.push_back(std::move(scan));
-  log->scan_odometry.push_back({stamp, robot});
-  log->scan_poses.push_back(laser);
-  return true;
-}
-
-bool ParseOdom(const std::vector<std::string_view>& f, CarmenLog* log, std::string* what) {
-  LineParser p(f, what);
-  slam::Pose2 pose;
-  double ignored = 0.0;
-  std::int64_t stamp = 0;
-  if (!p.Pose(1, "x y theta", &pose) || !p.Double(4, "tv", &ignored) ||
-      !p.Double(5, "rv", &ignored) || !p.Double(6, "accel", &ignored) || !p.Tail(7, &stamp))
-    return false;
-  log->odometry.push_back({stamp, pose});
-  return true;
-}
-
 bool IsFlaserGeometry(const slam::LaserScan& s, const CarmenReadOptions& options) {
   const int n = static_cast<int>(s.ranges.size());
   return n >= 2 && std::fabs(s.angle_min + M_PI / 2.0) < 1e-9 &&
@@ -230,36 +56,25 @@ void InterpolateScanOdometry(double max_gap_s, CarmenLog* log) {
 
 }  // namespace
 
-double FlaserAngleIncrement(int n) { return n % 2 == 1 ? M_PI / (n - 1) : M_PI / n; }
-
 CarmenLog ParseCarmenLog(std::istream& in, const std::string& name,
                          const CarmenReadOptions& options) {
+  // Every ODOM message of the log is known here: interpolate over all of them (in stamp order)
+  // rather than the stream's window, for logs whose messages are not in time order.
+  CarmenReadOptions read = options;
+  read.odom_interpolation_max_gap_s = 0.0;
+  CarmenStream stream(&in, name, read);
   CarmenLog log;
-  std::string what;
-  std::vector<char> buffer(options.max_line_bytes + 2);
-  std::string_view line;
-  bool too_long = false;
-  while (ReadBoundedLine(in, &buffer, &line, &too_long)) {
-    ++log.lines;
-    if (too_long) {
-      log.warnings.push_back(name + ":" + std::to_string(log.lines) + ": line longer than " +
-                             std::to_string(options.max_line_bytes) + " bytes: skipped");
-      continue;
-    }
-    const std::vector<std::string_view> f = SplitFields(line);
-    if (f.empty() || f[0][0] == '#') continue;
-    bool ok = true;
-    if (f[0] == "FLASER") {
-      ok = ParseFlaser(f, options, &log, &what);
-    } else if (f[0] == "ROBOTLASER1") {
-      ok = ParseRobotLaser(f, &log, &what);
-    } else if (f[0] == "ODOM") {
-      ok = ParseOdom(f, &log, &what);
-    } else {
-      ++log.skipped_messages;
-    }
-    if (!ok) log.warnings.push_back(name + ":" + std::to_string(log.lines) + ": " + what);
+  stream.OnOdometry([&log](const slam::OdometryReading& o) { log.odometry.push_back(o); });
+  CarmenScan scan;
+  while (stream.Next(&scan) == ReadStatus::kOk) {
+    log.scans.push_back(std::move(scan.scan));
+    log.scan_odometry.push_back(scan.odometry);
+    log.scan_poses.push_back(scan.pose);
   }
+  log.warnings = stream.warnings();
+  log.malformed_lines = stream.malformed_lines();
+  log.lines = stream.lines();
+  log.skipped_messages = stream.skipped_messages();
   InterpolateScanOdometry(options.odom_interpolation_max_gap_s, &log);
   return log;
 }

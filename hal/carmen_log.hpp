@@ -26,22 +26,11 @@
 #include <string>
 #include <vector>
 
+#include "hal/carmen_stream.hpp"
 #include "slam/pose2.hpp"
 #include "slam/sensor_data.hpp"
 
 namespace testbed::hal {
-
-struct CarmenReadOptions {
-  double flaser_max_range =
-      80.0;  ///< metres: FLASER ranges at or above this are "no return" (SICK)
-  /// Seconds: where two ODOM messages at most this far apart bracket a scan's stamp, the scan's
-  /// odometry is theirs interpolated to that stamp, not the laser message's triple (which is the
-  /// odometry the logger last had: laser-odometry latency). 0 = always the triple.
-  double odom_interpolation_max_gap_s = 0.5;
-  /// Bytes: a longer line is skipped with a warning, never held in memory (a laser message of
-  /// 1081 beams with remissions is about 20 kB; a corrupt log can hold one line of gigabytes).
-  std::size_t max_line_bytes = 1 << 20;
-};
 
 /// What a CARMEN log holds, in file order. scans, scan_odometry and scan_poses have one entry per
 /// laser message (FLASER or ROBOTLASER1).
@@ -55,13 +44,16 @@ struct CarmenLog {
   std::vector<slam::Pose2> scan_poses;
   /// ODOM messages.
   std::vector<slam::OdometryReading> odometry;
-  /// "file:line: what was expected" for every malformed line (the line was skipped).
+  /// "file:line: what was expected" for the first CarmenStream::kMaxKeptWarnings malformed lines
+  /// (each was skipped); malformed_lines counts them all.
   std::vector<std::string> warnings;
+  std::size_t malformed_lines = 0;
   std::size_t lines = 0;             ///< lines read
   std::size_t skipped_messages = 0;  ///< well-formed lines of message types the reader ignores
 };
 
-/// Parses a log from `in`; `name` is used in warnings. Never fails: problems become warnings.
+/// Parses a whole log from `in` (hal/carmen_stream.hpp reads one message at a time); `name` is
+/// used in warnings. Never fails: problems become warnings.
 CarmenLog ParseCarmenLog(std::istream& in, const std::string& name,
                          const CarmenReadOptions& options = {});
 
@@ -82,8 +74,5 @@ bool FormatCarmenLog(const CarmenLog& log, std::string* text, std::string* error
 /// FormatCarmenLog, then written atomically to `path`.
 bool WriteCarmenLog(const std::string& path, const CarmenLog& log, std::string* error,
                     const CarmenReadOptions& options = {});
-
-/// The FLASER beam increment for `n` beams over 180 degrees (see the layout above), radians.
-double FlaserAngleIncrement(int n);
 
 }  // namespace testbed::hal

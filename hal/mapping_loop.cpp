@@ -1,18 +1,10 @@
 #include "hal/mapping_loop.hpp"
 
+// DeviceScanSource (hal/mapping_loop.hpp); the loop itself is hal/run_mapping.cpp.
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <exception>
 
 namespace testbed::hal {
-namespace {
-
-using SteadyClock = std::chrono::steady_clock;
-
-double Seconds(SteadyClock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-}  // namespace
 
 DeviceScanSource::DeviceScanSource(DepthCamera* camera, Base* base, Gyro* gyro,
                                    const RobotGeometry& geometry, const DepthToScanOptions& scan,
@@ -150,102 +142,6 @@ ReadStatus DeviceScanSource::Next(slam::LaserScan* scan, slam::OdometryReading* 
     }
     return ReadStatus::kOk;
   }
-}
-
-bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
-                const MappingOptions& options, const std::function<bool()>& should_stop,
-                MappingResult* result, std::string* error) {
-  *result = MappingResult{};
-  const SteadyClock::time_point start = SteadyClock::now();
-  bool ok = true;
-  try {
-    slam::RbpfSlam slam(slam_options, options.seed, options.threads);
-    source->SetUpdatePolicy(slam_options);
-    slam::LaserScan scan;
-    slam::OdometryReading odometry;
-    std::int64_t first_stamp = 0, last_stamp = 0;
-    for (;;) {
-      if (should_stop && should_stop()) {
-        result->stopped = true;
-        break;
-      }
-      const ReadStatus status = source->Next(&scan, &odometry);
-      if (status == ReadStatus::kEndOfStream) break;
-      if (status == ReadStatus::kError) {
-        *error = source->LastError();
-        ok = false;
-        break;
-      }
-      if (result->scans_read > 0) {
-        const std::int64_t step = scan.stamp_ns - last_stamp;
-        const bool jump = options.max_stamp_gap_s > 0 &&
-                          static_cast<double>(step) * 1e-9 > options.max_stamp_gap_s;
-        if (step <= 0 || jump) {
-          if (options.bad_stamps == MappingOptions::BadStamps::kDrop) {
-            ++result->stamps_dropped;
-            continue;
-          }
-          *error = "scan " + std::to_string(result->scans_read + result->stamps_dropped + 1) +
-                   ": stamp " + std::to_string(scan.stamp_ns * 1e-9) + " s is " +
-                   (jump ? "more than " + std::to_string(options.max_stamp_gap_s) + " s after"
-                         : "not after") +
-                   " the previous scan's " + std::to_string(last_stamp * 1e-9) +
-                   " s (drop such scans with --bad-stamps drop)";
-          ok = false;
-          break;
-        }
-      }
-      if (result->scans_read == 0) first_stamp = scan.stamp_ns;
-      last_stamp = scan.stamp_ns;
-      const double sensor_s = (last_stamp - first_stamp) * 1e-9;
-      if (options.duration_s > 0.0 && sensor_s > options.duration_s) {
-        result->stopped = true;
-        break;
-      }
-      ++result->scans_read;
-      const SteadyClock::time_point t0 = SteadyClock::now();
-      bool updated = false;
-      try {
-        updated = slam.AddScan(scan, odometry);
-      } catch (const std::exception& e) {  // keep what was mapped up to the scan before
-        *error = "SLAM failed at scan " + std::to_string(result->scans_read) +
-                 " (t = " + std::to_string(sensor_s) + " s): " + e.what();
-        ok = false;
-        break;
-      }
-      if (updated && scan.ranges.empty() && source->ImagesSkipped() > 0) {
-        *error =
-            "mapping loop: the filter used a frame read without its image (update policy "
-            "mirror out of step with RbpfSlam::AddScan)";
-        ok = false;
-        break;
-      }
-      if (updated) {
-        result->update_ms.push_back(1e3 * Seconds(SteadyClock::now() - t0));
-        if (slam.ProcessedScans() > 1) result->updates.push_back(slam.LastUpdate());
-        result->odometry.push_back({scan.stamp_ns, odometry.pose});
-        slam::Pose2 truth;
-        if (source->GroundTruthAt(scan.stamp_ns, &truth))
-          result->ground_truth.push_back({scan.stamp_ns, truth});
-      }
-      result->sensor_seconds = sensor_s;
-      if (options.progress) options.progress(result->scans_read, slam.ProcessedScans(), sensor_s);
-    }
-    result->trajectory = slam.BestTrajectory();
-    if (result->scans_read > 0) result->map = slam.BestMap();
-    result->scans_processed = slam.ProcessedScans();
-    result->resamplings = slam.Resamplings();
-    result->final_n_eff = slam.EffectiveSampleSize();
-    result->images_skipped = source->ImagesSkipped();
-  } catch (const std::exception& e) {
-    *error = std::string("SLAM failed: ") + e.what();
-    ok = false;
-  }
-  // Ground truth only counts when every processed scan has it (else it cannot be compared by
-  // index).
-  if (result->ground_truth.size() != result->trajectory.size()) result->ground_truth.clear();
-  result->wall_seconds = Seconds(SteadyClock::now() - start);
-  return ok;
 }
 
 }  // namespace testbed::hal

@@ -18,9 +18,11 @@
 // the next frame (with image) takes its place: a filter update may come one frame late, never lost.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -114,6 +116,8 @@ class DeviceScanSource : public ScanSource {
   std::string error_;
 };
 
+class LiveMapping;
+
 struct MappingOptions {
   std::uint64_t seed = 1;   ///< seeds the filter's random streams
   int threads = 2;          ///< filter worker threads (results do not depend on it)
@@ -123,10 +127,14 @@ struct MappingOptions {
   std::function<void(long, int, double)> progress;
   /// A scan whose stamp is not after the previous scan's, or more than max_stamp_gap_s after it,
   /// is implausible (a clock reset, a corrupt log line): the run stops with an error naming the
-  /// scan (kError), or the scan is dropped and counted (kDrop, MappingResult::stamps_dropped).
-  enum class BadStamps { kError, kDrop };
+  /// scan (kError), the scan is dropped and counted (kDrop, MappingResult::stamps_dropped), or it
+  /// is mapped in the stream's order and counted (kKeep, MappingResult::stamps_out_of_order; for
+  /// logs whose stamps are the logger's, not the sensor's, such as CARMEN's).
+  enum class BadStamps { kError, kDrop, kKeep };
   BadStamps bad_stamps = BadStamps::kError;
   double max_stamp_gap_s = 300.0;  ///< s; <= 0: no limit
+  /// Lets another thread read what was mapped so far (may be null; must outlive the run).
+  LiveMapping* live = nullptr;
 };
 
 struct MappingResult {
@@ -138,13 +146,16 @@ struct MappingResult {
   int scans_processed = 0;
   int resamplings = 0;
   double final_n_eff = 0.0;
-  double wall_seconds = 0.0;        ///< the loop, reading included
-  double sensor_seconds = 0.0;      ///< first to last scan stamp
+  double wall_seconds = 0.0;  ///< the loop, reading included
+  /// s of sensor time: the sum of the plausible steps between scan stamps (first to last scan
+  /// when every stamp is plausible).
+  double sensor_seconds = 0.0;
   std::int64_t images_skipped = 0;  ///< frames read without image (ScanSource::ImagesSkipped)
   std::vector<double> update_ms;    ///< wall ms of every filter update
   std::vector<slam::UpdateReport> updates;  ///< the filter's report of every update but the first
   bool stopped = false;     ///< ended by should_stop or the duration, not the stream's end
   long stamps_dropped = 0;  ///< scans dropped for an implausible stamp (MappingOptions::bad_stamps)
+  long stamps_out_of_order = 0;  ///< scans kept despite an implausible stamp (BadStamps::kKeep)
 };
 
 /// Maps from `source` until it ends, `duration_s` of sensor time passed, or `should_stop` (may be
@@ -154,5 +165,42 @@ struct MappingResult {
 bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
                 const MappingOptions& options, const std::function<bool()>& should_stop,
                 MappingResult* result, std::string* error);
+
+/// What a running RunMapping has mapped, readable from another thread: the watchdog of
+/// tools/testbed/mapping_run.hpp writes it when a device or the filter hangs. RunMapping holds
+/// the filter (filter_mutex_) except while it waits for the source's next scan, so a run hung in
+/// a device read is read exactly; a run hung in a filter update can only give the snapshot taken
+/// after an earlier update (one at the first update, then at most every snapshot_interval_s of
+/// wall time: copying the path and building the map costs a few milliseconds).
+class LiveMapping {
+ public:
+  explicit LiveMapping(double snapshot_interval_s = 10.0)
+      : snapshot_interval_s_(snapshot_interval_s) {}
+  /// What was mapped up to the last scan: the filter's state when it is free within `wait`
+  /// (`*from_snapshot` false), else the last snapshot (true). False when nothing was mapped yet.
+  bool Read(std::chrono::milliseconds wait, MappingResult* result, bool* from_snapshot);
+
+  // For RunMapping: the filter and its result while a run goes on (held from Attach to Detach
+  // except between BeginWait and EndWait), and a snapshot after an update (AfterUpdate).
+  void Attach(const slam::RbpfSlam* slam, const MappingResult* result);
+  void BeginWait() { filter_mutex_.unlock(); }
+  void EndWait() { filter_mutex_.lock(); }
+  void AfterUpdate();
+  void Detach();
+
+ private:
+  double snapshot_interval_s_;
+  std::timed_mutex filter_mutex_;
+  const slam::RbpfSlam* slam_ = nullptr;   // guarded by filter_mutex_
+  const MappingResult* result_ = nullptr;  // guarded by filter_mutex_
+  std::mutex snapshot_mutex_;
+  bool has_snapshot_ = false;  // guarded by snapshot_mutex_
+  MappingResult snapshot_;     // guarded by snapshot_mutex_
+  std::chrono::steady_clock::time_point snapshot_time_;
+};
+
+/// `result` with the filter's outputs (best path and map, counters) filled in, and its ground
+/// truth dropped unless every processed scan has one (else it cannot be compared by index).
+void CompleteMappingResult(const slam::RbpfSlam& slam, MappingResult* result);
 
 }  // namespace testbed::hal

@@ -7,8 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <limits>
+#include <mutex>
+#include <thread>
 #include <vector>
 
 namespace testbed::hal {
@@ -160,6 +164,124 @@ TEST(MappingLoop, ImplausibleStampsStopTheRunOrAreDropped) {
   EXPECT_FALSE(RunMapping(&jump, Options(), MappingOptions{}, nullptr, &r, &error));
   EXPECT_NE(error.find("is more than 300.000000 s after the previous scan's"), std::string::npos)
       << error;
+}
+
+// Kept instead (a CARMEN log's stamps are the logger's): all 8 scans mapped, one counted, and the
+// sensor time is the sum of the plausible steps: 0.1 + 0.1, nothing for the step back to 0.1 s,
+// then 0.3 (0.1 -> 0.4) + 0.1 + 0.1 + 0.1.
+TEST(MappingLoop, ImplausibleStampsCanBeKeptInTheStreamsOrder) {
+  MappingOptions keep;
+  keep.bad_stamps = MappingOptions::BadStamps::kKeep;
+  AlteredSource backwards(8, 3, 100000000LL);  // 0.0 0.1 0.2 [0.1] 0.4 0.5 0.6 0.7
+  MappingResult r;
+  std::string error;
+  ASSERT_TRUE(RunMapping(&backwards, Options(), keep, nullptr, &r, &error)) << error;
+  EXPECT_EQ(r.scans_read, 8);
+  EXPECT_EQ(r.stamps_out_of_order, 1);
+  EXPECT_EQ(r.stamps_dropped, 0);
+  EXPECT_EQ(r.trajectory.size(), 8u);
+  EXPECT_NEAR(r.sensor_seconds, 0.2 + 0.3 + 0.1 + 0.1 + 0.1, 1e-12);
+}
+
+// A source that blocks until released: in Next before its scan `block_at` (a device that hangs),
+// or, with `in_update`, in GroundTruthAt of that scan, which RunMapping calls while it holds the
+// filter (an update that hangs).
+class BlockingSource : public ScanSource {
+ public:
+  BlockingSource(int scans, int block_at, bool in_update)
+      : inner_(scans, -1, true), block_at_(block_at), in_update_(in_update) {}
+  ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) override {
+    if (!in_update_ && read_ == block_at_) Block();
+    ++read_;
+    return inner_.Next(scan, odometry);
+  }
+  std::string LastError() const override { return inner_.LastError(); }
+  bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const override {
+    if (in_update_ && read_ == block_at_ + 1) Block();
+    return inner_.GroundTruthAt(stamp_ns, pose);
+  }
+  void WaitUntilBlocked() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait(lock, [this] { return blocked_; });
+  }
+  void Release() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    released_ = true;
+    changed_.notify_all();
+  }
+
+ private:
+  void Block() const {
+    std::unique_lock<std::mutex> lock(mutex_);
+    blocked_ = true;
+    changed_.notify_all();
+    changed_.wait(lock, [this] { return released_; });
+  }
+  ScriptedSource inner_;
+  int block_at_, read_ = 0;
+  bool in_update_;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  mutable bool blocked_ = false;
+  bool released_ = false;
+};
+
+// While the source hangs, another thread reads the run exactly as far as it got (not a stale
+// snapshot: the interval is an hour), and the run then goes on to the end undisturbed.
+TEST(MappingLoop, AnotherThreadReadsWhatWasMappedWhileTheSourceHangs) {
+  BlockingSource source(8, 5, false);
+  LiveMapping live(3600.0);
+  MappingOptions options;
+  options.live = &live;
+  MappingResult partial, r;
+  bool from_snapshot = true;
+  EXPECT_FALSE(live.Read(std::chrono::milliseconds(0), &partial, &from_snapshot));
+  std::string error;
+  bool ok = false;
+  std::thread run([&] { ok = RunMapping(&source, Options(), options, nullptr, &r, &error); });
+  source.WaitUntilBlocked();
+  ASSERT_TRUE(live.Read(std::chrono::seconds(10), &partial, &from_snapshot));
+  EXPECT_FALSE(from_snapshot);
+  EXPECT_EQ(partial.scans_read, 5);
+  EXPECT_EQ(partial.trajectory.size(), 5u);
+  EXPECT_EQ(partial.odometry.size(), 5u);
+  EXPECT_EQ(partial.ground_truth.size(), 5u);
+  EXPECT_GT(partial.map.width, 0);
+  source.Release();
+  run.join();
+  ASSERT_TRUE(ok) << error;
+  EXPECT_EQ(r.trajectory.size(), 8u);
+  // The same first five poses: reading did not disturb the filter.
+  ScriptedSource plain(8, -1, true);
+  MappingResult alone;
+  ASSERT_TRUE(RunMapping(&plain, Options(), MappingOptions{}, nullptr, &alone, &error));
+  for (int i = 0; i < 8; ++i) EXPECT_EQ(r.trajectory[i].pose.x, alone.trajectory[i].pose.x);
+  // After the run only the snapshot (taken at the first update) is left to read.
+  ASSERT_TRUE(live.Read(std::chrono::milliseconds(0), &partial, &from_snapshot));
+  EXPECT_TRUE(from_snapshot);
+  EXPECT_EQ(partial.scans_read, 1);
+}
+
+// While an update hangs (holding the filter), a reader gets the snapshot: with an interval of 0 s
+// the one after the scan before.
+TEST(MappingLoop, AnotherThreadReadsTheLastSnapshotWhileAnUpdateHangs) {
+  BlockingSource source(8, 5, true);
+  LiveMapping live(0.0);
+  MappingOptions options;
+  options.live = &live;
+  MappingResult partial, r;
+  bool from_snapshot = false;
+  std::string error;
+  std::thread run([&] { RunMapping(&source, Options(), options, nullptr, &r, &error); });
+  source.WaitUntilBlocked();
+  ASSERT_TRUE(live.Read(std::chrono::milliseconds(50), &partial, &from_snapshot));
+  EXPECT_TRUE(from_snapshot);
+  EXPECT_EQ(partial.scans_read, 5);
+  EXPECT_EQ(partial.trajectory.size(), 5u);
+  EXPECT_GT(partial.map.width, 0);
+  source.Release();
+  run.join();
+  EXPECT_EQ(r.trajectory.size(), 8u);
 }
 
 TEST(MappingLoop, AFilterExceptionKeepsWhatWasMappedBefore) {

@@ -202,20 +202,29 @@ std::unique_ptr<CarmenScanSource> CarmenScanSource::Open(const std::string& path
                                                          const CarmenReadOptions& options,
                                                          std::string* error) {
   std::unique_ptr<CarmenScanSource> s(new CarmenScanSource());
-  if (!ReadCarmenLog(path, &s->log_, error, options)) return nullptr;
-  if (s->log_.scans.empty()) {
-    *error = path + ": no laser scans (FLASER or ROBOTLASER1) in " + std::to_string(s->log_.lines) +
-             " lines";
+  s->path_ = path;
+  s->file_ = std::make_unique<std::ifstream>(path);
+  if (!*s->file_) {
+    *error = path + ": cannot open the CARMEN log";
     return nullptr;
   }
+  s->stream_ = std::make_unique<CarmenStream>(s->file_.get(), path, options);
   return s;
 }
 
 ReadStatus CarmenScanSource::Next(slam::LaserScan* scan, slam::OdometryReading* odometry) {
-  if (next_ >= log_.scans.size()) return ReadStatus::kEndOfStream;
-  *scan = log_.scans[next_];
-  *odometry = log_.scan_odometry[next_];
-  ++next_;
+  CarmenScan message;
+  const ReadStatus status = stream_->Next(&message);
+  if (status == ReadStatus::kError) error_ = stream_->error();
+  if (status == ReadStatus::kEndOfStream && scans_read_ == 0) {
+    error_ = path_ + ": no laser scans (FLASER or ROBOTLASER1) in " +
+             std::to_string(stream_->lines()) + " lines";
+    return ReadStatus::kError;
+  }
+  if (status != ReadStatus::kOk) return status;
+  ++scans_read_;
+  *scan = std::move(message.scan);
+  *odometry = message.odometry;
   return ReadStatus::kOk;
 }
 

@@ -1,5 +1,5 @@
 // The replay backend: HAL devices that read a testbed recording (hal/recording.hpp) back frame for
-// frame, and a scan source over a CARMEN log (slam-tools' hal/carmen_log.hpp) for laser logs, which
+// frame, and a scan source over a CARMEN log (hal/carmen_stream.hpp) for laser logs, which
 // have no depth camera to convert.
 //
 // Recording replay: the camera, base and gyro share one reader. Reads follow the live reading model
@@ -11,11 +11,12 @@
 
 #include <cstdint>
 #include <deque>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include "hal/carmen_log.hpp"
+#include "hal/carmen_stream.hpp"
 #include "hal/devices.hpp"
 #include "hal/mapping_loop.hpp"
 #include "hal/pose_interpolation.hpp"
@@ -53,30 +54,33 @@ class RecordingReplay {
   std::unique_ptr<struct RecordingReplayDevices> devices_;
 };
 
-/// Scans and odometry of a CARMEN log, in file order (laser messages; the odometry is each
-/// message's odometry triple). No ground truth: a corrected log's poses are only the ground truth
-/// of its own uncorrupted odometry; give one with `ground_truth` (a trajectory file,
-/// hal/trajectory_io.hpp).
+/// Scans and odometry of a CARMEN log, in file order, read one message at a time
+/// (hal/carmen_stream.hpp: the log may be a pipe or a FIFO, and its length costs no memory). No
+/// ground truth: a corrected log's poses are only the ground truth of its own uncorrupted
+/// odometry; give one with `ground_truth` (a trajectory file, hal/trajectory_io.hpp).
 class CarmenScanSource : public ScanSource {
  public:
-  /// Reads the whole log; false with `*error` when it cannot be read or holds no laser scan.
-  /// Malformed lines are warnings (warnings()), as for `testbed replay`.
+  /// Null with `*error` when the file cannot be opened. A log that ends without a laser scan is an
+  /// error of Next; malformed lines are skipped and counted (stream()).
   static std::unique_ptr<CarmenScanSource> Open(const std::string& path,
                                                 const CarmenReadOptions& options,
                                                 std::string* error);
   ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) override;
-  std::string LastError() const override { return ""; }
+  std::string LastError() const override { return error_; }
   bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const override;
 
   /// Ground truth for the log (e.g. the groundtruth.txt `testbed corrupt` writes), matched by stamp
   /// (logs are not always in stamp order: the poses are sorted here).
   void SetGroundTruth(std::vector<slam::StampedPose> poses);
-  const std::vector<std::string>& warnings() const { return log_.warnings; }
-  std::size_t size() const { return log_.scans.size(); }
+  const CarmenStream& stream() const { return *stream_; }
+  std::size_t scans_read() const { return scans_read_; }
 
  private:
-  CarmenLog log_;
-  std::size_t next_ = 0;
+  std::string path_;
+  std::unique_ptr<std::ifstream> file_;
+  std::unique_ptr<CarmenStream> stream_;
+  std::size_t scans_read_ = 0;
+  std::string error_;
   std::vector<slam::StampedPose> ground_truth_;
 };
 

@@ -180,6 +180,13 @@ std::map<std::string, Setter> TypedSetters(RobotConfig* c, std::set<std::string>
     c->replay.file = e;
     return true;
   };
+  s["replay.flaser_max_range"] = [c](const ConfigEntry& e, std::string* error) {
+    double v = 0.0;
+    if (!ReadDouble(e, &v, error)) return false;
+    if (!(v > 0.0)) return Fail(e, "expected metres > 0, got '" + e.value + "'", error);
+    c->replay.flaser_max_range = v;
+    return true;
+  };
   s["replay.ground_truth"] = [c](const ConfigEntry& e, std::string* error) {
     if (e.value.empty()) return Fail(e, "expected a trajectory file name", error);
     c->replay.ground_truth = e;

@@ -13,7 +13,8 @@
 //   base:   {backend: sim | kobuki | replay, ...backend keys}
 //   gyro:   {backend: sim | kobuki | replay | none, ...backend keys}
 //   sim:    {...}                      # the simulation backend's section (sim/sim_config.hpp)
-//   replay: {file: PATH, format: auto | recording | carmen, ground_truth: PATH}
+//   replay: {file: PATH, format: auto | recording | carmen, ground_truth: PATH,
+//            flaser_max_range: 80}
 //   scan:   {mode: band | row, beams, range_min, range_max, scan_height, band_min_z, band_max_z,
 //            band_row_step}            # hal::DepthToScanOptions
 //   odometry: {use_gyro, gyro_source: auto | rate | angle, gyro_scale, gyro_bias, gyro_max_gap}
@@ -32,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "hal/carmen_stream.hpp"
 #include "hal/depth_to_scan.hpp"
 #include "hal/odometry.hpp"
 #include "hal/robot_geometry.hpp"
@@ -73,6 +75,8 @@ struct ReplayConfig {
   /// Optional trajectory file (`t x y theta`, hal/trajectory_io.hpp) of the true poses of a CARMEN
   /// log's scans (e.g. the groundtruth.txt of `testbed corrupt`): the run then reports the ATE.
   ConfigEntry ground_truth;
+  /// m: a CARMEN log's FLASER ranges at or above this are no return (hal::CarmenReadOptions).
+  double flaser_max_range = CarmenReadOptions{}.flaser_max_range;
 };
 
 struct RobotConfig {

@@ -1,6 +1,6 @@
 # Replay of a CARMEN laser log (a 180-degree lidar, e.g. ../shared/datasets/carmen/*.clf or a case
 # from `testbed corrupt`) with the SLAM library's lidar defaults; robots/replay.yaml is the profile
-# for recordings of the Xtion + Kobuki robot. Same results as `testbed replay --every-scan`.
+# for recordings of the Xtion + Kobuki robot. `testbed replay --every-scan` runs this robot.
 #   testbed map --robot robots/replay-lidar.yaml --set replay.file=tests/data/intel-300/log \
 #       --set replay.ground_truth=tests/data/intel-300/groundtruth.txt --out out/intel-300
 name: replay-lidar

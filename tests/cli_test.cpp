@@ -1,6 +1,7 @@
 // The `testbed` CLI at its error paths: clear messages naming the culprit, non-zero exits, no
 // crash.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 
 namespace {
 
+using testbed::testing::FreshDir;
 using testbed::testing::ReadAll;
 using testbed::testing::Result;
 using testbed::testing::RunTestbed;
@@ -30,6 +32,31 @@ int CountLines(const std::string& text, char first) {
 }
 
 const std::string kSlice = std::string(TESTBED_SOURCE_DIR_DEFAULT) + "/tests/data/intel-300";
+
+// A log that stops coming (a FIFO whose writer hangs after 61 lines): the watchdog ends the run
+// after 1 s without a scan and still writes every output, as far as the filter got (the stream
+// hands a scan out once a later one is more than 0.5 s after it, so the last few are held).
+TEST(Cli, AReplayWhoseLogHangsWritesWhatItMappedWhenTheWatchdogEndsIt) {
+  const std::string dir = FreshDir("cli_test_watchdog");
+  const std::string fifo = dir + "/log.fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const Result r = RunTestbed("replay --log " + fifo + " --out " + dir + "/out --particles 3 " +
+                              "--every-scan --threads 1 --watchdog 1 2>&1 & pid=$!; (head -n 61 " +
+                              kSlice + "/log; sleep 4) > " + fifo + "; wait $pid");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("no progress for"), std::string::npos) << r.output;
+  const std::string metrics = ReadAll(dir + "/out/metrics.json");
+  EXPECT_NE(metrics.find("\"ended\": \"watchdog\""), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("what was mapped up to scan"), std::string::npos) << metrics;
+  const std::string trajectory = ReadAll(dir + "/out/trajectory.txt");
+  const long poses =
+      std::count(trajectory.begin(), trajectory.end(), '\n') - CountLines(trajectory, '#');
+  EXPECT_GE(poses, 50) << metrics;
+  EXPECT_LE(poses, 60) << metrics;
+  EXPECT_EQ(ReadAll(dir + "/out/map.pgm").rfind("P5\n", 0), 0u);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/odometry.txt"));
+  std::filesystem::remove_all(dir);
+}
 
 TEST(Cli, CorruptReplayEvalEndToEnd) {
   const std::string dir = ::testing::TempDir() + "/cli_test_end_to_end";

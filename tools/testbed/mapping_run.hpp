@@ -32,7 +32,10 @@ struct MappingRunRequest {
   /// Title lines for report.png (e.g. the scenario and seed); the figures are added to them.
   std::string title;
   /// s without a scan read or processed before the run is ended as hung (StopWatcher); 0: never.
+  /// The run then still writes every output but report.png, as of the last scan it mapped.
   double watchdog_s = 60.0;
+  /// `--bad-stamps auto`: options.bad_stamps is the robot's (Robot::AutoBadStamps).
+  bool bad_stamps_auto = true;
 };
 
 /// The options `testbed map` and `testbed run` share: --seed, --duration, --threads, --set (its

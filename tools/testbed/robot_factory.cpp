@@ -106,6 +106,9 @@ class RobotImpl : public Robot {
   std::string Description() const override { return description_; }
   std::string Summary() const override { return summary_ ? summary_() : ""; }
   std::vector<std::string> Notes() const override { return notes_; }
+  hal::MappingOptions::BadStamps AutoBadStamps() const override {
+    return carmen ? hal::MappingOptions::BadStamps::kKeep : hal::MappingOptions::BadStamps::kError;
+  }
 
   // Owned parts, in construction order (destroyed in reverse: the scan source first, the simulation
   // last, so no device outlives what it reads).
@@ -171,10 +174,9 @@ bool BuildReplay(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
   }
   // A CARMEN log: scans and odometry, no depth camera (scan and odometry options do not apply).
   hal::CarmenReadOptions read;
+  read.flaser_max_range = c.replay.flaser_max_range;
   r->carmen = hal::CarmenScanSource::Open(file, read, error);
   if (!r->carmen) return false;
-  for (std::size_t i = 0; i < r->carmen->warnings().size() && i < 10; ++i)
-    r->notes_.push_back("warning: " + r->carmen->warnings()[i]);
   if (!c.replay.ground_truth.key.empty()) {
     std::vector<slam::StampedPose> truth;
     if (!hal::ReadTrajectory(c.replay.ground_truth.Path(), &truth, error)) {
@@ -182,14 +184,22 @@ bool BuildReplay(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
       return false;
     }
     r->carmen->SetGroundTruth(std::move(truth));
-    hal::CarmenScanSource* log = r->carmen.get();
-    r->ground_truth_ = [log](std::int64_t t, slam::Pose2* p) { return log->GroundTruthAt(t, p); };
+    hal::CarmenScanSource* source = r->carmen.get();
+    r->ground_truth_ = [source](std::int64_t t, slam::Pose2* p) {
+      return source->GroundTruthAt(t, p);
+    };
   }
   r->source_ = r->carmen.get();
-  r->description_ =
-      "replay of the CARMEN log " + file + " (" + std::to_string(r->carmen->size()) + " scans)";
-  const std::size_t scans = r->carmen->size();
-  r->summary_ = [scans]() { return Stat("laser scans in the log", static_cast<long long>(scans)); };
+  r->description_ = "replay of the CARMEN log " + file;
+  const hal::CarmenScanSource* log = r->carmen.get();
+  r->summary_ = [log]() {
+    const hal::CarmenStream& s = log->stream();
+    std::string line = Stat("laser scans read", static_cast<long long>(log->scans_read())) + ", " +
+                       Stat("lines", static_cast<long long>(s.lines())) + ", " +
+                       Stat("malformed lines", static_cast<long long>(s.malformed_lines()));
+    if (!s.warnings().empty()) line += " (the first: " + s.warnings().front() + ")";
+    return line;
+  };
   return true;
 }
 

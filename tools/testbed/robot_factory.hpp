@@ -47,6 +47,10 @@ class Robot {
   virtual std::string Summary() const = 0;
   /// Notes worth telling the user before a run (e.g. geometry differing from the simulation's).
   virtual std::vector<std::string> Notes() const = 0;
+  /// What `--bad-stamps auto` means here: kKeep for a CARMEN log (its stamps are the logger's and
+  /// not always in order, e.g. intel-corrected.log steps back 4 times; the datasets README says not
+  /// to rely on them), kError for devices and recordings, whose stamps are the sensors'.
+  virtual hal::MappingOptions::BadStamps AutoBadStamps() const = 0;
 };
 
 /// Builds the robot. Null with `*error` ("FILE:LINE: key 'K': ...", or the backend's message) when
