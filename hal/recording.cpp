@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -20,6 +21,24 @@ using codec::PutU;
 
 constexpr std::size_t kRecordHeaderBytes = 16;  // type, encoding, reserved, length, stamp
 constexpr std::uint32_t kMaxPayload = 64u * 1024u * 1024u;  // larger than any frame: corruption
+
+// Reads `length` bytes into `*out` a MiB at a time, so that a corrupt length (up to kMaxPayload)
+// costs no more memory than the bytes the file really holds. False when the file ends first.
+bool ReadPayload(std::FILE* file, std::uint64_t length, std::string* out) {
+  constexpr std::size_t kChunk = 1u << 20;
+  out->clear();
+  while (out->size() < length) {
+    const std::size_t at = out->size();
+    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(kChunk, length - at));
+    out->resize(at + n);
+    const std::size_t got = std::fread(out->data() + at, 1, n, file);
+    if (got != n) {
+      out->resize(at + got);
+      return false;
+    }
+  }
+  return true;
+}
 constexpr std::uint8_t kDepthRaw = 0, kDepthDelta = 1;
 
 std::string EncodeHeader(const RecordingHeader& h) {
@@ -233,8 +252,8 @@ std::unique_ptr<RecordingReader> RecordingReader::Open(const std::string& path,
              ", this testbed reads " + std::to_string(kRecordingVersion);
     return nullptr;
   }
-  std::string body(length < kMaxPayload ? length : 0, '\0');
-  if (length >= kMaxPayload || std::fread(body.data(), 1, body.size(), r->file_) != body.size() ||
+  std::string body;
+  if (length >= kMaxPayload || !ReadPayload(r->file_, length, &body) ||
       !DecodeHeaderBody(body, &r->header_)) {
     *error = path + ": truncated or corrupt recording header";
     return nullptr;
@@ -277,8 +296,7 @@ ReadStatus RecordingReader::Next(Record* record) {
   h.U(4, &length);
   h.U(8, &stamp);
   if (length > kMaxPayload) return Fail("impossible record length " + std::to_string(length));
-  buffer_.resize(length);
-  if (std::fread(buffer_.data(), 1, length, file_) != length) return Fail("truncated record");
+  if (!ReadPayload(file_, length, &buffer_)) return Fail("truncated record");
   ByteReader p(buffer_);
   record->type = static_cast<RecordType>(type);
   record->stamp_ns = static_cast<std::int64_t>(stamp);

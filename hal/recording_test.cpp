@@ -3,6 +3,7 @@
 #include "hal/recording.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -274,6 +275,65 @@ TEST(Recording, ACorruptDepthFrameAllocatesNothing) {
   EXPECT_FALSE(codec::DecodeDepthRows(&reader, 8192, 8192, &depth));
   EXPECT_EQ(depth.capacity(), 0u);
   std::remove(path.c_str());
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)  // GCC
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)  // clang
+constexpr bool kSanitized = __has_feature(address_sanitizer) || __has_feature(thread_sanitizer);
+#else
+constexpr bool kSanitized = false;
+#endif
+
+// In the calling (child) process: limits the address space to 32 MiB more than it is now, then
+// reads the two files of the test below. 0 when both are refused as truncated.
+int ReadUnderAnAddressLimit(const std::string& header, const std::string& record) {
+  long pages = 0;
+  std::FILE* statm = std::fopen("/proc/self/statm", "r");
+  if (!statm || std::fscanf(statm, "%ld", &pages) != 1) return 3;
+  std::fclose(statm);
+  const rlim_t limit = static_cast<rlim_t>(pages) * sysconf(_SC_PAGESIZE) + (32u << 20);
+  const rlimit address_space = {limit, limit};
+  if (setrlimit(RLIMIT_AS, &address_space) != 0) return 4;
+  std::string e;
+  const bool header_refused =
+      !RecordingReader::Open(header, &e) && e.find("truncated") != std::string::npos;
+  auto r = RecordingReader::Open(record, &e);
+  Record out;
+  const bool record_refused = r && r->Next(&out) == ReadStatus::kError &&
+                              r->error().find("truncated record") != std::string::npos;
+  return header_refused && record_refused ? 0 : 1;
+}
+
+// A record (or the header) whose length says 64 MiB in a file that holds a few bytes used to be
+// allocated whole before the read found the file short (68 MB for a 159-byte file). The reader now
+// reads a MiB at a time: in a child process whose address space may grow by 32 MiB only, both
+// files are refused as truncated instead of failing to allocate.
+TEST(RecordingDeathTest, ALengthBeyondTheFileCostsOnlyTheBytesThere) {
+  if (kSanitized) GTEST_SKIP() << "the sanitizers reserve more address space than the limit allows";
+  const std::string good = TempPath("short.tbrec"), header = TempPath("long-header.tbrec"),
+                    record = TempPath("long-record.tbrec");
+  std::string error;
+  auto w = RecordingWriter::Create(good, Header(), &error);
+  ASSERT_TRUE(w) << error;
+  ASSERT_TRUE(w->Finish()) << w->error();
+  const std::string bytes = ReadAll(good);
+  std::string file = bytes.substr(0, bytes.size() - 16 - 8);  // all but the end record
+  codec::PutU(&file, static_cast<std::uint8_t>(RecordType::kDepth), 1);
+  codec::PutU(&file, 0, 3);
+  codec::PutU(&file, (64u << 20) - 1, 4);  // a length just under the limit; 16 bytes follow
+  codec::PutU(&file, 0, 8);
+  codec::PutU(&file, 0, 8);
+  codec::PutU(&file, 0, 8);
+  WriteAll(record, file);
+  std::string fixed = bytes.substr(0, 12);
+  codec::PutU(&fixed, (64u << 20) - 1, 4);
+  WriteAll(header, fixed);
+  EXPECT_EXIT(std::_Exit(ReadUnderAnAddressLimit(header, record)), ::testing::ExitedWithCode(0),
+              "");
+  std::remove(good.c_str());
+  std::remove(header.c_str());
+  std::remove(record.c_str());
 }
 
 }  // namespace

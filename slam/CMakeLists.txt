@@ -49,10 +49,11 @@ testbed_add_test(map_accuracy_tests SOURCES map_accuracy_test.cpp LIBS testbed::
 
 # In a ThreadSanitizer build (-DTESTBED_SANITIZE=thread; tools/tsan-check makes one), label `tsan`
 # runs each test binary of the filter whole, failing on the first report (ctest -L tsan). Besides
-# the slam binaries, replay_tests (tests/) runs the filter on 2 threads over the CARMEN slice. The
+# the slam binaries, replay_tests (tests/) runs the filter on 2 threads over the CARMEN slice, and
+# hal_core_tests the mapping loop read from another thread while it runs (hal::LiveMapping). The
 # normal build does not change.
 if(TESTBED_SANITIZE MATCHES "(^|,)thread(,|$)")
-  foreach(t slam_tests trajectory_eval_tests map_accuracy_tests replay_tests)
+  foreach(t slam_tests trajectory_eval_tests map_accuracy_tests replay_tests hal_core_tests)
     add_test(NAME tsan.${t} COMMAND ${t} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     set_tests_properties(tsan.${t} PROPERTIES LABELS tsan TIMEOUT 1200 ENVIRONMENT
       "TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1;TESTBED_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
