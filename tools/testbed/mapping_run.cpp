@@ -180,18 +180,19 @@ void ScoreRun(Robot* robot, const MappingRunRequest& request, const hal::Mapping
   }
 }
 
-// What the watchdog writes when nothing progressed for `stalled_s`: what was mapped so far (the
-// filter's state if it waits for a hung device, else its last snapshot), as a complete set of
-// outputs with "ended": "watchdog". Runs on the watcher's thread; `shared` guards the outputs
-// and the backend's description against the main thread.
+// What is written when the run hangs (StopWatcher): no progress for `stalled_s` (the watchdog,
+// `signal` 0) or no stop within the grace after `signal`. The outputs are what was mapped so far
+// (the filter's state if it waits for a hung device, else its last snapshot), a complete set
+// without report.png, "ended" "watchdog" or "interrupted". Runs on the watcher's thread; `shared`
+// guards the outputs and the backend's description against the main thread.
 struct WatchdogShared {
   std::timed_mutex mutex;
   std::string backend = "(not built yet)";
   double baseline_mb = 0.0;
 };
 
-void WriteAfterWatchdog(const MappingRunRequest& request, double stalled_s, hal::LiveMapping* live,
-                        hal::OutputSet* outputs, WatchdogShared* shared) {
+void WriteAfterHang(const MappingRunRequest& request, double stalled_s, int signal,
+                    hal::LiveMapping* live, hal::OutputSet* outputs, WatchdogShared* shared) {
   const std::string tag = "testbed " + request.command + ": ";
   std::unique_lock<std::timed_mutex> lock(shared->mutex, std::defer_lock);
   if (!lock.try_lock_for(std::chrono::seconds(2))) return;  // the run is writing its own outputs
@@ -199,9 +200,11 @@ void WriteAfterWatchdog(const MappingRunRequest& request, double stalled_s, hal:
   bool from_snapshot = false;
   const bool mapped = live->Read(std::chrono::seconds(1), &partial, &from_snapshot);
   MappingRunFigures f;
-  f.ended = "watchdog";
-  f.error = "no progress for " + std::to_string(static_cast<int>(stalled_s)) +
-            " s: a device or the filter hangs; " +
+  f.ended = signal != 0 ? "interrupted" : "watchdog";
+  const std::string why =
+      signal != 0 ? std::string("the run did not stop within its grace after ") + strsignal(signal)
+                  : "no progress for " + std::to_string(static_cast<int>(stalled_s)) + " s";
+  f.error = why + ": a device or the filter hangs; " +
             (!mapped         ? std::string("nothing was mapped")
              : from_snapshot ? "the outputs are the filter's snapshot after scan " +
                                    std::to_string(partial.scans_read) + " (it hangs in an update)"
@@ -211,9 +214,10 @@ void WriteAfterWatchdog(const MappingRunRequest& request, double stalled_s, hal:
   f.sensor_seconds = partial.sensor_seconds;
   std::string note;
   f.scored = ScoreTrajectories(partial, &f, &note);
-  const std::string metrics = MetricsJson(request, shared->backend, "not read: the run hung",
-                                          partial, f, shared->baseline_mb, "") +
-                              "\n}\n";
+  const std::string metrics =
+      MetricsJson(request, shared->backend, "not read: the run hung", partial, f,
+                  shared->baseline_mb, signal != 0 ? strsignal(signal) : "") +
+      "\n}\n";
   std::string error;
   if (!StageOutputs(partial, "", metrics, outputs, &error)) {
     std::fprintf(stderr, "%s%s\n", tag.c_str(), error.c_str());
@@ -241,8 +245,8 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   // Before any device thread starts, so that they inherit the blocked signals.
   hal::LiveMapping live;
   WatchdogShared shared;
-  StopWatcher stop(request.watchdog_s, [&](double stalled_s) {
-    WriteAfterWatchdog(request, stalled_s, &live, outputs.get(), &shared);
+  StopWatcher stop(request.watchdog_s, [&](double stalled_s, int signal) {
+    WriteAfterHang(request, stalled_s, signal, &live, outputs.get(), &shared);
   });
   std::unique_ptr<Robot> robot = MakeRobot(request.config, &error);
   if (!robot) {
@@ -275,6 +279,7 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   f.ok = hal::RunMapping(
       &robot->scans(), request.config.slam, options, [&stop] { return stop.stop_requested(); },
       &result, &f.error);
+  stop.Disarm();  // no device read or update from here on
   progress.Finish();
   const bool interrupted = stop.stop_requested();
   f.ended = !f.ok            ? "error"

@@ -3,6 +3,7 @@
 #include <pthread.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -40,8 +41,11 @@ bool StopRequested() {
   return false;
 }
 
-StopWatcher::StopWatcher(double watchdog_s, std::function<void(double)> on_watchdog)
-    : watchdog_s_(watchdog_s), on_watchdog_(std::move(on_watchdog)), alive_ns_(NowNs()) {
+StopWatcher::StopWatcher(double watchdog_s, OnHang on_hang, double stop_grace_s)
+    : watchdog_s_(watchdog_s),
+      stop_grace_s_(stop_grace_s),
+      on_hang_(std::move(on_hang)),
+      alive_ns_(NowNs()) {
   BlockStopSignals();
   thread_ = std::thread([this] { Watch(); });
 }
@@ -60,6 +64,7 @@ void StopWatcher::Watch() {
     const int s = sigtimedwait(&set, nullptr, &tick);
     if (s > 0) {
       if (signal_.load() == 0) {
+        signal_ns_ = NowNs();
         signal_ = s;
         std::fprintf(stderr,
                      "\ntestbed: %s: stopping after this scan and writing the outputs "
@@ -71,13 +76,25 @@ void StopWatcher::Watch() {
         _exit(128 + s);
       }
     }
-    const double stalled_s = static_cast<double>(NowNs() - alive_ns_.load()) * 1e-9;
+    if (disarmed_) continue;
+    const std::int64_t now = NowNs(), alive = alive_ns_.load();
+    const double stalled_s = static_cast<double>(now - alive) * 1e-9;
+    const int stop = signal_.load();
+    if (stop != 0 &&
+        static_cast<double>(now - std::max(alive, signal_ns_)) * 1e-9 > stop_grace_s_) {
+      std::fprintf(stderr,
+                   "\ntestbed: the run did not stop within %.0f s of %s (a device or the filter "
+                   "blocks): writing what it mapped and ending\n",
+                   stop_grace_s_, strsignal(stop));
+      if (on_hang_) on_hang_(stalled_s, stop);
+      _exit(1);
+    }
     if (watchdog_s_ > 0 && stalled_s > watchdog_s_) {
       std::fprintf(stderr,
                    "\ntestbed: no progress for %.0f s (watchdog): a device or the filter "
                    "hangs; ending the run\n",
                    stalled_s);
-      if (on_watchdog_) on_watchdog_(stalled_s);
+      if (on_hang_) on_hang_(stalled_s, 0);
       _exit(1);
     }
   }

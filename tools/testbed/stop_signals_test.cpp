@@ -45,7 +45,8 @@ TEST(StopWatcherDeathTest, TheWatchdogEndsARunWithoutProgressAfterItsLastWords) 
   std::remove(file.c_str());
   EXPECT_EXIT(
       {
-        StopWatcher watcher(0.3, [&file](double) { std::ofstream(file) << "ended: watchdog"; });
+        StopWatcher watcher(0.3,
+                            [&file](double, int) { std::ofstream(file) << "ended: watchdog"; });
         for (int i = 0; i < 5; ++i) {  // alive for 0.5 s, then hangs
           watcher.Alive();
           std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -57,6 +58,36 @@ TEST(StopWatcherDeathTest, TheWatchdogEndsARunWithoutProgressAfterItsLastWords) 
   std::stringstream s;
   s << in.rdbuf();
   EXPECT_EQ(s.str(), "ended: watchdog");
+}
+
+// A stop asked while the run is blocked (a device read that never returns): after the grace the
+// watcher writes what it can (told which signal) and ends the process; once disarmed (the run is
+// writing its outputs) neither the grace nor the watchdog ends it.
+TEST(StopWatcherDeathTest, AStopTheRunCannotSeeEndsItAfterTheGrace) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const std::string file = ::testing::TempDir() + "stop_grace_last_words";
+  std::remove(file.c_str());
+  EXPECT_EXIT(
+      {
+        StopWatcher watcher(
+            0, [&file](double, int signal) { std::ofstream(file) << "signal " << signal; }, 0.3);
+        kill(getpid(), SIGTERM);
+        std::this_thread::sleep_for(std::chrono::seconds(5));  // blocked: never sees the stop
+      },
+      ::testing::ExitedWithCode(1), "did not stop within 0 s of Terminated");
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_EQ(s.str(), "signal " + std::to_string(SIGTERM));
+  EXPECT_EXIT(
+      {
+        StopWatcher watcher(0.2, nullptr, 0.2);
+        watcher.Disarm();
+        kill(getpid(), SIGTERM);
+        std::this_thread::sleep_for(std::chrono::milliseconds(800));
+        std::_Exit(7);
+      },
+      ::testing::ExitedWithCode(7), "");
 }
 
 }  // namespace
