@@ -190,7 +190,7 @@ class LiveMapping {
 
  private:
   double snapshot_interval_s_;
-  std::timed_mutex filter_mutex_;
+  std::mutex filter_mutex_;
   const slam::RbpfSlam* slam_ = nullptr;   // guarded by filter_mutex_
   const MappingResult* result_ = nullptr;  // guarded by filter_mutex_
   std::mutex snapshot_mutex_;

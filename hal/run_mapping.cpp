@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hal/mapping_loop.hpp"
+#include "hal/try_lock.hpp"
 
 namespace testbed::hal {
 namespace {
@@ -221,8 +222,8 @@ void LiveMapping::AfterUpdate() {
 }
 
 bool LiveMapping::Read(std::chrono::milliseconds wait, MappingResult* result, bool* from_snapshot) {
-  std::unique_lock<std::timed_mutex> filter(filter_mutex_, std::defer_lock);
-  if (filter.try_lock_for(wait) && slam_ != nullptr && slam_->ProcessedScans() > 0) {
+  std::unique_lock<std::mutex> filter(filter_mutex_, std::defer_lock);
+  if (TryLockFor(&filter, wait) && slam_ != nullptr && slam_->ProcessedScans() > 0) {
     *result = *result_;
     CompleteMappingResult(*slam_, result);
     *from_snapshot = false;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "hal/output_set.hpp"
+#include "hal/try_lock.hpp"
 #include "hal/text_number.hpp"
 #include "slam/random.hpp"
 #include "tools/testbed/robot_factory.hpp"
@@ -186,7 +187,7 @@ void ScoreRun(Robot* robot, const MappingRunRequest& request, const hal::Mapping
 // without report.png, "ended" "watchdog" or "interrupted". Runs on the watcher's thread; `shared`
 // guards the outputs and the backend's description against the main thread.
 struct WatchdogShared {
-  std::timed_mutex mutex;
+  std::mutex mutex;
   std::string backend = "(not built yet)";
   double baseline_mb = 0.0;
 };
@@ -194,8 +195,8 @@ struct WatchdogShared {
 void WriteAfterHang(const MappingRunRequest& request, double stalled_s, int signal,
                     hal::LiveMapping* live, hal::OutputSet* outputs, WatchdogShared* shared) {
   const std::string tag = "testbed " + request.command + ": ";
-  std::unique_lock<std::timed_mutex> lock(shared->mutex, std::defer_lock);
-  if (!lock.try_lock_for(std::chrono::seconds(2))) return;  // the run is writing its own outputs
+  std::unique_lock<std::mutex> lock(shared->mutex, std::defer_lock);
+  if (!hal::TryLockFor(&lock, std::chrono::seconds(2))) return;  // the run is writing its own outputs
   hal::MappingResult partial;
   bool from_snapshot = false;
   const bool mapped = live->Read(std::chrono::seconds(1), &partial, &from_snapshot);
@@ -256,7 +257,7 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   const std::string backend = robot->Description();
   const double baseline_mb = PeakResidentMegabytes();  // before the filter exists
   {
-    std::lock_guard<std::timed_mutex> guard(shared.mutex);
+    std::lock_guard<std::mutex> guard(shared.mutex);
     shared.backend = backend;
     shared.baseline_mb = baseline_mb;
   }
@@ -313,7 +314,7 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   if (extra_metrics) metrics += extra_metrics(f);
   metrics += "\n}\n";
 
-  std::lock_guard<std::timed_mutex> guard(shared.mutex);  // not with the watchdog's writes
+  std::lock_guard<std::mutex> guard(shared.mutex);  // not with the watchdog's writes
   std::string png, write_error;
   if (!ReportPng(request, result, f, truth_grid, &png, &write_error) ||
       !StageOutputs(result, png, metrics, outputs.get(), &write_error)) {
