@@ -8,24 +8,20 @@ namespace testbed::hal {
 
 DeviceScanSource::DeviceScanSource(DepthCamera* camera, Base* base, Gyro* gyro,
                                    const RobotGeometry& geometry, const DepthToScanOptions& scan,
-                                   const OdometryOptions& odometry, GroundTruthFn ground_truth)
+                                   const OdometryOptions& odometry,
+                                   std::optional<slam::UpdateGate> filter_gate,
+                                   GroundTruthFn ground_truth)
     : camera_(camera),
       base_(base),
       gyro_(gyro),
       scan_options_(scan),
       mount_(geometry.camera),
       odometry_(geometry.wheels, odometry),
-      ground_truth_(std::move(ground_truth)) {}
-
-bool DeviceScanSource::GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const {
-  return ground_truth_ && ground_truth_(stamp_ns, pose);
-}
-
-void DeviceScanSource::SetUpdatePolicy(const slam::RbpfOptions& options) {
-  mirror_ = UpdateMirror{};
-  mirror_.enabled = !options.update_every_scan;
-  mirror_.gate =
-      slam::UpdateGate(options.linear_update, options.angular_update, options.update_every_scan);
+      ground_truth_(std::move(ground_truth)) {
+  if (filter_gate) {
+    mirror_.enabled = !filter_gate->every_scan();
+    mirror_.gate = *filter_gate;
+  }
 }
 
 bool DeviceScanSource::WantImage() const {
@@ -103,24 +99,32 @@ ReadStatus DeviceScanSource::DrainOdometry() {
   return ReadStatus::kOk;
 }
 
-ReadStatus DeviceScanSource::Next(slam::LaserScan* scan, slam::OdometryReading* odometry) {
+ReadStatus DeviceScanSource::Next(ScanReading* reading) {
   for (;;) {
     const bool image = WantImage();
     if (const ReadStatus status = ReadFrame(image); status != ReadStatus::kOk) return status;
+    if (!image) ++frames_without_image_;
     if (DrainOdometry() == ReadStatus::kError) return ReadStatus::kError;
     if (!odometry_.has_encoders()) {
       ++stats_.frames_without_odometry;  // the motion model needs a first odometry reading
       continue;
     }
-    *odometry = odometry_.Reading(frame_.stamp_ns);
+    reading->odometry = odometry_.Reading(frame_.stamp_ns);
     if (mirror_.enabled) {
-      if (!image && MirrorAccepts(odometry->pose, false)) {
+      if (!image && MirrorAccepts(reading->odometry.pose, false)) {
         mirror_.held = true;  // the filter would update here: the next frame (with image) will
         ++stats_.frames_held;
         continue;
       }
-      MirrorAccepts(odometry->pose, true);
+      MirrorAccepts(reading->odometry.pose, true);
     }
+    reading->ground_truth.reset();
+    slam::Pose2 truth;
+    if (ground_truth_ && ground_truth_(frame_.stamp_ns, &truth)) reading->ground_truth = truth;
+    reading->without_image = !image;
+    reading->frames_without_image = frames_without_image_;
+    frames_without_image_ = 0;
+    slam::LaserScan* scan = &reading->scan;
     if (!image) {  // the filter skips this scan (proved by the mirror): no ranges needed
       *scan = slam::LaserScan{};
       scan->stamp_ns = frame_.stamp_ns;

@@ -9,11 +9,12 @@
 // the depth frame with DepthToScan and hands out the scan stamped at the frame.
 //
 // Frames the filter will not use (RbpfSlam::AddScan skips scans until the robot moved linear_update
-// or turned angular_update) are read without their image when RunMapping has passed the update
-// policy (SetUpdatePolicy) and the camera reports image-less reads' stamps: the source runs the
-// filter's own slam::UpdateGate over the scans it hands out and asks for frame k+1's image when the
+// or turned angular_update) are read without their image when the source was given the filter's
+// gate (RbpfSlam::GateFor) and the camera reports image-less reads' stamps: the source runs a copy
+// of that slam::UpdateGate over the scans it hands out and asks for frame k+1's image when the
 // motion extrapolated by one frame step (the larger of the last two) reaches a threshold. A frame
-// without image is handed out as a scan without ranges only when the mirror proves the filter will
+// without image is handed out as a scan without ranges (ScanReading::without_image) only when the
+// mirror proves the filter will
 // skip it; a frame the filter would use but whose image was not asked for is held back instead, and
 // the next frame (with image) takes its place: a filter update may come one frame late, never lost.
 #pragma once
@@ -36,23 +37,26 @@
 
 namespace testbed::hal {
 
+/// One scan of a ScanSource and what the source knows at its stamp.
+struct ScanReading {
+  slam::LaserScan scan;
+  slam::OdometryReading odometry;  ///< the odometry at scan.stamp_ns
+  /// The true base pose at scan.stamp_ns (world frame), when the backend knows it (simulation,
+  /// its recordings, a CARMEN log given a ground truth); evaluation only, never the filter's.
+  std::optional<slam::Pose2> ground_truth;
+  /// Read without its image, so without ranges: the source proved the filter skips it.
+  bool without_image = false;
+  /// Frames read without their image on the way to this reading, itself included.
+  int frames_without_image = 0;
+};
+
 /// A stream of scans, each with the odometry at its stamp.
 class ScanSource {
  public:
   virtual ~ScanSource() = default;
-  /// kOk with the next scan; kEndOfStream when the stream ended; kError (LastError() says why).
-  virtual ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) = 0;
+  /// kOk with the next reading; kEndOfStream when the stream ended; kError (LastError() says why).
+  virtual ReadStatus Next(ScanReading* reading) = 0;
   virtual std::string LastError() const = 0;
-  /// The true base pose at `stamp_ns` when the backend knows it (simulation, its recordings).
-  virtual bool GroundTruthAt(std::int64_t /*stamp_ns*/, slam::Pose2* /*pose*/) const {
-    return false;
-  }
-  /// RunMapping passes the filter's options before the first Next: a source may then hand out
-  /// scans the filter provably skips without ranges (their images never produced). Default:
-  /// ignored.
-  virtual void SetUpdatePolicy(const slam::RbpfOptions& /*options*/) {}
-  /// Frames read without producing their image (SetUpdatePolicy).
-  virtual std::int64_t ImagesSkipped() const { return 0; }
 };
 
 /// The true pose at a stamp, or false (a backend's ground truth, for DeviceScanSource).
@@ -61,15 +65,14 @@ using GroundTruthFn = std::function<bool(std::int64_t stamp_ns, slam::Pose2* pos
 class DeviceScanSource : public ScanSource {
  public:
   /// The devices must outlive the source; `gyro` may be null (no gyro). The converter is built for
-  /// the camera's Intrinsics().
+  /// the camera's Intrinsics(). `filter_gate`: the filter's update gate (RbpfSlam::GateFor its
+  /// options), to read the frames it will skip without their images; none: every image is read.
   DeviceScanSource(DepthCamera* camera, Base* base, Gyro* gyro, const RobotGeometry& geometry,
                    const DepthToScanOptions& scan, const OdometryOptions& odometry,
+                   std::optional<slam::UpdateGate> filter_gate = std::nullopt,
                    GroundTruthFn ground_truth = nullptr);
-  ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) override;
+  ReadStatus Next(ScanReading* reading) override;
   std::string LastError() const override { return error_; }
-  bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const override;
-  void SetUpdatePolicy(const slam::RbpfOptions& options) override;
-  std::int64_t ImagesSkipped() const override { return stats_.images_skipped; }
 
   struct Stats {
     std::int64_t frames = 0;                   ///< depth frames read
@@ -86,7 +89,7 @@ class DeviceScanSource : public ScanSource {
  private:
   // RbpfSlam::AddScan's update policy (the same slam::UpdateGate) over the scans handed out.
   struct UpdateMirror {
-    bool enabled = false;        // SetUpdatePolicy with distances (not update_every_scan)
+    bool enabled = false;        // a filter gate with distances (not every scan)
     bool camera_stamps = false;  // the camera reports image-less reads' stamps (LastStampNs)
     slam::UpdateGate gate{0.0, 0.0, true};  // its last() is the last scan handed out
     // |step| to the last two scans handed out, newest first: frame and encoder rates beat (30 vs
@@ -110,6 +113,7 @@ class DeviceScanSource : public ScanSource {
   GroundTruthFn ground_truth_;
   DepthFrame frame_;
   UpdateMirror mirror_;
+  int frames_without_image_ = 0;  // since the last reading handed out
   std::vector<WheelEncoderSample> encoders_;
   std::vector<GyroSample> gyros_;
   Stats stats_;
@@ -150,8 +154,8 @@ struct MappingResult {
   /// s of sensor time: the sum of the plausible steps between scan stamps (first to last scan
   /// when every stamp is plausible).
   double sensor_seconds = 0.0;
-  std::int64_t images_skipped = 0;  ///< frames read without image (ScanSource::ImagesSkipped)
-  std::vector<double> update_ms;    ///< wall ms of every filter update
+  std::int64_t images_skipped = 0;          ///< frames read without image (ScanReading)
+  std::vector<double> update_ms;            ///< wall ms of every filter update
   std::vector<slam::UpdateReport> updates;  ///< the filter's report of every update but the first
   bool stopped = false;     ///< ended by should_stop or the duration, not the stream's end
   long stamps_dropped = 0;  ///< scans dropped for an implausible stamp (MappingOptions::bad_stamps)

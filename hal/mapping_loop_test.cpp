@@ -23,10 +23,11 @@ class ScriptedSource : public ScanSource {
  public:
   ScriptedSource(int scans, int fail_at, bool truth_everywhere)
       : scans_(scans), fail_at_(fail_at), truth_everywhere_(truth_everywhere) {}
-  ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) override {
+  ReadStatus Next(ScanReading* reading) override {
     if (next_ == fail_at_) return ReadStatus::kError;
     if (next_ >= scans_) return ReadStatus::kEndOfStream;
     const double x = 0.1 * next_;
+    slam::LaserScan* scan = &reading->scan;
     scan->stamp_ns = next_ * 100000000LL;
     scan->angle_min = -0.5;
     scan->angle_increment = 1.0 / 59;
@@ -39,16 +40,14 @@ class ScriptedSource : public ScanSource {
       const double b = x * std::cos(a);
       scan->ranges[i] = static_cast<float>(-b + std::sqrt(b * b - (x * x - 9.0)));
     }
-    *odometry = {scan->stamp_ns, {x, 0.0, 0.0}};
+    reading->odometry = {scan->stamp_ns, {x, 0.0, 0.0}};
+    reading->ground_truth.reset();
+    if (truth_everywhere_ || scan->stamp_ns != 300000000LL)
+      reading->ground_truth = slam::Pose2{scan->stamp_ns * 1e-9, 0.0, 0.0};
     ++next_;
     return ReadStatus::kOk;
   }
   std::string LastError() const override { return "scripted failure"; }
-  bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const override {
-    if (!truth_everywhere_ && stamp_ns == 300000000LL) return false;
-    *pose = {stamp_ns * 1e-9, 0.0, 0.0};
-    return true;
-  }
 
  private:
   int scans_, fail_at_;
@@ -121,18 +120,15 @@ class AlteredSource : public ScanSource {
  public:
   AlteredSource(int scans, int index, std::int64_t stamp_ns, double odometry_x = 0.0)
       : inner_(scans, -1, true), index_(index), stamp_ns_(stamp_ns), odometry_x_(odometry_x) {}
-  ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) override {
-    const ReadStatus s = inner_.Next(scan, odometry);
+  ReadStatus Next(ScanReading* reading) override {
+    const ReadStatus s = inner_.Next(reading);
     if (s == ReadStatus::kOk && read_++ == index_) {
-      if (stamp_ns_ >= 0) scan->stamp_ns = odometry->stamp_ns = stamp_ns_;
-      if (odometry_x_ != 0.0) odometry->pose.x = odometry_x_;
+      if (stamp_ns_ >= 0) reading->scan.stamp_ns = reading->odometry.stamp_ns = stamp_ns_;
+      if (odometry_x_ != 0.0) reading->odometry.pose.x = odometry_x_;
     }
     return s;
   }
   std::string LastError() const override { return inner_.LastError(); }
-  bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const override {
-    return inner_.GroundTruthAt(stamp_ns, pose);
-  }
 
  private:
   ScriptedSource inner_;
@@ -183,22 +179,15 @@ TEST(MappingLoop, ImplausibleStampsCanBeKeptInTheStreamsOrder) {
   EXPECT_NEAR(r.sensor_seconds, 0.2 + 0.3 + 0.1 + 0.1 + 0.1, 1e-12);
 }
 
-// A source that blocks until released: in Next before its scan `block_at` (a device that hangs),
-// or, with `in_update`, in GroundTruthAt of that scan, which RunMapping calls while it holds the
-// filter (an update that hangs).
-class BlockingSource : public ScanSource {
+// Blocks its caller in Block() until Release(): a device read (in a source's Next) or an update
+// (in the progress callback, which RunMapping calls while it holds the filter) that hangs.
+class Hang {
  public:
-  BlockingSource(int scans, int block_at, bool in_update)
-      : inner_(scans, -1, true), block_at_(block_at), in_update_(in_update) {}
-  ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) override {
-    if (!in_update_ && read_ == block_at_) Block();
-    ++read_;
-    return inner_.Next(scan, odometry);
-  }
-  std::string LastError() const override { return inner_.LastError(); }
-  bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const override {
-    if (in_update_ && read_ == block_at_ + 1) Block();
-    return inner_.GroundTruthAt(stamp_ns, pose);
+  void Block() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    blocked_ = true;
+    changed_.notify_all();
+    changed_.wait(lock, [this] { return released_; });
   }
   void WaitUntilBlocked() {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -211,25 +200,33 @@ class BlockingSource : public ScanSource {
   }
 
  private:
-  void Block() const {
-    std::unique_lock<std::mutex> lock(mutex_);
-    blocked_ = true;
-    changed_.notify_all();
-    changed_.wait(lock, [this] { return released_; });
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  bool blocked_ = false, released_ = false;
+};
+
+// ScriptedSource whose Next hangs before scan `block_at` (0-based).
+class BlockingSource : public ScanSource {
+ public:
+  BlockingSource(int scans, int block_at, Hang* hang)
+      : inner_(scans, -1, true), block_at_(block_at), hang_(hang) {}
+  ReadStatus Next(ScanReading* reading) override {
+    if (read_++ == block_at_) hang_->Block();
+    return inner_.Next(reading);
   }
+  std::string LastError() const override { return inner_.LastError(); }
+
+ private:
   ScriptedSource inner_;
   int block_at_, read_ = 0;
-  bool in_update_;
-  mutable std::mutex mutex_;
-  mutable std::condition_variable changed_;
-  mutable bool blocked_ = false;
-  bool released_ = false;
+  Hang* hang_;
 };
 
 // While the source hangs, another thread reads the run exactly as far as it got (not a stale
 // snapshot: the interval is an hour), and the run then goes on to the end undisturbed.
 TEST(MappingLoop, AnotherThreadReadsWhatWasMappedWhileTheSourceHangs) {
-  BlockingSource source(8, 5, false);
+  Hang hang;
+  BlockingSource source(8, 5, &hang);
   LiveMapping live(3600.0);
   MappingOptions options;
   options.live = &live;
@@ -239,7 +236,7 @@ TEST(MappingLoop, AnotherThreadReadsWhatWasMappedWhileTheSourceHangs) {
   std::string error;
   bool ok = false;
   std::thread run([&] { ok = RunMapping(&source, Options(), options, nullptr, &r, &error); });
-  source.WaitUntilBlocked();
+  hang.WaitUntilBlocked();
   ASSERT_TRUE(live.Read(std::chrono::seconds(10), &partial, &from_snapshot));
   EXPECT_FALSE(from_snapshot);
   EXPECT_EQ(partial.scans_read, 5);
@@ -247,7 +244,7 @@ TEST(MappingLoop, AnotherThreadReadsWhatWasMappedWhileTheSourceHangs) {
   EXPECT_EQ(partial.odometry.size(), 5u);
   EXPECT_EQ(partial.ground_truth.size(), 5u);
   EXPECT_GT(partial.map.width, 0);
-  source.Release();
+  hang.Release();
   run.join();
   ASSERT_TRUE(ok) << error;
   EXPECT_EQ(r.trajectory.size(), 8u);
@@ -263,23 +260,27 @@ TEST(MappingLoop, AnotherThreadReadsWhatWasMappedWhileTheSourceHangs) {
 }
 
 // While an update hangs (holding the filter), a reader gets the snapshot: with an interval of 0 s
-// the one after the scan before.
+// the one after the last update that ended.
 TEST(MappingLoop, AnotherThreadReadsTheLastSnapshotWhileAnUpdateHangs) {
-  BlockingSource source(8, 5, true);
+  Hang hang;
+  ScriptedSource source(8, -1, true);
   LiveMapping live(0.0);
   MappingOptions options;
   options.live = &live;
+  options.progress = [&hang](long read, int, double) {
+    if (read == 6) hang.Block();  // after scan 6's update and snapshot, holding the filter
+  };
   MappingResult partial, r;
   bool from_snapshot = false;
   std::string error;
   std::thread run([&] { RunMapping(&source, Options(), options, nullptr, &r, &error); });
-  source.WaitUntilBlocked();
+  hang.WaitUntilBlocked();
   ASSERT_TRUE(live.Read(std::chrono::milliseconds(50), &partial, &from_snapshot));
   EXPECT_TRUE(from_snapshot);
-  EXPECT_EQ(partial.scans_read, 5);
-  EXPECT_EQ(partial.trajectory.size(), 5u);
+  EXPECT_EQ(partial.scans_read, 6);
+  EXPECT_EQ(partial.trajectory.size(), 6u);
   EXPECT_GT(partial.map.width, 0);
-  source.Release();
+  hang.Release();
   run.join();
   EXPECT_EQ(r.trajectory.size(), 8u);
 }
@@ -383,7 +384,7 @@ GatedRun MapWall(bool reports_stamps, const slam::RbpfOptions& slam_options) {
   WallCamera camera(240, reports_stamps);  // 8 s
   ScriptedBase base(geometry.wheels);
   DeviceScanSource source(&camera, &base, nullptr, geometry, DepthToScanOptions{},
-                          OdometryOptions{});
+                          OdometryOptions{}, slam::RbpfSlam::GateFor(slam_options));
   GatedRun run;
   std::string error;
   EXPECT_TRUE(RunMapping(&source, slam_options, MappingOptions{}, nullptr, &run.result, &error))

@@ -212,7 +212,7 @@ std::unique_ptr<CarmenScanSource> CarmenScanSource::Open(const std::string& path
   return s;
 }
 
-ReadStatus CarmenScanSource::Next(slam::LaserScan* scan, slam::OdometryReading* odometry) {
+ReadStatus CarmenScanSource::Next(ScanReading* reading) {
   CarmenScan message;
   const ReadStatus status = stream_->Next(&message);
   if (status == ReadStatus::kError) error_ = stream_->error();
@@ -223,9 +223,18 @@ ReadStatus CarmenScanSource::Next(slam::LaserScan* scan, slam::OdometryReading* 
   }
   if (status != ReadStatus::kOk) return status;
   ++scans_read_;
-  *scan = std::move(message.scan);
-  *odometry = message.odometry;
+  reading->scan = std::move(message.scan);
+  reading->odometry = message.odometry;
+  reading->ground_truth.reset();
+  slam::Pose2 truth;
+  if (GroundTruthAt(reading->scan.stamp_ns, &truth)) reading->ground_truth = truth;
+  reading->without_image = false;
+  reading->frames_without_image = 0;
   return ReadStatus::kOk;
+}
+
+bool CarmenScanSource::GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const {
+  return InterpolatePose(ground_truth_, stamp_ns, 0, pose);
 }
 
 void CarmenScanSource::SetGroundTruth(std::vector<slam::StampedPose> poses) {
@@ -234,10 +243,6 @@ void CarmenScanSource::SetGroundTruth(std::vector<slam::StampedPose> poses) {
                      return a.stamp_ns < b.stamp_ns;
                    });
   ground_truth_ = std::move(poses);
-}
-
-bool CarmenScanSource::GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const {
-  return InterpolatePose(ground_truth_, stamp_ns, 0, pose);
 }
 
 }  // namespace testbed::hal

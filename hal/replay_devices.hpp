@@ -65,13 +65,14 @@ class CarmenScanSource : public ScanSource {
   static std::unique_ptr<CarmenScanSource> Open(const std::string& path,
                                                 const CarmenReadOptions& options,
                                                 std::string* error);
-  ReadStatus Next(slam::LaserScan* scan, slam::OdometryReading* odometry) override;
+  ReadStatus Next(ScanReading* reading) override;
   std::string LastError() const override { return error_; }
-  bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const override;
 
   /// Ground truth for the log (e.g. the groundtruth.txt `testbed corrupt` writes), matched by stamp
   /// (logs are not always in stamp order: the poses are sorted here).
   void SetGroundTruth(std::vector<slam::StampedPose> poses);
+  /// The given ground truth at `stamp_ns` (exact stamps only); false when there is none.
+  bool GroundTruthAt(std::int64_t stamp_ns, slam::Pose2* pose) const;
   const CarmenStream& stream() const { return *stream_; }
   std::size_t scans_read() const { return scans_read_; }
 

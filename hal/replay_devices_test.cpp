@@ -133,17 +133,19 @@ TEST(RecordingReplay, ScanSourceOverReplayedDevicesMatchesTheRecordedStreams) {
   DepthToScanOptions scan_options;
   scan_options.mode = ScanMode::kRow;
   scan_options.beams = 16;
-  DeviceScanSource source(&replay->camera(), &replay->base(), &replay->gyro(), h.geometry,
-                          scan_options, OdometryOptions{}, [&](std::int64_t t, slam::Pose2* p) {
-                            return replay->GroundTruthAt(t, p);
-                          });
+  DeviceScanSource source(
+      &replay->camera(), &replay->base(), &replay->gyro(), h.geometry, scan_options,
+      OdometryOptions{}, std::nullopt,
+      [&](std::int64_t t, slam::Pose2* p) { return replay->GroundTruthAt(t, p); });
   const DepthToScan direct(scan_options, h.geometry.camera, h.intrinsics);
   WheelOdometry odometry(h.geometry.wheels, OdometryOptions{});
   std::size_t e = 0, g = 0;
   for (const DepthFrame& f : s.frames) {
-    slam::LaserScan scan, expected;
-    slam::OdometryReading odom;
-    ASSERT_EQ(source.Next(&scan, &odom), ReadStatus::kOk) << source.LastError();
+    slam::LaserScan expected;
+    ScanReading reading;
+    ASSERT_EQ(source.Next(&reading), ReadStatus::kOk) << source.LastError();
+    const slam::LaserScan& scan = reading.scan;
+    const slam::OdometryReading& odom = reading.odometry;
     ASSERT_TRUE(direct.Convert(f, &expected, &error));
     EXPECT_EQ(scan.stamp_ns, f.stamp_ns);
     for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
@@ -157,12 +159,13 @@ TEST(RecordingReplay, ScanSourceOverReplayedDevicesMatchesTheRecordedStreams) {
     EXPECT_EQ(odom.pose.x, odometry.Latest().pose.x);
     EXPECT_EQ(odom.stamp_ns, f.stamp_ns);
     slam::Pose2 truth;
-    EXPECT_TRUE(source.GroundTruthAt(f.stamp_ns, &truth));
+    ASSERT_TRUE(reading.ground_truth);
+    ASSERT_TRUE(replay->GroundTruthAt(f.stamp_ns, &truth));
+    EXPECT_EQ(reading.ground_truth->x, truth.x);
   }
   EXPECT_GT(source.odometry().Latest().pose.x, 0.05);  // it moved: the ticks were replayed
-  slam::LaserScan scan;
-  slam::OdometryReading odom;
-  EXPECT_EQ(source.Next(&scan, &odom), ReadStatus::kEndOfStream);
+  ScanReading end;
+  EXPECT_EQ(source.Next(&end), ReadStatus::kEndOfStream);
   std::remove(path.c_str());
 }
 

@@ -79,9 +79,9 @@ class LiveSession {
   }
   LiveSession(const LiveSession&) = delete;
   LiveSession& operator=(const LiveSession&) = delete;
-  ReadStatus Next(ScanSource* source, slam::LaserScan* scan, slam::OdometryReading* odometry) {
+  ReadStatus Next(ScanSource* source, ScanReading* reading) {
     if (live_) live_->BeginWait();
-    const ReadStatus status = source->Next(scan, odometry);
+    const ReadStatus status = source->Next(reading);
     if (live_) live_->EndWait();
     return status;
   }
@@ -95,18 +95,19 @@ class LiveSession {
 
 // One scan into the filter, its figures into `result`. False with `*error` when the filter throws
 // (what was mapped before is kept) or the source's update mirror fell out of step.
-bool MapScan(const slam::LaserScan& scan, const slam::OdometryReading& odometry, double sensor_s,
-             ScanSource* source, slam::RbpfSlam* slam, MappingResult* result, std::string* error) {
+bool MapScan(const ScanReading& reading, double sensor_s, slam::RbpfSlam* slam,
+             MappingResult* result, std::string* error) {
+  const slam::LaserScan& scan = reading.scan;
   const SteadyClock::time_point t0 = SteadyClock::now();
   bool updated = false;
   try {
-    updated = slam->AddScan(scan, odometry);
+    updated = slam->AddScan(scan, reading.odometry);
   } catch (const std::exception& e) {
     *error = "SLAM failed at scan " + std::to_string(result->scans_read) +
              " (t = " + std::to_string(sensor_s) + " s): " + e.what();
     return false;
   }
-  if (updated && scan.ranges.empty() && source->ImagesSkipped() > 0) {
+  if (updated && reading.without_image) {
     *error =
         "mapping loop: the filter used a frame read without its image (update policy mirror out "
         "of step with RbpfSlam::AddScan)";
@@ -115,10 +116,8 @@ bool MapScan(const slam::LaserScan& scan, const slam::OdometryReading& odometry,
   if (!updated) return true;
   result->update_ms.push_back(1e3 * Seconds(SteadyClock::now() - t0));
   if (slam->ProcessedScans() > 1) result->updates.push_back(slam->LastUpdate());
-  result->odometry.push_back({scan.stamp_ns, odometry.pose});
-  slam::Pose2 truth;
-  if (source->GroundTruthAt(scan.stamp_ns, &truth))
-    result->ground_truth.push_back({scan.stamp_ns, truth});
+  result->odometry.push_back({scan.stamp_ns, reading.odometry.pose});
+  if (reading.ground_truth) result->ground_truth.push_back({scan.stamp_ns, *reading.ground_truth});
   return true;
 }
 
@@ -128,21 +127,21 @@ bool MapScans(ScanSource* source, const MappingOptions& options,
               const std::function<bool()>& should_stop, slam::RbpfSlam* slam, LiveSession* live,
               MappingResult* result, std::string* error) {
   StampCheck stamps(options);
-  slam::LaserScan scan;
-  slam::OdometryReading odometry;
+  ScanReading reading;
   for (;;) {
     if (should_stop && should_stop()) {
       result->stopped = true;
       return true;
     }
-    const ReadStatus status = live->Next(source, &scan, &odometry);
+    const ReadStatus status = live->Next(source, &reading);
     if (status == ReadStatus::kEndOfStream) return true;
     if (status == ReadStatus::kError) {
       *error = source->LastError();
       return false;
     }
+    result->images_skipped += reading.frames_without_image;
     const long number = result->scans_read + result->stamps_dropped + 1;
-    const StampCheck::Verdict verdict = stamps.Check(scan.stamp_ns, number, result, error);
+    const StampCheck::Verdict verdict = stamps.Check(reading.scan.stamp_ns, number, result, error);
     if (verdict == StampCheck::kStop) return false;
     if (verdict == StampCheck::kDrop) continue;
     const double sensor_s = stamps.sensor_seconds();
@@ -151,7 +150,7 @@ bool MapScans(ScanSource* source, const MappingOptions& options,
       return true;
     }
     ++result->scans_read;
-    if (!MapScan(scan, odometry, sensor_s, source, slam, result, error)) return false;
+    if (!MapScan(reading, sensor_s, slam, result, error)) return false;
     live->AfterUpdate();
     result->sensor_seconds = sensor_s;
     if (options.progress) options.progress(result->scans_read, slam->ProcessedScans(), sensor_s);
@@ -177,11 +176,9 @@ bool RunMapping(ScanSource* source, const slam::RbpfOptions& slam_options,
   bool ok = true;
   try {
     slam::RbpfSlam slam(slam_options, options.seed, options.threads);
-    source->SetUpdatePolicy(slam_options);
     LiveSession live(options.live, &slam, result);
     ok = MapScans(source, options, should_stop, &slam, &live, result, error);
     CompleteMappingResult(slam, result);
-    result->images_skipped = source->ImagesSkipped();
   } catch (const std::exception& e) {
     *error = std::string("SLAM failed: ") + e.what();
     ok = false;

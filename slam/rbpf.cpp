@@ -74,7 +74,7 @@ struct RbpfSlam::Impl {
       : options(Validated(o)),
         seed(s),
         pool(threads),
-        gate(o.linear_update, o.angular_update, o.update_every_scan),
+        gate(GateFor(o)),
         motion(NoiseFrom(o)),
         matcher(MatcherFrom(o)),
         prepare{o.max_range, o.max_usable_range, o.no_return_range, o.match_beams,
@@ -368,6 +368,10 @@ bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
 
 bool RbpfSlam::WouldUpdate(const Pose2& odometry) const {
   return impl_->gate.WouldAccept(odometry);
+}
+
+UpdateGate RbpfSlam::GateFor(const RbpfOptions& o) {
+  return UpdateGate(o.linear_update, o.angular_update, o.update_every_scan);
 }
 
 Pose2 RbpfSlam::Impl::WeightedMean() const {

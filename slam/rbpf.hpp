@@ -17,6 +17,7 @@
 #include "slam/pose2.hpp"
 #include "slam/rbpf_options.hpp"
 #include "slam/sensor_data.hpp"
+#include "slam/update_gate.hpp"
 
 namespace testbed::slam {
 
@@ -75,6 +76,9 @@ class RbpfSlam {
   /// Whether AddScan would process a scan with odometry pose `odometry` now (slam::UpdateGate):
   /// a caller may skip producing the ranges of the scans it would not.
   bool WouldUpdate(const Pose2& odometry) const;
+  /// The update gate AddScan applies under `options`, before the first scan: a copy fed the same
+  /// odometry tells in advance which scans the filter will process (hal::DeviceScanSource).
+  static UpdateGate GateFor(const RbpfOptions& options);
 
   /// Eq. (20): the weighted mean of the particles' current poses (map frame).
   Pose2 Estimate() const;

@@ -47,6 +47,7 @@ class UpdateGate {
     return !started_ || Reached(travelled_ + linear, turned_ + angular);
   }
 
+  bool every_scan() const { return every_scan_; }
   bool started() const { return started_; }
   const Pose2& last() const { return last_; }      ///< odometry of the last scan recorded
   double travelled() const { return travelled_; }  ///< metres since the last processed scan

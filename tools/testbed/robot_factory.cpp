@@ -453,7 +453,8 @@ std::unique_ptr<Robot> MakeRobot(const hal::RobotConfig& c, std::string* error) 
     return nullptr;
   }
   r->device_source = std::make_unique<hal::DeviceScanSource>(
-      r->camera_, r->base_, r->gyro_, r->geometry_, c.scan, c.odometry, r->ground_truth_);
+      r->camera_, r->base_, r->gyro_, r->geometry_, c.scan, c.odometry,
+      slam::RbpfSlam::GateFor(c.slam), r->ground_truth_);
   r->source_ = r->device_source.get();
   return r;
 }
