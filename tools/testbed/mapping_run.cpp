@@ -11,8 +11,8 @@
 #include <string>
 
 #include "hal/output_set.hpp"
-#include "hal/try_lock.hpp"
 #include "hal/text_number.hpp"
+#include "hal/try_lock.hpp"
 #include "slam/random.hpp"
 #include "tools/testbed/robot_factory.hpp"
 #include "tools/testbed/run_outputs.hpp"
@@ -196,7 +196,8 @@ void WriteAfterHang(const MappingRunRequest& request, double stalled_s, int sign
                     hal::LiveMapping* live, hal::OutputSet* outputs, WatchdogShared* shared) {
   const std::string tag = "testbed " + request.command + ": ";
   std::unique_lock<std::mutex> lock(shared->mutex, std::defer_lock);
-  if (!hal::TryLockFor(&lock, std::chrono::seconds(2))) return;  // the run is writing its own outputs
+  if (!hal::TryLockFor(&lock, std::chrono::seconds(2)))
+    return;  // the run is writing its own outputs
   hal::MappingResult partial;
   bool from_snapshot = false;
   const bool mapped = live->Read(std::chrono::seconds(1), &partial, &from_snapshot);
@@ -227,6 +228,52 @@ void WriteAfterHang(const MappingRunRequest& request, double stalled_s, int sign
   std::fprintf(stderr, "%s%s -> %s\n", tag.c_str(), f.error.c_str(), request.out.c_str());
 }
 
+// Builds the robot and tells the watchdog its description and the memory before the filter;
+// null (after printing why) when it cannot be built.
+std::unique_ptr<Robot> BuildRobot(const MappingRunRequest& request, WatchdogShared* shared) {
+  const std::string tag = "testbed " + request.command + ": ";
+  std::string error;
+  std::unique_ptr<Robot> robot = MakeRobot(request.config, &error);
+  if (!robot) {
+    std::fprintf(stderr, "%s%s\n", tag.c_str(), error.c_str());
+    return nullptr;
+  }
+  {
+    std::lock_guard<std::mutex> guard(shared->mutex);
+    shared->backend = robot->Description();
+    shared->baseline_mb = PeakResidentMegabytes();  // before the filter exists
+  }
+  std::fprintf(stderr, "%s%s\n", tag.c_str(), robot->Description().c_str());
+  for (const std::string& note : robot->Notes())
+    std::fprintf(stderr, "%snote: %s\n", tag.c_str(), note.c_str());
+  return robot;
+}
+
+// How the run ended, in `f`, with the error and the warnings about dropped or kept scans.
+void RecordTheEnd(const std::string& tag, const hal::MappingResult& result,
+                  const hal::MappingOptions& options, bool interrupted, MappingRunFigures* f) {
+  f->ended = !f->ok           ? "error"
+             : interrupted    ? "interrupted"
+             : result.stopped ? "duration"
+                              : "end of stream";
+  if (!f->ok) std::fprintf(stderr, "%s%s\n", tag.c_str(), f->error.c_str());
+  f->scans_read = result.scans_read;
+  f->sensor_seconds = result.sensor_seconds;
+  if (result.stamps_dropped > 0)
+    std::fprintf(stderr, "%swarning: %ld scans dropped for an implausible stamp\n", tag.c_str(),
+                 result.stamps_dropped);
+  if (result.stamps_out_of_order > 0)
+    std::fprintf(stderr,
+                 "%swarning: %ld scans stamped at or before the scan before them, or more than "
+                 "%.0f s after it: mapped in the stream's order (--bad-stamps keep)\n",
+                 tag.c_str(), result.stamps_out_of_order, options.max_stamp_gap_s);
+  if (result.map.width <= 0)
+    std::fprintf(stderr,
+                 "%snote: nothing was mapped (no scan had a return); map.pgm is one "
+                 "unknown cell\n",
+                 tag.c_str());
+}
+
 }  // namespace
 
 int RunMappingAndWrite(const MappingRunRequest& request,
@@ -249,21 +296,10 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   StopWatcher stop(request.watchdog_s, [&](double stalled_s, int signal) {
     WriteAfterHang(request, stalled_s, signal, &live, outputs.get(), &shared);
   });
-  std::unique_ptr<Robot> robot = MakeRobot(request.config, &error);
-  if (!robot) {
-    std::fprintf(stderr, "%s%s\n", tag.c_str(), error.c_str());
-    return 1;
-  }
-  const std::string backend = robot->Description();
-  const double baseline_mb = PeakResidentMegabytes();  // before the filter exists
-  {
-    std::lock_guard<std::mutex> guard(shared.mutex);
-    shared.backend = backend;
-    shared.baseline_mb = baseline_mb;
-  }
-  std::fprintf(stderr, "%s%s\n", tag.c_str(), backend.c_str());
-  for (const std::string& note : robot->Notes())
-    std::fprintf(stderr, "%snote: %s\n", tag.c_str(), note.c_str());
+  std::unique_ptr<Robot> robot = BuildRobot(request, &shared);
+  if (!robot) return 1;
+  const std::string backend = shared.backend;
+  const double baseline_mb = shared.baseline_mb;
 
   Progress progress(request.command, request.expected_sensor_s);
   hal::MappingOptions options = request.options;
@@ -283,29 +319,10 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   stop.Disarm();  // no device read or update from here on
   progress.Finish();
   const bool interrupted = stop.stop_requested();
-  f.ended = !f.ok            ? "error"
-            : interrupted    ? "interrupted"
-            : result.stopped ? "duration"
-                             : "end of stream";
-  if (!f.ok) std::fprintf(stderr, "%s%s\n", tag.c_str(), f.error.c_str());
-  f.scans_read = result.scans_read;
-  f.sensor_seconds = result.sensor_seconds;
-  if (result.stamps_dropped > 0)
-    std::fprintf(stderr, "%swarning: %ld scans dropped for an implausible stamp\n", tag.c_str(),
-                 result.stamps_dropped);
-  if (result.stamps_out_of_order > 0)
-    std::fprintf(stderr,
-                 "%swarning: %ld scans stamped at or before the scan before them, or more than "
-                 "%.0f s after it: mapped in the stream's order (--bad-stamps keep)\n",
-                 tag.c_str(), result.stamps_out_of_order, options.max_stamp_gap_s);
+  RecordTheEnd(tag, result, options, interrupted, &f);
 
   slam::ProbabilityGrid truth_grid;
   ScoreRun(robot.get(), request, result, &f, &truth_grid);
-  if (result.map.width <= 0)
-    std::fprintf(stderr,
-                 "%snote: nothing was mapped (no scan had a return); map.pgm is one "
-                 "unknown cell\n",
-                 tag.c_str());
   f.wall_seconds = Seconds(Clock::now() - start);
   f.real_time_factor = f.wall_seconds > 0 ? result.sensor_seconds / f.wall_seconds : 0.0;
   const std::string devices = robot->Summary();
