@@ -18,6 +18,7 @@ target_sources(testbed_hal PRIVATE
   pose_interpolation.cpp
   replay_devices.cpp
   robot_config.cpp
+  robot_config_rules.cpp
 )
 testbed_add_test(hal_core_tests
   SOURCES depth_to_scan_test.cpp odometry_test.cpp recording_test.cpp

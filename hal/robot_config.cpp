@@ -11,15 +11,13 @@
 
 #include "hal/file_paths.hpp"
 #include "hal/options_text.hpp"
+#include "hal/robot_config_rules.hpp"
 #include "hal/text_number.hpp"
 
 namespace testbed::hal {
 namespace {
 
-bool Fail(const ConfigEntry& e, const std::string& what, std::string* error) {
-  *error = e.Where() + ": " + what;
-  return false;
-}
+using rules::Fail;
 
 bool ReadDouble(const ConfigEntry& e, double* out, std::string* error) {
   if (!ParseFiniteDouble(e.value, out))
@@ -74,27 +72,6 @@ bool Flatten(const YAML::Node& node, const std::string& prefix, const std::strin
     } else {
       return Fail(e, "has no value", error);
     }
-  }
-  return true;
-}
-
-// The gyro goes with the device that carries it: the simulated one with the simulated world (its
-// camera), the Kobuki's with a Kobuki base. Neither it nor 'none' takes options (the simulated
-// gyro's are under sim.gyro, the replayed one is in the recording), so a key under gyro: would be
-// ignored: an error instead.
-bool CheckGyroCombination(const RobotConfig& c, std::string* error) {
-  const Backend gyro = c.gyro.backend;
-  if (gyro == Backend::kSim && c.camera.backend != Backend::kSim)
-    return Fail(c.gyro.backend_entry,
-                "the simulated gyro turns with the simulated world: it needs camera backend 'sim'",
-                error);
-  if (gyro == Backend::kKobuki && c.base.backend != Backend::kKobuki)
-    return Fail(c.gyro.backend_entry, "the Kobuki gyro comes with a kobuki base", error);
-  if (!c.gyro.entries.empty() && gyro != Backend::kReplay) {
-    const char* why = gyro == Backend::kSim      ? "the simulated gyro is set under sim.gyro"
-                      : gyro == Backend::kKobuki ? "the Kobuki gyro has no options"
-                                                 : "no gyro has no options";
-    return Fail(c.gyro.entries.front(), std::string("unknown key: ") + why, error);
   }
   return true;
 }
@@ -199,21 +176,112 @@ std::map<std::string, Setter> TypedSetters(RobotConfig* c, std::set<std::string>
   return s;
 }
 
-// The entry of `key` if the file or an override gave it (for the line of a validation error).
-const ConfigEntry* Find(const std::vector<ConfigEntry>& entries, const std::string& key) {
-  for (const ConfigEntry& e : entries)
-    if (e.key == key) return &e;
-  return nullptr;
+// `--set section.key=value` overrides on top of the file's entries (a key without a section is a
+// slam key); sim.* keys go into the simulation's node, creating sections on the way.
+bool ApplyOverrides(const std::vector<std::string>& overrides, RobotConfig* config,
+                    std::vector<ConfigEntry>* entries, std::string* error) {
+  RobotConfig& c = *config;
+  const std::string& path = c.path;
+  std::set<std::string> override_keys;
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      *error = "--set " + o + ": expected KEY=VALUE";
+      return false;
+    }
+    std::string key = o.substr(0, eq);
+    if (key.find('.') == std::string::npos) key = "slam." + key;
+    if (!override_keys.insert(key).second) {
+      *error = "--set " + o + ": key '" + key + "' given twice";
+      return false;
+    }
+    ConfigEntry e{key, o.substr(eq + 1), "--set", 0, ""};
+    if (key.rfind("sim.", 0) == 0) {
+      // Into the simulation's node, creating sections on the way.
+      if (!c.has_sim) {
+        c.has_sim = true;
+        c.sim = YAML::Node(YAML::NodeType::Map);
+        c.sim_base_dir = ParentDirectory(path);
+      }
+      std::vector<std::string> parts;
+      for (size_t start = 4, dot; start <= key.size(); start = dot + 1) {
+        dot = key.find('.', start);
+        if (dot == std::string::npos) dot = key.size();
+        parts.push_back(key.substr(start, dot - start));
+      }
+      YAML::Node node = c.sim;
+      for (size_t i = 0; i + 1 < parts.size(); ++i) {
+        if (!node[parts[i]] || !node[parts[i]].IsMap())
+          node[parts[i]] = YAML::Node(YAML::NodeType::Map);
+        node.reset(node[parts[i]]);
+      }
+      // Paths given on the command line are the user's: relative to the working directory.
+      const std::string& name = parts.back();
+      const bool path_key =
+          parts.size() == 1 && (name == "scene" || name == "scenario" || name == "profile");
+      node[name] = path_key && !e.value.empty()
+                       ? std::filesystem::absolute(e.value).lexically_normal().string()
+                       : e.value;
+      e.value = "<section>";
+      e.key = "sim";
+    }
+    bool replaced = false;
+    for (ConfigEntry& old : (*entries)) {
+      if (old.key == e.key) {
+        old = e;
+        replaced = true;
+      }
+    }
+    if (!replaced) entries->push_back(e);
+  }
+
+  return true;
 }
 
-// A validator's message starts with the offending field's name: point at its line when it was
-// given.
-bool ValidationError(const std::vector<ConfigEntry>& entries, const std::string& path,
-                     const std::string& section, const std::string& message, std::string* error) {
-  const std::string field = message.substr(0, message.find(' '));
-  if (const ConfigEntry* e = Find(entries, section + "." + field)) return Fail(*e, message, error);
-  *error = path + ": " + section + ": " + message;
-  return false;
+// Every entry into its field (typed setters, device sections, slam options); the keys of the
+// geometry given and the sections used, for the rules after.
+bool ApplyEntries(const std::vector<ConfigEntry>& entries, RobotConfig* config,
+                  std::set<std::string>* geometry_keys, std::set<std::string>* sections_used,
+                  std::string* error) {
+  RobotConfig& c = *config;
+  const auto setters = TypedSetters(&c, geometry_keys);
+  for (const ConfigEntry& e : entries) {
+    const std::string section = e.key.substr(0, e.key.find('.'));
+    const std::string rest = e.key.size() > section.size() ? e.key.substr(section.size() + 1) : "";
+    sections_used->insert(section);
+    if (const auto it = setters.find(e.key); it != setters.end()) {
+      if (!it->second(e, error)) return false;
+    } else if (section == "camera" || section == "base" || section == "gyro") {
+      DeviceConfig& d = section == "camera" ? c.camera : section == "base" ? c.base : c.gyro;
+      if (rest == "backend") {
+        if (!ParseBackend(e, section, &d.backend, error)) return false;
+        d.backend_entry = e;
+      } else if (!rest.empty()) {
+        d.entries.push_back(e);
+      } else {
+        return Fail(e, "expected a section with a 'backend' key", error);
+      }
+    } else if (e.key == "sim") {
+      // kept as c.sim
+    } else if (section == "slam" && !rest.empty()) {
+      std::string why;
+      if (!SetRbpfOption(rest, e.value, &c.slam, &why)) return Fail(e, why, error);
+    } else {
+      // A known section: name its keys (the setters' keys under "section."); else the sections.
+      std::string keys;
+      for (const auto& [key, setter] : setters) {
+        if (key.rfind(section + ".", 0) == 0)
+          keys += (keys.empty() ? "" : ", ") + key.substr(section.size() + 1);
+      }
+      return Fail(e,
+                  keys.empty() ? "unknown key (sections: name, geometry, camera, base, gyro, sim, "
+                                 "replay, scan, odometry, slam)"
+                               : "unknown key (keys of '" + section + "': " + keys + ")",
+                  error);
+    }
+  }
+
+  return true;
 }
 
 }  // namespace
@@ -270,163 +338,14 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
     c.has_sim = true;
     c.sim_base_dir = ParentDirectory(path);
   }
-  std::set<std::string> override_keys;
-  for (const std::string& o : overrides) {
-    const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) {
-      *error = "--set " + o + ": expected KEY=VALUE";
-      return false;
-    }
-    std::string key = o.substr(0, eq);
-    if (key.find('.') == std::string::npos) key = "slam." + key;
-    if (!override_keys.insert(key).second) {
-      *error = "--set " + o + ": key '" + key + "' given twice";
-      return false;
-    }
-    ConfigEntry e{key, o.substr(eq + 1), "--set", 0, ""};
-    if (key.rfind("sim.", 0) == 0) {
-      // Into the simulation's node, creating sections on the way.
-      if (!c.has_sim) {
-        c.has_sim = true;
-        c.sim = YAML::Node(YAML::NodeType::Map);
-        c.sim_base_dir = ParentDirectory(path);
-      }
-      std::vector<std::string> parts;
-      for (size_t start = 4, dot; start <= key.size(); start = dot + 1) {
-        dot = key.find('.', start);
-        if (dot == std::string::npos) dot = key.size();
-        parts.push_back(key.substr(start, dot - start));
-      }
-      YAML::Node node = c.sim;
-      for (size_t i = 0; i + 1 < parts.size(); ++i) {
-        if (!node[parts[i]] || !node[parts[i]].IsMap())
-          node[parts[i]] = YAML::Node(YAML::NodeType::Map);
-        node.reset(node[parts[i]]);
-      }
-      // Paths given on the command line are the user's: relative to the working directory.
-      const std::string& name = parts.back();
-      const bool path_key =
-          parts.size() == 1 && (name == "scene" || name == "scenario" || name == "profile");
-      node[name] = path_key && !e.value.empty()
-                       ? std::filesystem::absolute(e.value).lexically_normal().string()
-                       : e.value;
-      e.value = "<section>";
-      e.key = "sim";
-    }
-    bool replaced = false;
-    for (ConfigEntry& old : entries) {
-      if (old.key == e.key) {
-        old = e;
-        replaced = true;
-      }
-    }
-    if (!replaced) entries.push_back(e);
-  }
-
-  std::set<std::string> geometry_keys;
-  const auto setters = TypedSetters(&c, &geometry_keys);
-  std::set<std::string> sections_used;
-  for (const ConfigEntry& e : entries) {
-    const std::string section = e.key.substr(0, e.key.find('.'));
-    const std::string rest = e.key.size() > section.size() ? e.key.substr(section.size() + 1) : "";
-    sections_used.insert(section);
-    if (const auto it = setters.find(e.key); it != setters.end()) {
-      if (!it->second(e, error)) return false;
-    } else if (section == "camera" || section == "base" || section == "gyro") {
-      DeviceConfig& d = section == "camera" ? c.camera : section == "base" ? c.base : c.gyro;
-      if (rest == "backend") {
-        if (!ParseBackend(e, section, &d.backend, error)) return false;
-        d.backend_entry = e;
-      } else if (!rest.empty()) {
-        d.entries.push_back(e);
-      } else {
-        return Fail(e, "expected a section with a 'backend' key", error);
-      }
-    } else if (e.key == "sim") {
-      // kept as c.sim
-    } else if (section == "slam" && !rest.empty()) {
-      std::string why;
-      if (!SetRbpfOption(rest, e.value, &c.slam, &why)) return Fail(e, why, error);
-    } else {
-      // A known section: name its keys (the setters' keys under "section."); else the sections.
-      std::string keys;
-      for (const auto& [key, setter] : setters) {
-        if (key.rfind(section + ".", 0) == 0)
-          keys += (keys.empty() ? "" : ", ") + key.substr(section.size() + 1);
-      }
-      return Fail(e,
-                  keys.empty() ? "unknown key (sections: name, geometry, camera, base, gyro, sim, "
-                                 "replay, scan, odometry, slam)"
-                               : "unknown key (keys of '" + section + "': " + keys + ")",
-                  error);
-    }
-  }
-
-  // Devices: all three named; replay is all-or-nothing (one recording feeds every device).
-  for (const auto* d : {&c.camera, &c.base, &c.gyro}) {
-    if (d->backend == Backend::kNone && d->backend_entry.key.empty()) {
-      const char* device = d == &c.camera ? "camera" : d == &c.base ? "base" : "gyro";
-      *error = path + ": missing key '" + device + ".backend' (say which backend serves the " +
-               device + (d == &c.gyro ? "; 'none' when the robot has no gyro)" : ")");
-      return false;
-    }
-  }
-  const bool replay = c.camera.backend == Backend::kReplay || c.base.backend == Backend::kReplay ||
-                      c.gyro.backend == Backend::kReplay;
-  if (replay) {
-    for (const auto* d : {&c.camera, &c.base, &c.gyro}) {
-      if (d->backend != Backend::kReplay && d->backend != Backend::kNone)
-        return Fail(d->backend_entry,
-                    "a replayed robot replays every device (use 'replay', or 'none' for the gyro)",
-                    error);
-    }
-    if (c.replay.file.key.empty()) {
-      *error = path + ": missing key 'replay.file' (the recording or CARMEN log to replay)";
-      return false;
-    }
-  } else if (sections_used.count("replay")) {
-    for (const ConfigEntry& e : entries)
-      if (e.key.rfind("replay.", 0) == 0)
-        return Fail(e, "no device uses the replay backend", error);
-  }
-  if (!CheckGyroCombination(c, error)) return false;
-  const bool sim = c.camera.backend == Backend::kSim || c.base.backend == Backend::kSim ||
-                   c.gyro.backend == Backend::kSim;
-  if (!sim && c.has_sim) {
-    *error = path + ": a 'sim' section is given but no device uses the sim backend";
+  std::set<std::string> geometry_keys, sections_used;
+  if (!ApplyOverrides(overrides, &c, &entries, error) ||
+      !ApplyEntries(entries, &c, &geometry_keys, &sections_used, error))
     return false;
-  }
-
-  // Geometry: all or nothing (the backend factory checks that a backend knows it when it is
-  // absent).
-  c.has_geometry = !geometry_keys.empty();
-  if (c.has_geometry) {
-    for (const char* key : {"geometry.wheel_radius", "geometry.track_width",
-                            "geometry.ticks_per_revolution", "geometry.camera.z"}) {
-      if (!geometry_keys.count(key)) {
-        *error = path + ": missing key '" + key +
-                 "' (a geometry section states at least wheel_radius, "
-                 "track_width, ticks_per_revolution and camera.z)";
-        return false;
-      }
-    }
-  }
-  std::string why = ValidateOdometry(c.geometry.wheels, c.odometry);
-  if (!why.empty()) {
-    const bool geometric = why.rfind("wheel_radius", 0) == 0 || why.rfind("track_width", 0) == 0 ||
-                           why.rfind("ticks_per_revolution", 0) == 0;
-    return ValidationError(entries, path, geometric ? "geometry" : "odometry", why, error);
-  }
-  why = ValidateDepthToScanOptions(c.scan);
-  if (!why.empty()) return ValidationError(entries, path, "scan", why, error);
-  if (!ValidateRbpfOptions(c.slam, &why)) {
-    for (const ConfigEntry& e : entries) {
-      if (e.key.rfind("slam.", 0) == 0 && why.find(e.Name()) != std::string::npos)
-        return Fail(e, why, error);
-    }
-    *error = path + ": slam: " + why;
+  c.has_geometry = !geometry_keys.empty();  // all or nothing: CheckGeometryAndOptions
+  if (!rules::CheckDevices(c, entries, sections_used, error) ||
+      !rules::CheckGeometryAndOptions(c, entries, geometry_keys, error))
     return false;
-  }
   *config = std::move(c);
   return true;
 }
