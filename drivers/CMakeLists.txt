@@ -11,6 +11,7 @@ add_library(testbed_kobuki
   kobuki/kinematic_world.cpp
   kobuki/kobuki_base.cpp
   kobuki/kobuki_codec.cpp
+  kobuki/kobuki_config.cpp
   kobuki/kobuki_emulator.cpp
   kobuki/kobuki_link.cpp
   kobuki/serial_port.cpp
@@ -28,6 +29,7 @@ testbed_add_test(kobuki_tests
 if(TESTBED_HAVE_OPENNI2)
   add_library(testbed_openni2
     openni2/openni2_camera.cpp
+    openni2/openni2_config.cpp
     openni2/openni2_modes.cpp
   )
   add_library(testbed::openni2 ALIAS testbed_openni2)

@@ -19,6 +19,7 @@ target_sources(testbed_hal PRIVATE
   replay_devices.cpp
   robot_config.cpp
   robot_config_rules.cpp
+  config_entry.cpp
 )
 testbed_add_test(hal_core_tests
   SOURCES depth_to_scan_test.cpp odometry_test.cpp recording_test.cpp

@@ -17,33 +17,6 @@
 namespace testbed::hal {
 namespace {
 
-using rules::Fail;
-
-bool ReadDouble(const ConfigEntry& e, double* out, std::string* error) {
-  if (!ParseFiniteDouble(e.value, out))
-    return Fail(e, "expected a number, got '" + e.value + "'", error);
-  return true;
-}
-
-bool ReadInt(const ConfigEntry& e, int* out, std::string* error) {
-  long long v = 0;
-  if (!ParseInt(e.value, &v) || v < -2147483647LL || v > 2147483647LL)
-    return Fail(e, "expected an integer, got '" + e.value + "'", error);
-  *out = static_cast<int>(v);
-  return true;
-}
-
-bool ReadBool(const ConfigEntry& e, bool* out, std::string* error) {
-  if (e.value == "true" || e.value == "1") {
-    *out = true;
-  } else if (e.value == "false" || e.value == "0") {
-    *out = false;
-  } else {
-    return Fail(e, "expected true or false, got '" + e.value + "'", error);
-  }
-  return true;
-}
-
 // Flattens nested maps into dotted keys. Every leaf must be a scalar.
 bool Flatten(const YAML::Node& node, const std::string& prefix, const std::string& path,
              const std::string& base_dir, std::vector<ConfigEntry>* entries,
@@ -56,10 +29,10 @@ bool Flatten(const YAML::Node& node, const std::string& prefix, const std::strin
     }
     const std::string key = prefix + item.first.Scalar();
     ConfigEntry e{key, "", path, line, base_dir};
-    if (!seen->insert(key).second) return Fail(e, "given twice", error);
+    if (!seen->insert(key).second) return FailAt(e, "given twice", error);
     const YAML::Node& value = item.second;
     if (key == "sim") {
-      if (!value.IsMap()) return Fail(e, "expected a section (the simulation's settings)", error);
+      if (!value.IsMap()) return FailAt(e, "expected a section (the simulation's settings)", error);
       e.value = "<section>";
       entries->push_back(e);  // kept as a node, see ParseRobotConfig
     } else if (value.IsMap()) {
@@ -68,9 +41,9 @@ bool Flatten(const YAML::Node& node, const std::string& prefix, const std::strin
       e.value = value.Scalar();
       entries->push_back(e);
     } else if (value.IsSequence()) {
-      return Fail(e, "expected a single value or a section, got a list", error);
+      return FailAt(e, "expected a single value or a section, got a list", error);
     } else {
-      return Fail(e, "has no value", error);
+      return FailAt(e, "has no value", error);
     }
   }
   return true;
@@ -86,7 +59,7 @@ bool ParseBackend(const ConfigEntry& e, const std::string& device, Backend* out,
   if (!names.count(e.value)) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    return Fail(e, "unknown backend '" + e.value + "' (expected one of: " + list + ")", error);
+    return FailAt(e, "unknown backend '" + e.value + "' (expected one of: " + list + ")", error);
   }
   *out = e.value == "sim"       ? Backend::kSim
          : e.value == "openni2" ? Backend::kOpenNi2
@@ -121,7 +94,7 @@ std::map<std::string, Setter> TypedSetters(RobotConfig* c, std::set<std::string>
   number("geometry.camera.yaw", &c->geometry.camera.yaw, true);
   s["scan.mode"] = [c](const ConfigEntry& e, std::string* error) {
     return ParseScanMode(e.value, &c->scan.mode) ||
-           Fail(e, "expected 'band' or 'row', got '" + e.value + "'", error);
+           FailAt(e, "expected 'band' or 'row', got '" + e.value + "'", error);
   };
   integer("scan.beams", &c->scan.beams);
   number("scan.range_min", &c->scan.range_min, false);
@@ -135,7 +108,7 @@ std::map<std::string, Setter> TypedSetters(RobotConfig* c, std::set<std::string>
   };
   s["odometry.gyro_source"] = [c](const ConfigEntry& e, std::string* error) {
     return ParseGyroSource(e.value, &c->odometry.gyro_source) ||
-           Fail(e, "expected auto, rate or angle, got '" + e.value + "'", error);
+           FailAt(e, "expected auto, rate or angle, got '" + e.value + "'", error);
   };
   number("odometry.gyro_scale", &c->odometry.gyro_scale, false);
   number("odometry.gyro_bias", &c->odometry.gyro_bias, false);
@@ -148,24 +121,24 @@ std::map<std::string, Setter> TypedSetters(RobotConfig* c, std::set<std::string>
     } else if (e.value == "carmen") {
       c->replay.format = ReplayFormat::kCarmen;
     } else {
-      return Fail(e, "expected auto, recording or carmen, got '" + e.value + "'", error);
+      return FailAt(e, "expected auto, recording or carmen, got '" + e.value + "'", error);
     }
     return true;
   };
   s["replay.file"] = [c](const ConfigEntry& e, std::string* error) {
-    if (e.value.empty()) return Fail(e, "expected a file name", error);
+    if (e.value.empty()) return FailAt(e, "expected a file name", error);
     c->replay.file = e;
     return true;
   };
   s["replay.flaser_max_range"] = [c](const ConfigEntry& e, std::string* error) {
     double v = 0.0;
     if (!ReadDouble(e, &v, error)) return false;
-    if (!(v > 0.0)) return Fail(e, "expected metres > 0, got '" + e.value + "'", error);
+    if (!(v > 0.0)) return FailAt(e, "expected metres > 0, got '" + e.value + "'", error);
     c->replay.flaser_max_range = v;
     return true;
   };
   s["replay.ground_truth"] = [c](const ConfigEntry& e, std::string* error) {
-    if (e.value.empty()) return Fail(e, "expected a trajectory file name", error);
+    if (e.value.empty()) return FailAt(e, "expected a trajectory file name", error);
     c->replay.ground_truth = e;
     return true;
   };
@@ -259,13 +232,13 @@ bool ApplyEntries(const std::vector<ConfigEntry>& entries, RobotConfig* config,
       } else if (!rest.empty()) {
         d.entries.push_back(e);
       } else {
-        return Fail(e, "expected a section with a 'backend' key", error);
+        return FailAt(e, "expected a section with a 'backend' key", error);
       }
     } else if (e.key == "sim") {
       // kept as c.sim
     } else if (section == "slam" && !rest.empty()) {
       std::string why;
-      if (!SetRbpfOption(rest, e.value, &c.slam, &why)) return Fail(e, why, error);
+      if (!SetRbpfOption(rest, e.value, &c.slam, &why)) return FailAt(e, why, error);
     } else {
       // A known section: name its keys (the setters' keys under "section."); else the sections.
       std::string keys;
@@ -273,11 +246,12 @@ bool ApplyEntries(const std::vector<ConfigEntry>& entries, RobotConfig* config,
         if (key.rfind(section + ".", 0) == 0)
           keys += (keys.empty() ? "" : ", ") + key.substr(section.size() + 1);
       }
-      return Fail(e,
-                  keys.empty() ? "unknown key (sections: name, geometry, camera, base, gyro, sim, "
-                                 "replay, scan, odometry, slam)"
-                               : "unknown key (keys of '" + section + "': " + keys + ")",
-                  error);
+      return FailAt(e,
+                    keys.empty()
+                        ? "unknown key (sections: name, geometry, camera, base, gyro, sim, "
+                          "replay, scan, odometry, slam)"
+                        : "unknown key (keys of '" + section + "': " + keys + ")",
+                    error);
     }
   }
 
@@ -301,18 +275,6 @@ const char* BackendName(Backend backend) {
   }
   return "?";
 }
-
-std::string ConfigEntry::Where() const {
-  if (line == 0) return origin + " " + key;
-  return origin + ":" + std::to_string(line) + ": key '" + key + "'";
-}
-
-std::string ConfigEntry::Name() const {
-  const auto dot = key.find_last_of('.');
-  return dot == std::string::npos ? key : key.substr(dot + 1);
-}
-
-std::string ConfigEntry::Path() const { return ResolvePath(base_dir, value); }
 
 bool ParseRobotConfig(const std::string& text, const std::string& path,
                       const std::vector<std::string>& overrides, RobotConfig* config,

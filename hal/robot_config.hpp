@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "hal/carmen_stream.hpp"
+#include "hal/config_entry.hpp"
 #include "hal/depth_to_scan.hpp"
 #include "hal/odometry.hpp"
 #include "hal/robot_geometry.hpp"
@@ -43,21 +44,6 @@ namespace testbed::hal {
 
 enum class Backend { kNone, kSim, kOpenNi2, kKobuki, kReplay };
 const char* BackendName(Backend backend);
-
-/// One `key: value` of a robot file (or a `--set section.key=value` override).
-struct ConfigEntry {
-  std::string key;       ///< full dotted key, e.g. "camera.uri"
-  std::string value;     ///< the scalar as written
-  std::string origin;    ///< the file's path, or "--set"
-  int line = 0;          ///< 1-based line in the file; 0 for --set
-  std::string base_dir;  ///< folder relative paths in this value are relative to
-  /// "FILE:LINE: key 'KEY'" (or "--set KEY") for error messages.
-  std::string Where() const;
-  /// The last component of the key ("uri" for "camera.uri").
-  std::string Name() const;
-  /// `value` as a path: unchanged when absolute or empty, else joined to base_dir.
-  std::string Path() const;
-};
 
 /// A device's backend and the keys only that backend understands.
 struct DeviceConfig {

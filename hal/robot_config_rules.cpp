@@ -15,16 +15,16 @@ namespace {
 bool CheckGyroCombination(const RobotConfig& c, std::string* error) {
   const Backend gyro = c.gyro.backend;
   if (gyro == Backend::kSim && c.camera.backend != Backend::kSim)
-    return Fail(c.gyro.backend_entry,
-                "the simulated gyro turns with the simulated world: it needs camera backend 'sim'",
-                error);
+    return FailAt(
+        c.gyro.backend_entry,
+        "the simulated gyro turns with the simulated world: it needs camera backend 'sim'", error);
   if (gyro == Backend::kKobuki && c.base.backend != Backend::kKobuki)
-    return Fail(c.gyro.backend_entry, "the Kobuki gyro comes with a kobuki base", error);
+    return FailAt(c.gyro.backend_entry, "the Kobuki gyro comes with a kobuki base", error);
   if (!c.gyro.entries.empty() && gyro != Backend::kReplay) {
     const char* why = gyro == Backend::kSim      ? "the simulated gyro is set under sim.gyro"
                       : gyro == Backend::kKobuki ? "the Kobuki gyro has no options"
                                                  : "no gyro has no options";
-    return Fail(c.gyro.entries.front(), std::string("unknown key: ") + why, error);
+    return FailAt(c.gyro.entries.front(), std::string("unknown key: ") + why, error);
   }
   return true;
 }
@@ -41,17 +41,13 @@ const ConfigEntry* Find(const std::vector<ConfigEntry>& entries, const std::stri
 bool ValidationError(const std::vector<ConfigEntry>& entries, const std::string& path,
                      const std::string& section, const std::string& message, std::string* error) {
   const std::string field = message.substr(0, message.find(' '));
-  if (const ConfigEntry* e = Find(entries, section + "." + field)) return Fail(*e, message, error);
+  if (const ConfigEntry* e = Find(entries, section + "." + field))
+    return FailAt(*e, message, error);
   *error = path + ": " + section + ": " + message;
   return false;
 }
 
 }  // namespace
-
-bool Fail(const ConfigEntry& e, const std::string& what, std::string* error) {
-  *error = e.Where() + ": " + what;
-  return false;
-}
 
 bool CheckDevices(const RobotConfig& c, const std::vector<ConfigEntry>& entries,
                   const std::set<std::string>& sections_used, std::string* error) {
@@ -70,9 +66,9 @@ bool CheckDevices(const RobotConfig& c, const std::vector<ConfigEntry>& entries,
   if (replay) {
     for (const auto* d : {&c.camera, &c.base, &c.gyro}) {
       if (d->backend != Backend::kReplay && d->backend != Backend::kNone)
-        return Fail(d->backend_entry,
-                    "a replayed robot replays every device (use 'replay', or 'none' for the gyro)",
-                    error);
+        return FailAt(
+            d->backend_entry,
+            "a replayed robot replays every device (use 'replay', or 'none' for the gyro)", error);
     }
     if (c.replay.file.key.empty()) {
       *error = path + ": missing key 'replay.file' (the recording or CARMEN log to replay)";
@@ -81,7 +77,7 @@ bool CheckDevices(const RobotConfig& c, const std::vector<ConfigEntry>& entries,
   } else if (sections_used.count("replay")) {
     for (const ConfigEntry& e : entries)
       if (e.key.rfind("replay.", 0) == 0)
-        return Fail(e, "no device uses the replay backend", error);
+        return FailAt(e, "no device uses the replay backend", error);
   }
   if (!CheckGyroCombination(c, error)) return false;
   const bool sim = c.camera.backend == Backend::kSim || c.base.backend == Backend::kSim ||
@@ -121,7 +117,7 @@ bool CheckGeometryAndOptions(const RobotConfig& c, const std::vector<ConfigEntry
   if (!ValidateRbpfOptions(c.slam, &why)) {
     for (const ConfigEntry& e : entries) {
       if (e.key.rfind("slam.", 0) == 0 && why.find(e.Name()) != std::string::npos)
-        return Fail(e, why, error);
+        return FailAt(e, why, error);
     }
     *error = path + ": slam: " + why;
     return false;

@@ -10,9 +10,6 @@
 
 namespace testbed::hal::rules {
 
-/// `*error` = "FILE:LINE: key 'K': what"; returns false.
-bool Fail(const ConfigEntry& e, const std::string& what, std::string* error);
-
 /// Every device named; replay all-or-nothing (one recording feeds every device) and its file
 /// given; the gyro with the device that carries it; a sim section only with a sim device.
 bool CheckDevices(const RobotConfig& c, const std::vector<ConfigEntry>& entries,

@@ -17,6 +17,9 @@ add_executable(testbed
   testbed/run_outputs.cpp
   testbed/cmd_record.cpp
   testbed/robot_factory.cpp
+  testbed/backend_replay.cpp
+  testbed/backend_sim.cpp
+  testbed/backend_openni2.cpp
   testbed/cmd_kobuki_emulator.cpp
   testbed/corrupt_log.cpp
 )
