@@ -38,6 +38,92 @@ bool WriteOutput(const Args& args, const std::string& path, const std::string& b
   return true;
 }
 
+// What the flags ask for.
+struct RenderRequest {
+  sim::OffscreenRenderer::Options render;
+  unsigned long long seed = 0;
+  bool noise_on = true;
+  sim::DepthNoiseOptions noise;
+  sim::GroundTruthGridOptions grid;
+  bool has_pose = false;
+  double pose[3] = {0.0, 0.0, 0.0};
+};
+
+// The flags into `*r`; false (after printing why) on a bad value.
+bool ReadRenderRequest(const Args& args, RenderRequest* r) {
+  if (!args.GetInt("width", &r->render.width) || !args.GetInt("height", &r->render.height) ||
+      !args.GetUint64("seed", &r->seed) || !args.GetDouble("max-range", &r->noise.max_range_m) ||
+      !args.GetDouble("band-min", &r->grid.band_min_z) ||
+      !args.GetDouble("band-max", &r->grid.band_max_z) ||
+      !args.GetDouble("resolution", &r->grid.resolution)) {
+    return false;
+  }
+  const std::string noise_mode = args.Get("noise");
+  if (noise_mode != "on" && noise_mode != "off") {
+    args.PrintError("--noise expects on or off, got '" + noise_mode + "'");
+    return false;
+  }
+  r->noise_on = noise_mode == "on";
+  if (const std::string why = sim::ValidateDepthNoiseOptions(r->noise); !why.empty()) {
+    args.PrintError("--max-range: " + why);
+    return false;
+  }
+  r->has_pose = args.Has("pose");
+  if (r->has_pose && !ParsePose(args.Get("pose"), r->pose)) {
+    args.PrintError("--pose expects x,y,yaw (e.g. 1.5,-2,0.3), got '" + args.Get("pose") + "'");
+    return false;
+  }
+  return true;
+}
+
+// depth.png, depth_color.png and color.png in `out`.
+bool WriteImages(const Args& args, const RenderRequest& r, const hal::DepthFrame& depth,
+                 const hal::ColorFrame& color, const std::string& out) {
+  std::string png, error;
+  // Encoding fails only on an inconsistent frame; writing on a missing or read-only folder.
+  auto write = [&](bool encoded, const std::string& path) {
+    if (!encoded) {
+      args.PrintError(path + ": " + error);
+      return false;
+    }
+    return WriteOutput(args, path, png);
+  };
+  const double color_max = r.noise_on ? r.noise.max_range_m : 8.0;
+  return write(sim::EncodeDepthPng16(depth, &png, &error), out + "/depth.png") &&
+         write(sim::EncodeDepthColorizedPng(depth, color_max, &png, &error),
+               out + "/depth_color.png") &&
+         write(sim::EncodeColorPng(color, &png, &error), out + "/color.png");
+}
+
+// ground_truth.pgm + .yaml in `out`: the scene's occupancy in the height band.
+bool WriteGroundTruthGrid(const Args& args, const sim::Simulation& simulation,
+                          const RenderRequest& r, const std::string& out) {
+  std::string error;
+  sim::GroundTruthGrid truth;
+  if (!sim::RasterizeGroundTruthGrid(simulation.model(), simulation.data(), r.grid, &truth,
+                                     &error)) {
+    args.PrintError(args.Get("scene") + ": " + error);
+    return false;
+  }
+  for (const std::string& name : truth.skipped_geoms) {
+    std::fprintf(stderr,
+                 "testbed render: warning: geom '%s' (mesh or height field) is not in the "
+                 "ground-truth grid\n",
+                 name.c_str());
+  }
+  if (!hal::WriteGridMap(out + "/ground_truth.pgm", out + "/ground_truth.yaml", truth.grid,
+                         &error)) {
+    args.PrintError(error);
+    return false;
+  }
+  std::printf(
+      "wrote %s/ground_truth.pgm + .yaml: %dx%d cells of %.3f m, %d geoms in the band "
+      "%.2f..%.2f m\n",
+      out.c_str(), truth.grid.width, truth.grid.height, truth.grid.resolution,
+      truth.rasterised_geoms, r.grid.band_min_z, r.grid.band_max_z);
+  return true;
+}
+
 }  // namespace
 
 int RunRender(int argc, char** argv) {
@@ -65,33 +151,8 @@ int RunRender(int argc, char** argv) {
   args.AddOption("band-max", "metres: highest height in the ground-truth grid", "1.2");
   args.AddOption("resolution", "metres per cell of the ground-truth grid", "0.05");
   if (!args.Parse(argc, argv)) return args.exit_code();
-
-  sim::OffscreenRenderer::Options render_options;
-  unsigned long long seed = 0;
-  sim::DepthNoiseOptions noise;
-  sim::GroundTruthGridOptions grid_options;
-  if (!args.GetInt("width", &render_options.width) ||
-      !args.GetInt("height", &render_options.height) || !args.GetUint64("seed", &seed) ||
-      !args.GetDouble("max-range", &noise.max_range_m) ||
-      !args.GetDouble("band-min", &grid_options.band_min_z) ||
-      !args.GetDouble("band-max", &grid_options.band_max_z) ||
-      !args.GetDouble("resolution", &grid_options.resolution)) {
-    return 2;
-  }
-  const std::string noise_mode = args.Get("noise");
-  if (noise_mode != "on" && noise_mode != "off") {
-    args.PrintError("--noise expects on or off, got '" + noise_mode + "'");
-    return 2;
-  }
-  if (const std::string why = sim::ValidateDepthNoiseOptions(noise); !why.empty()) {
-    args.PrintError("--max-range: " + why);
-    return 2;
-  }
-  double pose[3] = {0.0, 0.0, 0.0};
-  if (args.Has("pose") && !ParsePose(args.Get("pose"), pose)) {
-    args.PrintError("--pose expects x,y,yaw (e.g. 1.5,-2,0.3), got '" + args.Get("pose") + "'");
-    return 2;
-  }
+  RenderRequest r;
+  if (!ReadRenderRequest(args, &r)) return 2;
 
   sim::SimulationOptions sim_options;
   sim_options.scene_file = args.Get("scene");
@@ -102,11 +163,11 @@ int RunRender(int argc, char** argv) {
     args.PrintError(error);
     return 1;
   }
-  if (args.Has("pose")) simulation->SetBasePose(pose[0], pose[1], pose[2]);
+  if (r.has_pose) simulation->SetBasePose(r.pose[0], r.pose[1], r.pose[2]);
   simulation->UpdateKinematics();
 
-  auto renderer = sim::OffscreenRenderer::Create(simulation->model(), args.Get("camera"),
-                                                 render_options, &error);
+  auto renderer =
+      sim::OffscreenRenderer::Create(simulation->model(), args.Get("camera"), r.render, &error);
   if (!renderer) {
     args.PrintError(sim_options.scene_file + ": " + error);
     return 1;
@@ -120,9 +181,9 @@ int RunRender(int argc, char** argv) {
   }
   const double render_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  if (noise_mode == "on") {
-    std::mt19937_64 rng(seed);
-    sim::ApplyDepthNoise(noise, &rng, &depth);
+  if (r.noise_on) {
+    std::mt19937_64 rng(r.seed);
+    sim::ApplyDepthNoise(r.noise, &rng, &depth);
   }
 
   const hal::CameraIntrinsics k = renderer->Intrinsics();
@@ -137,54 +198,15 @@ int RunRender(int argc, char** argv) {
   std::printf(
       "rendered in %.1f ms (first frame, includes warm-up); %zu of %zu pixels with depth "
       "(noise %s)\n",
-      render_ms, valid, depth.depth_m.size(), noise_mode.c_str());
+      render_ms, valid, depth.depth_m.size(), r.noise_on ? "on" : "off");
 
   const std::string out = args.Get("out");
   if (!hal::MakeDirectories(out, &error)) {
     args.PrintError(error);
     return 1;
   }
-  std::string png;
-  // Encoding fails only on an inconsistent frame; writing on a missing or read-only folder.
-  auto write = [&](bool encoded, const std::string& path) {
-    if (!encoded) {
-      args.PrintError(path + ": " + error);
-      return false;
-    }
-    return WriteOutput(args, path, png);
-  };
-  const double color_max = noise_mode == "on" ? noise.max_range_m : 8.0;
-  if (!write(sim::EncodeDepthPng16(depth, &png, &error), out + "/depth.png") ||
-      !write(sim::EncodeDepthColorizedPng(depth, color_max, &png, &error),
-             out + "/depth_color.png") ||
-      !write(sim::EncodeColorPng(color, &png, &error), out + "/color.png")) {
-    return 1;
-  }
-
-  if (args.Flag("grid")) {
-    sim::GroundTruthGrid truth;
-    if (!sim::RasterizeGroundTruthGrid(simulation->model(), simulation->data(), grid_options,
-                                       &truth, &error)) {
-      args.PrintError(sim_options.scene_file + ": " + error);
-      return 1;
-    }
-    for (const std::string& name : truth.skipped_geoms) {
-      std::fprintf(stderr,
-                   "testbed render: warning: geom '%s' (mesh or height field) is not in the "
-                   "ground-truth grid\n",
-                   name.c_str());
-    }
-    if (!hal::WriteGridMap(out + "/ground_truth.pgm", out + "/ground_truth.yaml", truth.grid,
-                           &error)) {
-      args.PrintError(error);
-      return 1;
-    }
-    std::printf(
-        "wrote %s/ground_truth.pgm + .yaml: %dx%d cells of %.3f m, %d geoms in the band "
-        "%.2f..%.2f m\n",
-        out.c_str(), truth.grid.width, truth.grid.height, truth.grid.resolution,
-        truth.rasterised_geoms, grid_options.band_min_z, grid_options.band_max_z);
-  }
+  if (!WriteImages(args, r, depth, color, out)) return 1;
+  if (args.Flag("grid") && !WriteGroundTruthGrid(args, *simulation, r, out)) return 1;
   return 0;
 }
 
