@@ -72,6 +72,80 @@ bool WriteFrame(Robot& robot, const hal::DepthFrame& depth, const hal::ColorFram
   return true;
 }
 
+// What was recorded and how it ended.
+struct RecordOutcome {
+  RecordCounts counts;
+  std::int64_t first_stamp_ns = 0, last_stamp_ns = 0;
+  std::string stop_reason = "end of stream";
+  bool failed = false;
+  std::string error;  // when failed
+};
+
+// Frames into `writer` until the stream ends, `duration_s` of sensor time passed (0: no limit)
+// or a stop signal; the color of every `color_every`-th frame when `want_color`.
+RecordOutcome RecordFrames(Robot& robot, bool want_color, int color_every, double duration_s,
+                           hal::RecordingWriter* writer) {
+  RecordOutcome o;
+  hal::DepthFrame depth;
+  hal::ColorFrame color;
+  for (;;) {
+    if (StopRequested()) {
+      o.stop_reason = "interrupted";
+      break;
+    }
+    const bool this_color = want_color && o.counts.frames % color_every == 0;
+    const hal::ReadStatus status = robot.camera()->Read(&depth, this_color ? &color : nullptr);
+    if (status == hal::ReadStatus::kEndOfStream) break;
+    if (status == hal::ReadStatus::kError) {
+      o.error = "camera: " + robot.camera()->LastError();
+      o.failed = true;
+      break;
+    }
+    if (o.counts.frames == 0) o.first_stamp_ns = depth.stamp_ns;
+    o.last_stamp_ns = depth.stamp_ns;
+    if (duration_s > 0 && (depth.stamp_ns - o.first_stamp_ns) * 1e-9 > duration_s) {
+      o.stop_reason = "--duration reached";
+      break;
+    }
+    if (!WriteFrame(robot, depth, this_color ? &color : nullptr, writer, &o.counts, &o.error)) {
+      o.failed = true;
+      break;
+    }
+    if (o.counts.frames % 300 == 0)
+      std::fprintf(stderr, "testbed record: %ld frames, %.1f MB\n", o.counts.frames,
+                   writer->bytes() / 1e6);
+  }
+  return o;
+}
+
+// The robot file's robot, seeded as `testbed map --seed` seeds it, with its stop signals blocked;
+// 0, or the exit code after printing why not.
+int OpenRobot(const Args& args, unsigned long long seed, hal::RobotConfig* config,
+              std::unique_ptr<Robot>* robot) {
+  std::string error;
+  if (!hal::LoadRobotConfig(args.Get("robot"), args.GetAll("set"), config, &error)) {
+    args.PrintError(error);
+    return 2;
+  }
+  SeedSimulation(seed, config, "record");  // the same data as `testbed map --seed S`
+  BlockStopSignals();
+  *robot = MakeRobot(*config, &error);
+  if (!*robot) {
+    args.PrintError(error);
+    return 1;
+  }
+  if (!(*robot)->camera()) {
+    args.PrintError(config->path +
+                    ": a CARMEN log holds laser scans, not the depth streams a recording "
+                    "keeps: map it directly (testbed map)");
+    return 2;
+  }
+  std::fprintf(stderr, "testbed record: %s\n", (*robot)->Description().c_str());
+  for (const std::string& note : (*robot)->Notes())
+    std::fprintf(stderr, "testbed record: note: %s\n", note.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int RunRecord(int argc, char** argv) {
@@ -106,27 +180,9 @@ int RunRecord(int argc, char** argv) {
   }
   const bool want_color = !args.Flag("no-color");
   hal::RobotConfig config;
+  std::unique_ptr<Robot> robot;
+  if (const int code = OpenRobot(args, seed, &config, &robot); code != 0) return code;
   std::string error;
-  if (!hal::LoadRobotConfig(args.Get("robot"), args.GetAll("set"), &config, &error)) {
-    args.PrintError(error);
-    return 2;
-  }
-  SeedSimulation(seed, &config, "record");  // the same data as `testbed map --seed S`
-  BlockStopSignals();
-  std::unique_ptr<Robot> robot = MakeRobot(config, &error);
-  if (!robot) {
-    args.PrintError(error);
-    return 1;
-  }
-  if (!robot->camera()) {
-    args.PrintError(config.path +
-                    ": a CARMEN log holds laser scans, not the depth streams a recording "
-                    "keeps: map it directly (testbed map)");
-    return 2;
-  }
-  std::fprintf(stderr, "testbed record: %s\n", robot->Description().c_str());
-  for (const std::string& note : robot->Notes())
-    std::fprintf(stderr, "testbed record: note: %s\n", note.c_str());
 
   hal::RecordingHeader header;
   header.robot_name = config.name;
@@ -140,50 +196,20 @@ int RunRecord(int argc, char** argv) {
     return 1;
   }
 
-  hal::DepthFrame depth;
-  hal::ColorFrame color;
-  RecordCounts counts;  // WriteFrame counts what it wrote
-  std::int64_t first_stamp = 0;
-  std::string stop_reason = "end of stream";
-  bool failed = false;
   const auto start = std::chrono::steady_clock::now();
-  for (;;) {
-    if (StopRequested()) {
-      stop_reason = "interrupted";
-      break;
-    }
-    const bool this_color = want_color && counts.frames % color_every == 0;
-    const hal::ReadStatus status = robot->camera()->Read(&depth, this_color ? &color : nullptr);
-    if (status == hal::ReadStatus::kEndOfStream) break;
-    if (status == hal::ReadStatus::kError) {
-      error = "camera: " + robot->camera()->LastError();
-      failed = true;
-      break;
-    }
-    if (counts.frames == 0) first_stamp = depth.stamp_ns;
-    if (duration_s > 0 && (depth.stamp_ns - first_stamp) * 1e-9 > duration_s) {
-      stop_reason = "--duration reached";
-      break;
-    }
-    if (!WriteFrame(*robot, depth, this_color ? &color : nullptr, writer.get(), &counts, &error)) {
-      failed = true;
-      break;
-    }
-    if (counts.frames % 300 == 0)
-      std::fprintf(stderr, "testbed record: %ld frames, %.1f MB\n", counts.frames,
-                   writer->bytes() / 1e6);
-  }
+  const RecordOutcome o = RecordFrames(*robot, want_color, color_every, duration_s, writer.get());
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (failed) {
+  if (o.failed) {
     // Keep what was recorded up to the failure: a device that dies mid-run still leaves its data.
-    std::fprintf(stderr, "testbed record: %s\n", error.c_str());
+    std::fprintf(stderr, "testbed record: %s\n", o.error.c_str());
   }
   if (!writer->Finish()) {
     args.PrintError(writer->error());
     return 1;
   }
-  const double sensor_s = counts.frames > 0 ? (depth.stamp_ns - first_stamp) * 1e-9 : 0.0;
+  const RecordCounts& counts = o.counts;
+  const double sensor_s = counts.frames > 0 ? (o.last_stamp_ns - o.first_stamp_ns) * 1e-9 : 0.0;
   const double raw_mb = counts.frames * static_cast<double>(header.intrinsics.width) *
                         header.intrinsics.height * 2 / 1e6;
   std::fprintf(
@@ -191,10 +217,10 @@ int RunRecord(int argc, char** argv) {
       "testbed record: %s after %ld depth frames (%.1f s of sensor time, %.1f s wall), %ld color "
       "frames, %ld encoder and %ld gyro samples%s -> %s (%.1f MB; raw 16-bit depth alone would "
       "be %.1f MB)\n",
-      stop_reason.c_str(), counts.frames, sensor_s, wall_s, counts.colors, counts.encoder_samples,
+      o.stop_reason.c_str(), counts.frames, sensor_s, wall_s, counts.colors, counts.encoder_samples,
       counts.gyro_samples, header.has_ground_truth ? ", ground truth" : "", out.c_str(),
       writer->bytes() / 1e6, raw_mb);
-  return failed ? 1 : 0;
+  return o.failed ? 1 : 0;
 }
 
 }  // namespace testbed::cli
