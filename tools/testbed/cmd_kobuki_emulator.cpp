@@ -87,6 +87,80 @@ sigset_t BlockStopSignals() {
   return set;
 }
 
+// The world the emulator reports: the MuJoCo robot (which owns the simulation) or an ideal
+// differential drive.
+struct EmulatedWorld {
+#ifdef TESTBED_HAVE_SIM
+  std::unique_ptr<sim::SimRobot> robot;  // the simulation SimKobukiWorld reads
+#endif
+  std::unique_ptr<drivers::KobukiWorld> world;
+};
+
+// The --world the flags name, and the wheel base the emulator's base control uses; 0, or the exit
+// code after printing why not.
+int MakeWorld(const Args& args, unsigned long long seed, drivers::KobukiEmulatorOptions* options,
+              EmulatedWorld* w) {
+  const std::string world_name = args.Get("world");
+  std::string error;
+#ifdef TESTBED_HAVE_SIM
+  if (world_name == "sim") {
+    sim::SimRobotOptions sim_options;
+    sim_options.scenario_file = args.Get("scenario");
+    sim_options.scene_file = args.Get("scene");
+    sim_options.profile_file = args.Get("profile");
+    sim_options.seed = seed;
+    sim_options.realtime = false;  // the emulator paces itself to the wall clock
+    sim_options.camera.render = false;
+    w->robot = sim::MakeSimRobot(sim_options, &error);
+    if (!w->robot) {
+      args.PrintError(error);
+      return 1;
+    }
+    options->wheel_base_m = w->robot->geometry().profile.track_width_m;
+    w->world = std::make_unique<SimKobukiWorld>(w->robot.get());
+  }
+#else
+  (void)seed;
+#endif
+  if (world_name == "kinematic") {
+    drivers::KinematicWorldOptions kinematic;
+#ifdef TESTBED_HAVE_SIM
+    sim::RobotProfile profile;
+    if (!sim::LoadRobotProfile(args.Get("profile"), &profile, &error)) {
+      args.PrintError(error);
+      return 1;
+    }
+    kinematic.wheel_radius_m = profile.wheel_radius_m;
+    kinematic.wheel_base_m = profile.track_width_m;
+    kinematic.ticks_per_rev = profile.ticks_per_rev;
+#endif
+    options->wheel_base_m = kinematic.wheel_base_m;
+    w->world = std::make_unique<drivers::KinematicWorld>(kinematic);
+  }
+  if (!w->world) {
+    args.PrintError("--world expects sim or kinematic, got '" + world_name + "'");
+    return 2;
+  }
+  return 0;
+}
+
+// Until the emulator's world ends, `duration_s` passed (0: no limit) or SIGINT/SIGTERM (true).
+bool RunUntilStopped(const drivers::KobukiEmulator& emulator, const sigset_t& stop_signals,
+                     double duration_s) {
+  timespec started;
+  clock_gettime(CLOCK_MONOTONIC, &started);
+  while (emulator.running()) {
+    const timespec tick = {0, 100000000};  // 100 ms
+    const int sig = sigtimedwait(&stop_signals, nullptr, &tick);
+    if (sig == SIGINT || sig == SIGTERM) return true;
+    timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    const double elapsed = (now.tv_sec - started.tv_sec) + 1e-9 * (now.tv_nsec - started.tv_nsec);
+    if (duration_s > 0 && elapsed >= duration_s) break;
+  }
+  return false;
+}
+
 }  // namespace
 
 int RunKobukiEmulator(int argc, char** argv) {
@@ -121,52 +195,14 @@ int RunKobukiEmulator(int argc, char** argv) {
     return 2;
   }
   const std::string world_name = args.Get("world");
-
-  std::string error;
-  std::unique_ptr<drivers::KobukiWorld> world;
   drivers::KobukiEmulatorOptions options;
   options.link_path = args.Get("link");
-#ifdef TESTBED_HAVE_SIM
-  std::unique_ptr<sim::SimRobot> robot;
-  if (world_name == "sim") {
-    sim::SimRobotOptions sim_options;
-    sim_options.scenario_file = args.Get("scenario");
-    sim_options.scene_file = args.Get("scene");
-    sim_options.profile_file = args.Get("profile");
-    sim_options.seed = seed;
-    sim_options.realtime = false;  // the emulator paces itself to the wall clock
-    sim_options.camera.render = false;
-    robot = sim::MakeSimRobot(sim_options, &error);
-    if (!robot) {
-      args.PrintError(error);
-      return 1;
-    }
-    options.wheel_base_m = robot->geometry().profile.track_width_m;
-    world = std::make_unique<SimKobukiWorld>(robot.get());
-  }
-#endif
-  if (world_name == "kinematic") {
-    drivers::KinematicWorldOptions kinematic;
-#ifdef TESTBED_HAVE_SIM
-    sim::RobotProfile profile;
-    if (!sim::LoadRobotProfile(args.Get("profile"), &profile, &error)) {
-      args.PrintError(error);
-      return 1;
-    }
-    kinematic.wheel_radius_m = profile.wheel_radius_m;
-    kinematic.wheel_base_m = profile.track_width_m;
-    kinematic.ticks_per_rev = profile.ticks_per_rev;
-#endif
-    options.wheel_base_m = kinematic.wheel_base_m;
-    world = std::make_unique<drivers::KinematicWorld>(kinematic);
-  }
-  if (!world) {
-    args.PrintError("--world expects sim or kinematic, got '" + world_name + "'");
-    return 2;
-  }
+  EmulatedWorld world;
+  if (const int code = MakeWorld(args, seed, &options, &world); code != 0) return code;
 
+  std::string error;
   const sigset_t stop_signals = BlockStopSignals();  // before the emulator's thread starts
-  auto emulator = drivers::KobukiEmulator::Create(options, world.get(), &error);
+  auto emulator = drivers::KobukiEmulator::Create(options, world.world.get(), &error);
   if (!emulator) {
     // The driver names itself ("kobuki-emulator: ..."); PrintError adds the command's own prefix.
     const std::string own = "kobuki-emulator: ";
@@ -180,21 +216,7 @@ int RunKobukiEmulator(int argc, char** argv) {
       emulator->slave_path().c_str(),
       options.link_path.empty() ? "" : (" -> " + options.link_path).c_str(), world_name.c_str());
   emulator->Start();
-  timespec started;
-  clock_gettime(CLOCK_MONOTONIC, &started);
-  bool interrupted = false;
-  while (emulator->running()) {
-    const timespec tick = {0, 100000000};  // 100 ms
-    const int sig = sigtimedwait(&stop_signals, nullptr, &tick);
-    if (sig == SIGINT || sig == SIGTERM) {
-      interrupted = true;
-      break;
-    }
-    timespec now;
-    clock_gettime(CLOCK_MONOTONIC, &now);
-    const double elapsed = (now.tv_sec - started.tv_sec) + 1e-9 * (now.tv_nsec - started.tv_nsec);
-    if (duration_s > 0 && elapsed >= duration_s) break;
-  }
+  const bool interrupted = RunUntilStopped(*emulator, stop_signals, duration_s);
   emulator->Stop();
   const drivers::KobukiEmulatorStats s = emulator->stats();
   std::fprintf(stderr,
