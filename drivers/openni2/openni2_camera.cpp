@@ -86,6 +86,12 @@ class OpenNI2Camera::Impl {
   ~Impl() { Close(); }
 
   bool Open(std::string* error);
+  // Open's steps: the device by URI or serial number; the depth stream in the wanted mode; the
+  // color stream (optional, registered to depth where the device can); the intrinsics.
+  bool OpenDevice(std::string* error);
+  bool CreateDepthStream(VideoModeSpec* depth_mode, std::string* error);
+  bool CreateColorStream(const VideoModeSpec& depth_mode, std::string* error);
+  void SetIntrinsics(const VideoModeSpec& depth_mode);
   void Close();
   hal::ReadStatus Read(hal::DepthFrame* depth, hal::ColorFrame* color);
   void ReadColor(hal::ColorFrame* color);
@@ -115,6 +121,38 @@ class OpenNI2Camera::Impl {
 };
 
 bool OpenNI2Camera::Impl::Open(std::string* error) {
+  if (!OpenDevice(error)) return false;
+  const auto fail = [&](const std::string& message) {
+    *error = message;
+    Close();
+    return false;
+  };
+  open_ = true;  // from here on Close() releases what was created
+  VideoModeSpec depth_mode;
+  if (!CreateDepthStream(&depth_mode, error) || !CreateColorStream(depth_mode, error)) {
+    Close();
+    return false;
+  }
+  SetIntrinsics(depth_mode);
+
+  if (depth_.start() != openni::STATUS_OK) {
+    return fail("openni2: cannot start the depth stream of " + info_.uri + ": " + ExtendedError());
+  }
+  depth_started_ = true;
+  if (has_color_ && color_.start() != openni::STATUS_OK) {
+    return fail("openni2: cannot start the color stream of " + info_.uri + ": " + ExtendedError());
+  }
+  color_started_ = has_color_;
+  file_frames_ = info_.is_file && device_.getPlaybackControl()
+                     ? device_.getPlaybackControl()->getNumberOfFrames(depth_)
+                     : 0;
+  mapper_.Reset();
+  have_stamp_ = false;
+  last_frame_index_ = 0;
+  return true;
+}
+
+bool OpenNI2Camera::Impl::OpenDevice(std::string* error) {
   if (openni::OpenNI::initialize() != openni::STATUS_OK) {
     *error = "openni2: cannot initialise OpenNI2: " + ExtendedError();
     return false;
@@ -155,38 +193,35 @@ bool OpenNI2Camera::Impl::Open(std::string* error) {
   if (info_.is_file && device_.getPlaybackControl()) {
     device_.getPlaybackControl()->setRepeatEnabled(false);  // a recording ends: kEndOfStream
   }
-  const auto fail = [&](const std::string& message) {
-    *error = message;
-    Close();
-    return false;
-  };
-  open_ = true;  // from here on Close() releases what was created
+  return true;
+}
 
+bool OpenNI2Camera::Impl::CreateDepthStream(VideoModeSpec* depth_mode, std::string* error) {
   if (!device_.hasSensor(openni::SENSOR_DEPTH) ||
       depth_.create(device_, openni::SENSOR_DEPTH) != openni::STATUS_OK) {
-    return fail("openni2: " + info_.uri + " has no usable depth stream: " + ExtendedError());
-  }
-  VideoModeSpec depth_mode;
-  if (!ApplyMode(&depth_, {options_.width, options_.height, options_.fps, 0},
-                 {openni::PIXEL_FORMAT_DEPTH_1_MM, openni::PIXEL_FORMAT_DEPTH_100_UM}, "depth",
-                 &depth_mode, error)) {
-    Close();
+    *error = "openni2: " + info_.uri + " has no usable depth stream: " + ExtendedError();
     return false;
   }
-  depth_scale_um_ = depth_mode.pixel_format == openni::PIXEL_FORMAT_DEPTH_100_UM ? 100 : 1000;
-  info_.depth_mode = Describe(depth_mode);
-  info_.fps = depth_mode.fps;
+  if (!ApplyMode(&depth_, {options_.width, options_.height, options_.fps, 0},
+                 {openni::PIXEL_FORMAT_DEPTH_1_MM, openni::PIXEL_FORMAT_DEPTH_100_UM}, "depth",
+                 depth_mode, error))
+    return false;
+  depth_scale_um_ = depth_mode->pixel_format == openni::PIXEL_FORMAT_DEPTH_100_UM ? 100 : 1000;
+  info_.depth_mode = Describe(*depth_mode);
+  info_.fps = depth_mode->fps;
   depth_.setMirroringEnabled(false);  // a device that cannot is reported, not refused
   info_.mirrored = depth_.getMirroringEnabled();
 
+  return true;
+}
+
+bool OpenNI2Camera::Impl::CreateColorStream(const VideoModeSpec& depth_mode, std::string* error) {
   if (options_.color && device_.hasSensor(openni::SENSOR_COLOR) &&
       color_.create(device_, openni::SENSOR_COLOR) == openni::STATUS_OK) {
     VideoModeSpec color_mode;
     if (!ApplyMode(&color_, {depth_mode.width, depth_mode.height, depth_mode.fps, 0},
-                   {openni::PIXEL_FORMAT_RGB888}, "color", &color_mode, error)) {
-      Close();
+                   {openni::PIXEL_FORMAT_RGB888}, "color", &color_mode, error))
       return false;
-    }
     has_color_ = true;
     info_.color_mode = Describe(color_mode);
     color_.setMirroringEnabled(false);
@@ -200,6 +235,10 @@ bool OpenNI2Camera::Impl::Open(std::string* error) {
     device_.setDepthColorSyncEnabled(true);  // best effort: frames of one instant together
   }
 
+  return true;
+}
+
+void OpenNI2Camera::Impl::SetIntrinsics(const VideoModeSpec& depth_mode) {
   // Intrinsics from the stream's field of view; a device that reports none (Dummy) gets the
   // fallback.
   const double hfov = depth_.getHorizontalFieldOfView(), vfov = depth_.getVerticalFieldOfView();
@@ -210,22 +249,6 @@ bool OpenNI2Camera::Impl::Open(std::string* error) {
       IntrinsicsFromFov(depth_mode.width, depth_mode.height,
                         info_.fov_from_device ? hfov : options_.fallback_hfov_deg * to_rad,
                         info_.fov_from_device ? vfov : options_.fallback_vfov_deg * to_rad);
-
-  if (depth_.start() != openni::STATUS_OK) {
-    return fail("openni2: cannot start the depth stream of " + info_.uri + ": " + ExtendedError());
-  }
-  depth_started_ = true;
-  if (has_color_ && color_.start() != openni::STATUS_OK) {
-    return fail("openni2: cannot start the color stream of " + info_.uri + ": " + ExtendedError());
-  }
-  color_started_ = has_color_;
-  file_frames_ = info_.is_file && device_.getPlaybackControl()
-                     ? device_.getPlaybackControl()->getNumberOfFrames(depth_)
-                     : 0;
-  mapper_.Reset();
-  have_stamp_ = false;
-  last_frame_index_ = 0;
-  return true;
 }
 
 void OpenNI2Camera::Impl::Close() {
