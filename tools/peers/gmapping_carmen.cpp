@@ -44,30 +44,91 @@ bool ParseNumber(const char* text, double* out) {
   return end != text && *end == '\0' && std::isfinite(*out);
 }
 
-}  // namespace
+// The command line: LOG SEED OUT_TRAJECTORY [--particles N] [--every-scan | --updates LIN ANG].
+struct PeerArgs {
+  double seed = 0, particles = 30, linear_update = 0, angular_update = 0;
+};
 
-int main(int argc, char** argv) {
+// 0, or the exit code after printing why not.
+int ParseArgs(int argc, char** argv, PeerArgs* a) {
   if (argc < 4) {
     std::fprintf(stderr,
                  "usage: gmapping-carmen LOG SEED OUT_TRAJECTORY [--particles N] "
                  "[--updates LINEAR_M ANGULAR_RAD]\n");
     return 2;
   }
-  double seed_value = 0, particles_value = 30, linear_update = 0, angular_update = 0;
-  if (!ParseNumber(argv[2], &seed_value) || seed_value < 0) return Fail("SEED must be >= 0");
+  if (!ParseNumber(argv[2], &a->seed) || a->seed < 0) return Fail("SEED must be >= 0");
   for (int i = 4; i < argc; ++i) {
     const std::string flag = argv[i];
-    if (flag == "--particles" && i + 1 < argc && ParseNumber(argv[i + 1], &particles_value)) {
+    if (flag == "--particles" && i + 1 < argc && ParseNumber(argv[i + 1], &a->particles)) {
       ++i;
-    } else if (flag == "--updates" && i + 2 < argc && ParseNumber(argv[i + 1], &linear_update) &&
-               ParseNumber(argv[i + 2], &angular_update)) {
+    } else if (flag == "--updates" && i + 2 < argc && ParseNumber(argv[i + 1], &a->linear_update) &&
+               ParseNumber(argv[i + 2], &a->angular_update)) {
       i += 2;
     } else if (flag != "--every-scan") {
       return Fail("unknown or incomplete option " + flag);
     }
   }
-  if (particles_value < 1) return Fail("--particles must be >= 1");
+  if (a->particles < 1) return Fail("--particles must be >= 1");
+  return 0;
+}
 
+// The laser of the log's first scan, as slam_gmapping builds it from a LaserScan message.
+GMapping::RangeSensor* MakeLaser(const testbed::slam::LaserScan& first, double max_range) {
+  const unsigned beams = static_cast<unsigned>(first.ranges.size());
+  const GMapping::OrientedPoint sensor_pose(first.sensor_pose.x, first.sensor_pose.y,
+                                            first.sensor_pose.theta);
+  auto* laser = new GMapping::RangeSensor("FLASER", beams, first.angle_increment, sensor_pose, 0.0,
+                                          max_range);
+  for (unsigned i = 0; i < beams; ++i) {
+    laser->beams()[i].pose.theta = first.angle_min + i * first.angle_increment;
+  }
+  laser->updateBeamsLookup();
+  return laser;
+}
+
+// slam_gmapping's defaults (the header above), started at the first scan's odometry.
+void Configure(const PeerArgs& a, const testbed::hal::CarmenLog& log, GMapping::RangeSensor* laser,
+               double max_urange, double max_range, GMapping::GridSlamProcessor* gsp) {
+  GMapping::SensorMap sensors;
+  sensors.insert({laser->getName(), laser});
+  gsp->setSensorMap(sensors);
+  gsp->setMatchingParameters(max_urange, max_range, 0.05, 1, 0.05, 0.05, 5, 0.075, 3.0, 0);
+  gsp->setMotionModelParameters(0.1, 0.2, 0.1, 0.2);
+  gsp->setUpdateDistances(a.linear_update, a.angular_update, 0.5);
+  gsp->setUpdatePeriod(-1.0);
+  gsp->setgenerateMap(false);
+  const testbed::slam::Pose2& start = log.scan_odometry.front().pose;
+  gsp->GridSlamProcessor::init(static_cast<unsigned>(a.particles), -100, -100, 100, 100, 0.05,
+                               GMapping::OrientedPoint(start.x, start.y, start.theta));
+  gsp->setllsamplerange(0.01);
+  gsp->setllsamplestep(0.01);
+  gsp->setlasamplerange(0.005);
+  gsp->setlasamplestep(0.005);
+  gsp->setminimumScore(0.0);
+  GMapping::sampleGaussian(1, static_cast<unsigned long>(a.seed));  // seeds GMapping's RNG
+}
+
+// The best particle's path, `t` = the scans' stamps (GMapping's time holds the scan's index).
+std::vector<testbed::slam::StampedPose> BestPath(const GMapping::GridSlamProcessor& gsp,
+                                                 const testbed::hal::CarmenLog& log) {
+  const auto& particles = gsp.getParticles();
+  const auto& best = particles[static_cast<std::size_t>(gsp.getBestParticleIndex())];
+  std::vector<testbed::slam::StampedPose> path;
+  for (const GMapping::GridSlamProcessor::TNode* n = best.node; n; n = n->parent) {
+    if (!n->reading) continue;
+    const auto index = static_cast<std::size_t>(n->reading->getTime());
+    path.push_back({log.scans[index].stamp_ns, {n->pose.x, n->pose.y, n->pose.theta}});
+  }
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  PeerArgs a;
+  if (const int code = ParseArgs(argc, argv, &a); code != 0) return code;
   testbed::hal::CarmenLog log;
   std::string error;
   if (!testbed::hal::ReadCarmenLog(argv[1], &log, &error)) return Fail(error);
@@ -80,31 +141,8 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   std::ostream quiet(nullptr);
   GMapping::GridSlamProcessor gsp(quiet);
-  const GMapping::OrientedPoint sensor_pose(first.sensor_pose.x, first.sensor_pose.y,
-                                            first.sensor_pose.theta);
-  auto* laser = new GMapping::RangeSensor("FLASER", beams, first.angle_increment, sensor_pose, 0.0,
-                                          max_range);
-  for (unsigned i = 0; i < beams; ++i) {
-    laser->beams()[i].pose.theta = first.angle_min + i * first.angle_increment;
-  }
-  laser->updateBeamsLookup();
-  GMapping::SensorMap sensors;
-  sensors.insert({laser->getName(), laser});
-  gsp.setSensorMap(sensors);
-  gsp.setMatchingParameters(max_urange, max_range, 0.05, 1, 0.05, 0.05, 5, 0.075, 3.0, 0);
-  gsp.setMotionModelParameters(0.1, 0.2, 0.1, 0.2);
-  gsp.setUpdateDistances(linear_update, angular_update, 0.5);
-  gsp.setUpdatePeriod(-1.0);
-  gsp.setgenerateMap(false);
-  const testbed::slam::Pose2& start = log.scan_odometry.front().pose;
-  gsp.GridSlamProcessor::init(static_cast<unsigned>(particles_value), -100, -100, 100, 100, 0.05,
-                              GMapping::OrientedPoint(start.x, start.y, start.theta));
-  gsp.setllsamplerange(0.01);
-  gsp.setllsamplestep(0.01);
-  gsp.setlasamplerange(0.005);
-  gsp.setlasamplestep(0.005);
-  gsp.setminimumScore(0.0);
-  GMapping::sampleGaussian(1, static_cast<unsigned long>(seed_value));  // seeds GMapping's RNG
+  GMapping::RangeSensor* laser = MakeLaser(first, max_range);
+  Configure(a, log, laser, max_urange, max_range, &gsp);
 
   // GMapping reports progress on std::cout: silence it while it runs, our summary follows.
   std::streambuf* const cout_buffer = std::cout.rdbuf(nullptr);
@@ -130,15 +168,7 @@ int main(int argc, char** argv) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout.rdbuf(cout_buffer);
 
-  const auto& particles = gsp.getParticles();
-  const auto& best = particles[static_cast<std::size_t>(gsp.getBestParticleIndex())];
-  std::vector<testbed::slam::StampedPose> path;
-  for (const GMapping::GridSlamProcessor::TNode* n = best.node; n; n = n->parent) {
-    if (!n->reading) continue;
-    const auto index = static_cast<std::size_t>(n->reading->getTime());
-    path.push_back({log.scans[index].stamp_ns, {n->pose.x, n->pose.y, n->pose.theta}});
-  }
-  std::reverse(path.begin(), path.end());
+  const std::vector<testbed::slam::StampedPose> path = BestPath(gsp, log);
   if (!testbed::hal::WriteTrajectory(argv[3], path, &error)) return Fail(error);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
