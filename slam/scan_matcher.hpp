@@ -87,6 +87,17 @@ class ScanMatcher {
   double ScoreWith(const ScoreTable& table, const TiledGrid& grid, const Pose2& pose,
                    const std::vector<MatchPoint>& points,
                    double stop_below = -std::numeric_limits<double>::infinity()) const;
+  // Match's two stages. The best pose so far and its objective (Score + w log p, with the prior's
+  // weight `w`) are in `*best` and `*best_objective`.
+  // The heading sweep around the prior's mean (or `start`), scored with `table`.
+  void SweepHeading(const TiledGrid& grid, const Pose2& start,
+                    const std::vector<MatchPoint>& points, const MotionPrior* prior,
+                    double heading_sweep, const ScoreTable& table, double w, MatchResult* best,
+                    double* best_objective) const;
+  // The climb: six moves a step, halved when none improves; `two_stage`: the first coarse_levels
+  // step sizes with the coarse kernel, then the fine one.
+  void Climb(const TiledGrid& grid, const std::vector<MatchPoint>& points, const MotionPrior* prior,
+             double w, bool two_stage, MatchResult* best, double* best_objective) const;
   MatcherOptions options_;
   int threshold_q_;           // occupied_log_odds in fixed point
   double likelihood_factor_;  // -1 / (2 likelihood_sigma^2)
