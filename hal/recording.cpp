@@ -41,6 +41,36 @@ bool ReadPayload(std::FILE* file, std::uint64_t length, std::string* out) {
 }
 constexpr std::uint8_t kDepthRaw = 0, kDepthDelta = 1;
 
+// A depth record's payload: the header's width and height, then the pixels raw (16-bit mm) or
+// delta coded (recording_codec.hpp). False when the payload does not hold exactly that.
+bool DecodeDepthRecord(ByteReader* p, std::uint64_t encoding, const CameraIntrinsics& k,
+                       DepthFrame* depth) {
+  int w = 0, hgt = 0;
+  if (!(p->I32(&w) && p->I32(&hgt) && w == k.width && hgt == k.height)) return false;
+  if (encoding == kDepthDelta) return DecodeDepthRows(p, w, hgt, &depth->depth_m) && p->left() == 0;
+  if (encoding != kDepthRaw) return false;
+  const bool ok = p->left() == static_cast<std::size_t>(w) * hgt * 2;
+  depth->depth_m.resize(ok ? static_cast<std::size_t>(w) * hgt : 0);
+  for (std::size_t i = 0; ok && i < depth->depth_m.size(); ++i) {
+    std::uint64_t mm = 0;
+    p->U(2, &mm);
+    depth->depth_m[i] = static_cast<float>(mm) / 1000.0f;
+  }
+  return ok;
+}
+
+// A color record's payload: width, height, then 3 bytes a pixel.
+bool DecodeColorRecord(ByteReader* p, ColorFrame* color) {
+  int w = 0, hgt = 0;
+  if (!(p->I32(&w) && p->I32(&hgt) && w > 0 && hgt > 0 &&
+        p->left() == static_cast<std::size_t>(w) * hgt * 3))
+    return false;
+  color->width = w;
+  color->height = hgt;
+  color->rgb.assign(p->here(), p->here() + p->left());
+  return true;
+}
+
 std::string EncodeHeader(const RecordingHeader& h) {
   std::string body;
   const WheelGeometry& w = h.geometry.wheels;
@@ -300,41 +330,17 @@ ReadStatus RecordingReader::Next(Record* record) {
   ByteReader p(buffer_);
   record->type = static_cast<RecordType>(type);
   record->stamp_ns = static_cast<std::int64_t>(stamp);
-  bool ok = true;
   switch (record->type) {
-    case RecordType::kDepth: {
-      int w = 0, hgt = 0;
-      ok = p.I32(&w) && p.I32(&hgt) && w == header_.intrinsics.width &&
-           hgt == header_.intrinsics.height;
-      if (ok && encoding == kDepthDelta) {
-        ok = DecodeDepthRows(&p, w, hgt, &record->depth.depth_m) && p.left() == 0;
-      } else if (ok && encoding == kDepthRaw) {
-        ok = p.left() == static_cast<std::size_t>(w) * hgt * 2;
-        record->depth.depth_m.resize(ok ? static_cast<std::size_t>(w) * hgt : 0);
-        for (std::size_t i = 0; ok && i < record->depth.depth_m.size(); ++i) {
-          std::uint64_t mm = 0;
-          p.U(2, &mm);
-          record->depth.depth_m[i] = static_cast<float>(mm) / 1000.0f;
-        }
-      } else {
-        ok = false;
-      }
+    case RecordType::kDepth:
       record->depth.stamp_ns = record->stamp_ns;
       record->depth.intrinsics = header_.intrinsics;
-      if (!ok) return Fail("corrupt depth frame");
+      if (!DecodeDepthRecord(&p, encoding, header_.intrinsics, &record->depth))
+        return Fail("corrupt depth frame");
       break;
-    }
-    case RecordType::kColor: {
-      int w = 0, hgt = 0;
-      ok = p.I32(&w) && p.I32(&hgt) && w > 0 && hgt > 0 &&
-           p.left() == static_cast<std::size_t>(w) * hgt * 3;
-      if (!ok) return Fail("corrupt color frame");
+    case RecordType::kColor:
       record->color.stamp_ns = record->stamp_ns;
-      record->color.width = w;
-      record->color.height = hgt;
-      record->color.rgb.assign(p.here(), p.here() + p.left());
+      if (!DecodeColorRecord(&p, &record->color)) return Fail("corrupt color frame");
       break;
-    }
     case RecordType::kEncoders: {
       std::uint64_t l = 0, r = 0;
       if (!(p.U(2, &l) && p.U(2, &r) && p.left() == 0)) return Fail("corrupt encoder sample");
