@@ -76,6 +76,51 @@ double ExpectedSeconds(const sim::Scenario& s) {
   return 1.2 * sim::RouteLength(s) / s.route.speed + 1.0;
 }
 
+// The robot file with the scenario set as its sim.scenario (and the user's --set); 0, or the exit
+// code after printing why not.
+int LoadRunRobot(const Args& args, const std::string& scenario_path, const std::string& robot,
+                 hal::RobotConfig* config) {
+  if (robot.empty()) {
+    args.PrintError(scenario_path + " names no robot (key 'robot'): give --robot ROBOT.yaml");
+    return 2;
+  }
+  std::vector<std::string> sets = {
+      "sim.scenario=" + std::filesystem::absolute(scenario_path).lexically_normal().string()};
+  for (const std::string& s : args.GetAll("set")) {
+    if (s.rfind("sim.scenario=", 0) == 0 || s.rfind("sim.scene=", 0) == 0) {
+      args.PrintError("--set " + s +
+                      ": the scenario is the command's argument (it names the scene)");
+      return 2;
+    }
+    sets.push_back(s);
+  }
+  std::string error;
+  if (!hal::LoadRobotConfig(robot, sets, config, &error)) {
+    args.PrintError(error);
+    return 2;
+  }
+  if (config->camera.backend != hal::Backend::kSim) {
+    args.PrintError(robot +
+                    ": `testbed run` needs the simulated camera (camera.backend: sim); "
+                    "use `testbed map` for other backends");
+    return 2;
+  }
+  return 0;
+}
+
+// One line per expectation; whether all passed.
+bool PrintVerdicts(const std::vector<Verdict>& verdicts) {
+  bool passed = true;
+  for (const Verdict& v : verdicts) {
+    passed = passed && v.pass;
+    std::fprintf(stderr, "testbed run: expect %-21s %s %-8s got %-8s %s\n", v.name,
+                 v.at_most ? "<=" : ">=", hal::FormatDouble(v.limit).c_str(),
+                 v.known ? hal::FormatDouble(std::round(v.value * 1e4) / 1e4).c_str() : "nothing",
+                 v.pass ? "pass" : "FAIL");
+  }
+  return passed;
+}
+
 }  // namespace
 
 int RunRun(int argc, char** argv) {
@@ -108,30 +153,8 @@ int RunRun(int argc, char** argv) {
     return 2;
   }
   const std::string robot = args.Has("robot") ? args.Get("robot") : scenario.robot;
-  if (robot.empty()) {
-    args.PrintError(scenario_path + " names no robot (key 'robot'): give --robot ROBOT.yaml");
-    return 2;
-  }
-  std::vector<std::string> sets = {
-      "sim.scenario=" + std::filesystem::absolute(scenario_path).lexically_normal().string()};
-  for (const std::string& s : args.GetAll("set")) {
-    if (s.rfind("sim.scenario=", 0) == 0 || s.rfind("sim.scene=", 0) == 0) {
-      args.PrintError("--set " + s +
-                      ": the scenario is the command's argument (it names the scene)");
-      return 2;
-    }
-    sets.push_back(s);
-  }
-  if (!hal::LoadRobotConfig(robot, sets, &request.config, &error)) {
-    args.PrintError(error);
-    return 2;
-  }
-  if (request.config.camera.backend != hal::Backend::kSim) {
-    args.PrintError(robot +
-                    ": `testbed run` needs the simulated camera (camera.backend: sim); "
-                    "use `testbed map` for other backends");
-    return 2;
-  }
+  if (const int code = LoadRunRobot(args, scenario_path, robot, &request.config); code != 0)
+    return code;
   SeedSimulation(seed, &request.config, "run");
   const std::string stem = std::filesystem::path(scenario_path).stem().string();
   request.out =
@@ -149,14 +172,7 @@ int RunRun(int argc, char** argv) {
   };
   MappingRunFigures figures;
   const int code = RunMappingAndWrite(request, extra, &figures);
-  bool passed = true;
-  for (const Verdict& v : verdicts) {
-    passed = passed && v.pass;
-    std::fprintf(stderr, "testbed run: expect %-21s %s %-8s got %-8s %s\n", v.name,
-                 v.at_most ? "<=" : ">=", hal::FormatDouble(v.limit).c_str(),
-                 v.known ? hal::FormatDouble(std::round(v.value * 1e4) / 1e4).c_str() : "nothing",
-                 v.pass ? "pass" : "FAIL");
-  }
+  const bool passed = PrintVerdicts(verdicts);
   if (code != 0) return code;
   if (figures.ended == "interrupted") {  // part of a run: its figures cannot pass or fail it
     std::fprintf(stderr, "testbed run: interrupted: the expectations were not judged\n");
