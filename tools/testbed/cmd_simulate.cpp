@@ -184,6 +184,27 @@ std::string SummaryText(sim::SimRobot& robot, const std::string& scenario, unsig
   return summary;
 }
 
+// The flags of `testbed simulate` (read by ReadSimulateOptions).
+void AddSimulateOptions(Args* a) {
+  a->AddOption("scenario",
+               "scenario YAML, e.g. scenarios/restaurant_loop.yaml (overrides --robot's)");
+  a->AddOption("robot",
+               "robot file whose `sim` section (sensor errors, camera, profile, scenario) to use, "
+               "e.g. robots/sim-restaurant.yaml");
+  a->AddOption("out", "output folder (created if missing)", "", true);
+  a->AddOption("seed", "seed of every random draw (same seed: bit-identical output)", "1");
+  a->AddOption("resolution", "depth/color resolution: 640x480 or 320x240", "640x480");
+  a->AddOption("errors",
+               "sensor errors: ideal, realistic or harsh (sim/error_presets.hpp); default: the "
+               "robot file's, else realistic",
+               "");
+  a->AddOption("profile", "robot profile YAML overriding the scenario's (models/profiles/*.yaml)");
+  a->AddOption("band-rows", "render only this many depth rows around the optical centre (0: full)",
+               "0");
+  a->AddFlag("realtime", "pace the simulation to the wall clock");
+  a->AddFlag("no-render", "do not render the camera (frames carry stamps only)");
+}
+
 }  // namespace
 
 int RunSimulate(int argc, char** argv) {
@@ -198,25 +219,7 @@ int RunSimulate(int argc, char** argv) {
       "(`stamp_ns yaw_rate yaw_angle`), frames.txt (`stamp_ns valid_fraction` per depth frame)\n"
       "and summary.txt. The depth camera is rendered off-screen with its noise unless\n"
       "--no-render (physics and proprioceptive sensors only, much faster).");
-  args.AddOption("scenario",
-                 "scenario YAML, e.g. scenarios/restaurant_loop.yaml (overrides --robot's)");
-  args.AddOption(
-      "robot",
-      "robot file whose `sim` section (sensor errors, camera, profile, scenario) to use, "
-      "e.g. robots/sim-restaurant.yaml");
-  args.AddOption("out", "output folder (created if missing)", "", true);
-  args.AddOption("seed", "seed of every random draw (same seed: bit-identical output)", "1");
-  args.AddOption("resolution", "depth/color resolution: 640x480 or 320x240", "640x480");
-  args.AddOption("errors",
-                 "sensor errors: ideal, realistic or harsh (sim/error_presets.hpp); default: the "
-                 "robot file's, else realistic",
-                 "");
-  args.AddOption("profile",
-                 "robot profile YAML overriding the scenario's (models/profiles/*.yaml)");
-  args.AddOption("band-rows",
-                 "render only this many depth rows around the optical centre (0: full)", "0");
-  args.AddFlag("realtime", "pace the simulation to the wall clock");
-  args.AddFlag("no-render", "do not render the camera (frames carry stamps only)");
+  AddSimulateOptions(&args);
   if (!args.Parse(argc, argv)) return args.exit_code();
   sim::SimRobotOptions options;
   unsigned long long seed = 0;
