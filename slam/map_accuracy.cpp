@@ -58,11 +58,9 @@ double Fraction(std::int64_t num, std::int64_t den, bool* valid) {
   return den > 0 ? static_cast<double>(num) / static_cast<double>(den) : 0.0;
 }
 
-}  // namespace
-
-bool EvaluateMapAccuracy(const ProbabilityGrid& estimate, const ProbabilityGrid& truth,
-                         const Pose2& estimate_to_truth, const MapAccuracyOptions& options,
-                         MapAccuracy* accuracy, std::string* error) {
+bool CheckInputs(const ProbabilityGrid& estimate, const ProbabilityGrid& truth,
+                 const Pose2& estimate_to_truth, const MapAccuracyOptions& options,
+                 std::string* error) {
   if (!CheckGrid(estimate, "estimate", error) || !CheckGrid(truth, "truth", error)) return false;
   if (!(options.free_threshold >= 0.0 && options.free_threshold < options.occupied_threshold &&
         options.occupied_threshold <= 1.0)) {
@@ -80,18 +78,27 @@ bool EvaluateMapAccuracy(const ProbabilityGrid& estimate, const ProbabilityGrid&
     *error = "map accuracy: non-finite alignment";
     return false;
   }
+  return true;
+}
 
-  MapAccuracy out;
+// The estimate's cells in the truth's raster: which truth cells are occupied, which an estimated
+// cell (known, occupied) falls in, and the truth cell of each estimated occupied cell (-1
+// outside, for precision); the counts go into `out`.
+struct Projection {
+  Raster truth_occupied, known_hit, occupied_hit;
+  std::vector<std::int64_t> occupied_at;
+};
+
+Projection Project(const ProbabilityGrid& estimate, const ProbabilityGrid& truth,
+                   const Pose2& estimate_to_truth, const MapAccuracyOptions& options,
+                   MapAccuracy* out) {
   const int tw = truth.width, th = truth.height;
   const std::size_t truth_cells = static_cast<std::size_t>(tw) * th;
-  Raster truth_occupied(truth_cells, 0), known_hit(truth_cells, 0), occupied_hit(truth_cells, 0);
+  Projection r{Raster(truth_cells, 0), Raster(truth_cells, 0), Raster(truth_cells, 0), {}};
   for (std::size_t i = 0; i < truth_cells; ++i) {
-    truth_occupied[i] = truth.probability[i] >= 0.5f;
-    out.truth_occupied += truth_occupied[i];
+    r.truth_occupied[i] = truth.probability[i] >= 0.5f;
+    out->truth_occupied += r.truth_occupied[i];
   }
-
-  // Truth cell index of each estimated occupied cell's centre (-1 outside), for precision.
-  std::vector<std::int64_t> occupied_at;
   // Compared in the grid's float precision, so that p = 0.65f counts as occupied at 0.65.
   const float occupied_threshold = static_cast<float>(options.occupied_threshold);
   const float free_threshold = static_cast<float>(options.free_threshold);
@@ -110,42 +117,57 @@ bool EvaluateMapAccuracy(const ProbabilityGrid& estimate, const ProbabilityGrid&
       std::int64_t index = -1;
       if (u >= 0.0 && u < tw && v >= 0.0 && v < th) {
         index = static_cast<std::int64_t>(std::floor(v)) * tw + static_cast<std::int64_t>(u);
-        known_hit[index] = 1;
+        r.known_hit[index] = 1;
       }
       if (occupied) {
-        ++out.estimated_occupied;
-        if (index < 0) ++out.estimated_occupied_outside;
-        if (index >= 0) occupied_hit[index] = 1;
-        occupied_at.push_back(index);
+        ++out->estimated_occupied;
+        if (index < 0) ++out->estimated_occupied_outside;
+        if (index >= 0) r.occupied_hit[index] = 1;
+        r.occupied_at.push_back(index);
       } else {
-        ++out.estimated_free;
+        ++out->estimated_free;
         if (index >= 0 && truth.probability[index] >= 0.0f) {
-          ++out.estimated_free_compared;
-          out.free_on_truth_free += !truth_occupied[index];
+          ++out->estimated_free_compared;
+          out->free_on_truth_free += !r.truth_occupied[index];
         }
       }
     }
   }
+  return r;
+}
+
+// Precision and recall within k cells.
+ToleranceAccuracy WithinCells(const Projection& r, int tw, int th, int k,
+                              std::int64_t estimated_occupied) {
+  ToleranceAccuracy t;
+  t.tolerance_cells = k;
+  const Raster near_truth = Dilate(r.truth_occupied, tw, th, k);
+  for (const std::int64_t index : r.occupied_at)
+    t.matched_occupied += index >= 0 && near_truth[index];
+  t.precision = Fraction(t.matched_occupied, estimated_occupied, &t.precision_valid);
+  const Raster near_known = Dilate(r.known_hit, tw, th, k);
+  const Raster near_occupied = Dilate(r.occupied_hit, tw, th, k);
+  for (std::size_t i = 0; i < r.truth_occupied.size(); ++i) {
+    if (!r.truth_occupied[i] || !near_known[i]) continue;
+    ++t.truth_observed;
+    t.truth_recalled += near_occupied[i];
+  }
+  t.recall = Fraction(t.truth_recalled, t.truth_observed, &t.recall_valid);
+  return t;
+}
+
+}  // namespace
+
+bool EvaluateMapAccuracy(const ProbabilityGrid& estimate, const ProbabilityGrid& truth,
+                         const Pose2& estimate_to_truth, const MapAccuracyOptions& options,
+                         MapAccuracy* accuracy, std::string* error) {
+  if (!CheckInputs(estimate, truth, estimate_to_truth, options, error)) return false;
+  MapAccuracy out;
+  const Projection r = Project(estimate, truth, estimate_to_truth, options, &out);
   out.free_agreement =
       Fraction(out.free_on_truth_free, out.estimated_free_compared, &out.free_agreement_valid);
-
-  for (const int k : options.tolerances_cells) {
-    ToleranceAccuracy t;
-    t.tolerance_cells = k;
-    const Raster near_truth = Dilate(truth_occupied, tw, th, k);
-    for (const std::int64_t index : occupied_at)
-      t.matched_occupied += index >= 0 && near_truth[index];
-    t.precision = Fraction(t.matched_occupied, out.estimated_occupied, &t.precision_valid);
-    const Raster near_known = Dilate(known_hit, tw, th, k);
-    const Raster near_occupied = Dilate(occupied_hit, tw, th, k);
-    for (std::size_t i = 0; i < truth_cells; ++i) {
-      if (!truth_occupied[i] || !near_known[i]) continue;
-      ++t.truth_observed;
-      t.truth_recalled += near_occupied[i];
-    }
-    t.recall = Fraction(t.truth_recalled, t.truth_observed, &t.recall_valid);
-    out.within.push_back(t);
-  }
+  for (const int k : options.tolerances_cells)
+    out.within.push_back(WithinCells(r, truth.width, truth.height, k, out.estimated_occupied));
   *accuracy = std::move(out);
   return true;
 }
