@@ -17,20 +17,22 @@ std::string Bad(const char* name, const char* expected, T value) {
   return s.str();
 }
 
-}  // namespace
+bool FiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
-std::string RbpfOptionsError(const RbpfOptions& o) {
-  auto finite_positive = [](double v) { return std::isfinite(v) && v > 0.0; };
-  auto finite_non_negative = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  // Bounds that keep a typo from allocating without end (issue 13): each particle holds a map.
+// Bounds that keep a typo from allocating without end (issue 13): each particle holds a map.
+std::string BoundsError(const RbpfOptions& o) {
   if (o.particles < 1 || o.particles > 10000) return Bad("particles", "in [1, 10000]", o.particles);
   if (!(o.resolution >= 0.001 && o.resolution <= 10.0))
     return Bad("resolution", "in [0.001, 10] metres", o.resolution);
   if (!(o.resample_threshold >= 0.0 && o.resample_threshold <= 1.0))
     return Bad("resample_threshold", "in [0, 1]", o.resample_threshold);
-  if (!finite_non_negative(o.linear_update)) return Bad("linear_update", ">= 0", o.linear_update);
-  if (!finite_non_negative(o.angular_update))
-    return Bad("angular_update", ">= 0", o.angular_update);
+  if (!FiniteNonNegative(o.linear_update)) return Bad("linear_update", ">= 0", o.linear_update);
+  if (!FiniteNonNegative(o.angular_update)) return Bad("angular_update", ">= 0", o.angular_update);
+  return {};
+}
+
+// The fields that must be >= 0, and those that must be > 0.
+std::string SignsError(const RbpfOptions& o) {
   const struct {
     const char* name;
     double value;
@@ -56,7 +58,7 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
                       {"proposal_min_sigma_linear", o.proposal_min_sigma_linear},
                       {"proposal_min_sigma_angular", o.proposal_min_sigma_angular}};
   for (const auto& f : non_negative) {
-    if (!finite_non_negative(f.value)) return Bad(f.name, ">= 0", f.value);
+    if (!FiniteNonNegative(f.value)) return Bad(f.name, ">= 0", f.value);
   }
   const struct {
     const char* name;
@@ -79,8 +81,13 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
                   {"proposal_step_linear", o.proposal_step_linear},
                   {"proposal_step_angular", o.proposal_step_angular}};
   for (const auto& f : positive) {
-    if (!finite_positive(f.value)) return Bad(f.name, "> 0", f.value);
+    if (!(std::isfinite(f.value) && f.value > 0.0)) return Bad(f.name, "> 0", f.value);
   }
+  return {};
+}
+
+// Ranges between fields, the grid's fixed point, and the counts.
+std::string ConsistencyError(const RbpfOptions& o) {
   if (o.max_usable_range > o.max_range) {
     return "max_usable_range must be <= max_range (" + std::to_string(o.max_range) + "), got " +
            std::to_string(o.max_usable_range);
@@ -101,6 +108,16 @@ std::string RbpfOptionsError(const RbpfOptions& o) {
   if (o.match_coarse_levels < 0) return Bad("match_coarse_levels", ">= 0", o.match_coarse_levels);
   if (o.proposal_samples < 1 || o.proposal_samples > 27 || o.proposal_samples % 2 == 0)
     return Bad("proposal_samples", "odd and in [1, 27]", o.proposal_samples);
+  return {};
+}
+
+}  // namespace
+
+std::string RbpfOptionsError(const RbpfOptions& o) {
+  for (std::string (*check)(const RbpfOptions&) : {BoundsError, SignsError, ConsistencyError}) {
+    std::string error = check(o);
+    if (!error.empty()) return error;
+  }
   return {};
 }
 
