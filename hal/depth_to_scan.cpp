@@ -187,6 +187,67 @@ DepthToScan::DepthToScan(const DepthToScanOptions& options, const CameraMount& m
   }
 }
 
+// `inside` is false for a pixel outside the height band. z's bits in (0, bits of +inf) <=> z is
+// positive and finite: this rejects 0 (no measurement), NaN, infinities and negative values
+// without a floating-point branch.
+inline std::int32_t DepthToScan::PixelKey::operator()(float z, float r2, bool inside) const {
+  // Ints, not bools: `&` keeps it branch-free, and on ints it says so (clang warns on bools).
+  const int valid = int{Bits(z) > 0} & int{Bits(z) < kTooClose} & int{inside};
+  const std::int32_t k = r2 < r2_min ? kTooClose : r2 > r2_max ? kTooFar : Bits(r2);
+  return valid ? k : kNothing;
+}
+
+void DepthToScan::RowKeys(const DepthFrame& frame, const PixelKey& key,
+                          std::vector<std::int32_t>* beam_key) const {
+  const PixelKey key_of = key;  // a local copy: no store in the loop can alias it
+  const int w = intrinsics_.width;
+  for (int v = first_row_; v < last_row_; ++v) {
+    const float* depth = frame.depth_m.data() + static_cast<size_t>(v) * w;
+    for (int u = 0; u < w; ++u) {
+      const float r = depth[u] * column_range_per_depth_[u];
+      const std::int32_t k = key_of(depth[u], r * r, true);
+      if (column_beam_[u] >= 0)
+        (*beam_key)[column_beam_[u]] = std::min((*beam_key)[column_beam_[u]], k);
+    }
+  }
+}
+
+void DepthToScan::BandKeys(const DepthFrame& frame, const PixelKey& key,
+                           std::vector<std::int32_t>* beam_key) const {
+  const PixelKey key_of = key;  // a local copy: no store in the loop can alias it
+  const int w = intrinsics_.width;
+  const float band_lo = static_cast<float>(options_.band_min_z) - camera_height_;
+  const float band_hi = static_cast<float>(options_.band_max_z) - camera_height_;
+  const float du0 = band_du_[0], du1 = band_du_[1], du2 = band_du_[2];
+  beam_key->push_back(kNothing);  // the extra beam: columns outside the scan
+  std::vector<std::int32_t> column_beam = band_first_beam_;
+  std::vector<std::int32_t> column_key(w, kNothing);
+  const auto flush = [&](int u) {
+    std::int32_t& k = (*beam_key)[column_beam[u]];
+    k = std::min(k, column_key[u]);
+    column_key[u] = kNothing;
+  };
+  std::int32_t* ck = column_key.data();
+  for (size_t i = 0; i < band_rows_.size(); ++i) {
+    for (size_t c = band_row_changes_[i]; c < band_row_changes_[i + 1]; ++c) {
+      flush(band_changes_[c].u);
+      column_beam[band_changes_[c].u] = band_changes_[c].beam;
+    }
+    const BandRow& row = band_rows_[i];
+    const float* depth = frame.depth_m.data() + static_cast<size_t>(row.v) * w;
+    const float a0 = row.r0[0], a1 = row.r0[1], a2 = row.r0[2];
+    for (int u = 0; u < w; ++u) {
+      const float z = depth[u], fu = static_cast<float>(u);
+      const float rx = a0 + fu * du0, ry = a1 + fu * du1;  // ray per metre of depth, base frame
+      const float dz = z * (a2 + fu * du2);                // height relative to the camera
+      const std::int32_t k =
+          key_of(z, z * z * (rx * rx + ry * ry), (dz >= band_lo) & (dz <= band_hi));
+      ck[u] = std::min(ck[u], k);
+    }
+  }
+  for (int u = 0; u < w; ++u) flush(u);
+}
+
 bool DepthToScan::Convert(const DepthFrame& frame, slam::LaserScan* scan,
                           std::string* error) const {
   const CameraIntrinsics& k = frame.intrinsics;
@@ -203,62 +264,13 @@ bool DepthToScan::Convert(const DepthFrame& frame, slam::LaserScan* scan,
     return false;
   }
   const int beams = options_.beams == 0 ? intrinsics_.width : options_.beams;
-  const int w = intrinsics_.width;
   std::vector<std::int32_t> beam_key(beams, kNothing);
-  const float r2_min = static_cast<float>(options_.range_min * options_.range_min);
-  const float r2_max = static_cast<float>(options_.range_max * options_.range_max);
-  // Key of a pixel of depth z whose squared planar range would be r2; `inside` is false for a pixel
-  // outside the height band. z's bits in (0, bits of +inf) <=> z is positive and finite: this
-  // rejects 0 (no measurement), NaN, infinities and negative values without a floating-point
-  // branch.
-  const auto key_of = [&](float z, float r2, bool inside) {
-    // Ints, not bools: `&` keeps it branch-free, and on ints it says so (clang warns on bools).
-    const int valid = int{Bits(z) > 0} & int{Bits(z) < kTooClose} & int{inside};
-    const std::int32_t k = r2 < r2_min ? kTooClose : r2 > r2_max ? kTooFar : Bits(r2);
-    return valid ? k : kNothing;
-  };
-
+  const PixelKey key_of{static_cast<float>(options_.range_min * options_.range_min),
+                        static_cast<float>(options_.range_max * options_.range_max)};
   if (options_.mode == ScanMode::kRow) {
-    for (int v = first_row_; v < last_row_; ++v) {
-      const float* depth = frame.depth_m.data() + static_cast<size_t>(v) * w;
-      for (int u = 0; u < w; ++u) {
-        const float r = depth[u] * column_range_per_depth_[u];
-        const std::int32_t k = key_of(depth[u], r * r, true);
-        if (column_beam_[u] >= 0)
-          beam_key[column_beam_[u]] = std::min(beam_key[column_beam_[u]], k);
-      }
-    }
+    RowKeys(frame, key_of, &beam_key);
   } else {
-    const float band_lo = static_cast<float>(options_.band_min_z) - camera_height_;
-    const float band_hi = static_cast<float>(options_.band_max_z) - camera_height_;
-    const float du0 = band_du_[0], du1 = band_du_[1], du2 = band_du_[2];
-    beam_key.push_back(kNothing);  // the extra beam: columns outside the scan
-    std::vector<std::int32_t> column_beam = band_first_beam_;
-    std::vector<std::int32_t> column_key(w, kNothing);
-    const auto flush = [&](int u) {
-      std::int32_t& k = beam_key[column_beam[u]];
-      k = std::min(k, column_key[u]);
-      column_key[u] = kNothing;
-    };
-    std::int32_t* ck = column_key.data();
-    for (size_t i = 0; i < band_rows_.size(); ++i) {
-      for (size_t c = band_row_changes_[i]; c < band_row_changes_[i + 1]; ++c) {
-        flush(band_changes_[c].u);
-        column_beam[band_changes_[c].u] = band_changes_[c].beam;
-      }
-      const BandRow& row = band_rows_[i];
-      const float* depth = frame.depth_m.data() + static_cast<size_t>(row.v) * w;
-      const float a0 = row.r0[0], a1 = row.r0[1], a2 = row.r0[2];
-      for (int u = 0; u < w; ++u) {
-        const float z = depth[u], fu = static_cast<float>(u);
-        const float rx = a0 + fu * du0, ry = a1 + fu * du1;  // ray per metre of depth, base frame
-        const float dz = z * (a2 + fu * du2);                // height relative to the camera
-        const std::int32_t k =
-            key_of(z, z * z * (rx * rx + ry * ry), (dz >= band_lo) & (dz <= band_hi));
-        ck[u] = std::min(ck[u], k);
-      }
-    }
-    for (int u = 0; u < w; ++u) flush(u);
+    BandKeys(frame, key_of, &beam_key);
   }
 
   scan->stamp_ns = frame.stamp_ns;

@@ -87,6 +87,17 @@ class DepthToScan {
   const slam::LaserScan& ScanGeometry() const { return geometry_; }
 
  private:
+  // The key of a pixel of depth z whose squared planar range would be r2: its range's float bits
+  // (ordered as the ranges), or kTooClose / kTooFar / kNothing (depth_to_scan.cpp).
+  struct PixelKey {
+    float r2_min, r2_max;  // m^2
+    std::int32_t operator()(float z, float r2, bool inside) const;
+  };
+  // Each beam's minimum key over the frame: one row (kRow) or the height band (kBand).
+  void RowKeys(const DepthFrame& frame, const PixelKey& key_of,
+               std::vector<std::int32_t>* beam_key) const;
+  void BandKeys(const DepthFrame& frame, const PixelKey& key_of,
+                std::vector<std::int32_t>* beam_key) const;
   DepthToScanOptions options_;
   CameraIntrinsics intrinsics_;
   slam::LaserScan geometry_;
