@@ -41,27 +41,9 @@ Simulation::~Simulation() {
   if (model_) mj_deleteModel(model_);
 }
 
-bool Simulation::Init(const SimulationOptions& options, std::string* error) {
-  options_ = options;
-  const std::string& file = options.scene_file;
-  if (file.empty()) {
-    *error = "no MJCF scene given";
-    return false;
-  }
-  if (FILE* f = std::fopen(file.c_str(), "rb")) {
-    std::fclose(f);
-  } else {
-    *error = "cannot open MJCF scene '" + file + "': " + std::strerror(errno);
-    return false;
-  }
-  char message[1024] = "";
-  model_ = mj_loadXML(file.c_str(), nullptr, message, sizeof(message));
-  if (!model_) {
-    std::string text = message;
-    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
-    *error = "MJCF scene '" + file + "' failed to load: " + (text.empty() ? "unknown error" : text);
-    return false;
-  }
+// The robot's bodies, joints, actuators and camera in the loaded model (models/service_robot.xml).
+bool Simulation::FindRobot(std::string* error) {
+  const std::string& file = options_.scene_file;
   auto id = [&](int type, const char* name) { return mj_name2id(model_, type, name); };
   auto missing = [&](const char* what) {
     *error = "MJCF scene '" + file + "' lacks the robot's " + what +
@@ -87,10 +69,36 @@ bool Simulation::Init(const SimulationOptions& options, std::string* error) {
   left_act_ = id(mjOBJ_ACTUATOR, "wheel_left_motor");
   right_act_ = id(mjOBJ_ACTUATOR, "wheel_right_motor");
   if (left_act_ < 0 || right_act_ < 0) return missing("actuators 'wheel_*_motor'");
-  camera_id_ = id(mjOBJ_CAMERA, options.camera_name.c_str());
+  camera_id_ = id(mjOBJ_CAMERA, options_.camera_name.c_str());
   if (camera_id_ < 0 || model_->cam_bodyid[camera_id_] != base_body_) {
-    return missing(("camera '" + options.camera_name + "' on body 'base'").c_str());
+    return missing(("camera '" + options_.camera_name + "' on body 'base'").c_str());
   }
+
+  return true;
+}
+
+bool Simulation::Init(const SimulationOptions& options, std::string* error) {
+  options_ = options;
+  const std::string& file = options.scene_file;
+  if (file.empty()) {
+    *error = "no MJCF scene given";
+    return false;
+  }
+  if (FILE* f = std::fopen(file.c_str(), "rb")) {
+    std::fclose(f);
+  } else {
+    *error = "cannot open MJCF scene '" + file + "': " + std::strerror(errno);
+    return false;
+  }
+  char message[1024] = "";
+  model_ = mj_loadXML(file.c_str(), nullptr, message, sizeof(message));
+  if (!model_) {
+    std::string text = message;
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    *error = "MJCF scene '" + file + "' failed to load: " + (text.empty() ? "unknown error" : text);
+    return false;
+  }
+  if (!FindRobot(error)) return false;
 
   // The wheels and casters collide on layer 2 only (models/service_robot.xml): without a floor on
   // that layer the robot would fall through it.

@@ -99,6 +99,7 @@ class Simulation {
  private:
   Simulation() = default;
   bool Init(const SimulationOptions& options, std::string* error);
+  bool FindRobot(std::string* error);  // Init's step: the robot's ids in the model
   bool ApplyProfile(std::string* error);
   bool ApplyCameraMount(std::string* error);
   void PaceToWallClock();
