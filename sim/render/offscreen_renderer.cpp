@@ -34,6 +34,21 @@ bool Fail(std::string* error, const std::string& message) {
   return false;
 }
 
+// The id of camera `name` in `model`, or -1 with an error naming the cameras there are.
+int FindCamera(const mjModel* model, const std::string& name, std::string* error) {
+  const int camera_id = mj_name2id(model, mjOBJ_CAMERA, name.c_str());
+  if (camera_id < 0) {
+    std::string known;
+    for (int i = 0; i < model->ncam; ++i) {
+      const char* n = mj_id2name(model, mjOBJ_CAMERA, i);
+      known += std::string(known.empty() ? "" : ", ") + (n ? n : "(unnamed)");
+    }
+    Fail(error, "offscreen renderer: the model has no camera named '" + name +
+                    "' (cameras: " + (known.empty() ? "none" : known) + ")");
+  }
+  return camera_id;
+}
+
 }  // namespace
 
 std::unique_ptr<OffscreenRenderer> OffscreenRenderer::Create(const mjModel* model,
@@ -51,17 +66,8 @@ std::unique_ptr<OffscreenRenderer> OffscreenRenderer::Create(const mjModel* mode
                     std::to_string(kMaxImageSide) + " pixels a side");
     return nullptr;
   }
-  const int camera_id = mj_name2id(model, mjOBJ_CAMERA, camera_name.c_str());
-  if (camera_id < 0) {
-    std::string known;
-    for (int i = 0; i < model->ncam; ++i) {
-      const char* name = mj_id2name(model, mjOBJ_CAMERA, i);
-      known += std::string(known.empty() ? "" : ", ") + (name ? name : "(unnamed)");
-    }
-    Fail(error, "offscreen renderer: the model has no camera named '" + camera_name +
-                    "' (cameras: " + (known.empty() ? "none" : known) + ")");
-    return nullptr;
-  }
+  const int camera_id = FindCamera(model, camera_name, error);
+  if (camera_id < 0) return nullptr;
 
   std::unique_ptr<OffscreenRenderer> r(new OffscreenRenderer());
   r->model_ = model;
@@ -81,31 +87,7 @@ std::unique_ptr<OffscreenRenderer> OffscreenRenderer::Create(const mjModel* mode
   }
   if (!r->MakeCurrent(error)) return nullptr;
 
-  // MuJoCo sizes its off-screen framebuffer and tessellates builtin geoms from the model's <visual>
-  // settings when the context is made. A shallow copy of the model struct (arrays shared, read
-  // only) carries this renderer's choices: a buffer of exactly the image size, no multisampling (it
-  // would average depth across edges), and at least `min_slices` slices for round geoms.
-  mjModel settings = *model;
-  settings.vis.global.offwidth = options.width;
-  settings.vis.global.offheight = options.height;
-  settings.vis.quality.offsamples = 0;
-  settings.vis.quality.numslices = std::max(settings.vis.quality.numslices, options.min_slices);
-  if (options.box_quads > 0) settings.vis.quality.numquads = options.box_quads;
-  mjr_defaultContext(&r->context_);
-  mjr_makeContext(&settings, &r->context_, mjFONTSCALE_100);
-  r->context_made_ = true;
-  if (r->context_.offWidth < options.width || r->context_.offHeight < options.height) {
-    Fail(error, "offscreen renderer: MuJoCo's off-screen buffer is " +
-                    std::to_string(r->context_.offWidth) + "x" +
-                    std::to_string(r->context_.offHeight) + ", smaller than the image " +
-                    std::to_string(options.width) + "x" + std::to_string(options.height));
-    return nullptr;
-  }
-  mjr_setBuffer(mjFB_OFFSCREEN, &r->context_);
-  if (r->context_.currentBuffer != mjFB_OFFSCREEN) {
-    Fail(error, "offscreen renderer: MuJoCo could not select its off-screen framebuffer");
-    return nullptr;
-  }
+  if (!r->MakeRenderContext(error)) return nullptr;
 
   mjv_defaultScene(&r->scene_);
   // Every model geom plus room for what mjv_updateScene adds by default: tendon segments (drawn by
@@ -136,6 +118,37 @@ std::unique_ptr<OffscreenRenderer> OffscreenRenderer::Create(const mjModel* mode
     return nullptr;
   }
   return r;
+}
+
+bool OffscreenRenderer::MakeRenderContext(std::string* error) {
+  const Options& options = options_;
+  // MuJoCo sizes its off-screen framebuffer and tessellates builtin geoms from the model's <visual>
+  // settings when the context is made. A shallow copy of the model struct (arrays shared, read
+  // only) carries this renderer's choices: a buffer of exactly the image size, no multisampling (it
+  // would average depth across edges), and at least `min_slices` slices for round geoms.
+  mjModel settings = *model_;
+  settings.vis.global.offwidth = options.width;
+  settings.vis.global.offheight = options.height;
+  settings.vis.quality.offsamples = 0;
+  settings.vis.quality.numslices = std::max(settings.vis.quality.numslices, options.min_slices);
+  if (options.box_quads > 0) settings.vis.quality.numquads = options.box_quads;
+  mjr_defaultContext(&context_);
+  mjr_makeContext(&settings, &context_, mjFONTSCALE_100);
+  context_made_ = true;
+  if (context_.offWidth < options.width || context_.offHeight < options.height) {
+    Fail(error, "offscreen renderer: MuJoCo's off-screen buffer is " +
+                    std::to_string(context_.offWidth) + "x" + std::to_string(context_.offHeight) +
+                    ", smaller than the image " + std::to_string(options.width) + "x" +
+                    std::to_string(options.height));
+    return false;
+  }
+  mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+  if (context_.currentBuffer != mjFB_OFFSCREEN) {
+    Fail(error, "offscreen renderer: MuJoCo could not select its off-screen framebuffer");
+    return false;
+  }
+
+  return true;
 }
 
 OffscreenRenderer::~OffscreenRenderer() {

@@ -96,6 +96,9 @@ class OffscreenRenderer {
   /// them.
   bool RenderRows(mjData* data, int row_begin, int row_end, bool want_color, std::string* error);
   bool MakeCurrent(std::string* error);
+  /// Create's step: MuJoCo's render context on the current OSMesa context, its off-screen buffer
+  /// of the image's size selected.
+  bool MakeRenderContext(std::string* error);
 
   struct Gl;  // OSMesa handles, kept out of this header
   std::unique_ptr<Gl> gl_;
