@@ -227,28 +227,11 @@ std::string GeomLabel(const mjModel* m, int g) {
   return name ? std::string(name) : "geom #" + std::to_string(g);
 }
 
-}  // namespace
-
-bool RasterizeGroundTruthGrid(const mjModel* m, const mjData* d, const GroundTruthGridOptions& o,
-                              GroundTruthGrid* out, std::string* error) {
-  auto fail = [&](const std::string& message) {
-    *error = "ground-truth grid: " + message;
-    return false;
-  };
-  if (!(o.resolution > 0.0)) return fail("resolution must be > 0 m");
-  if (!(o.band_min_z < o.band_max_z)) return fail("band_min_z must be below band_max_z");
-  if (o.round_segments < 8) return fail("round_segments must be >= 8");
-  if (!o.auto_extent && (o.width <= 0 || o.height <= 0)) {
-    return fail("a fixed extent needs width and height > 0 cells");
-  }
-  std::set<int> excluded;
-  for (const std::string& name : o.exclude_bodies) {
-    const int id = mj_name2id(m, mjOBJ_BODY, name.c_str());
-    if (id < 0) return fail("the model has no body named '" + name + "' to exclude");
-    excluded.insert(id);
-  }
-
-  *out = GroundTruthGrid();
+// The footprints of the geoms of the grid's groups that cut the height band, bodies in
+// `excluded` (and their children) left out; meshes and height fields are listed as skipped.
+std::vector<Footprint> CollectFootprints(const mjModel* m, const mjData* d,
+                                         const GroundTruthGridOptions& o,
+                                         const std::set<int>& excluded, GroundTruthGrid* out) {
   std::vector<Footprint> footprints;
   for (int g = 0; g < m->ngeom; ++g) {
     const int type = m->geom_type[g];
@@ -269,57 +252,91 @@ bool RasterizeGroundTruthGrid(const mjModel* m, const mjData* d, const GroundTru
     Footprint f;
     if (MakeFootprint(m, d, g, o, &f)) footprints.push_back(std::move(f));
   }
-  out->rasterised_geoms = static_cast<int>(footprints.size());
+  return footprints;
+}
 
-  slam::ProbabilityGrid& grid = out->grid;
-  grid.resolution = o.resolution;
-  if (o.auto_extent) {
-    if (footprints.empty()) return fail("no geom cuts the height band, so there is no extent");
-    double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
-    for (const Footprint& f : footprints) {
-      min_x = std::min(min_x, f.min_x);
-      max_x = std::max(max_x, f.max_x);
-      min_y = std::min(min_y, f.min_y);
-      max_y = std::max(max_y, f.max_y);
-    }
-    // Cell borders on multiples of the resolution, so grids of one scene line up.
-    const double i0 = std::floor((min_x - o.margin_m) / o.resolution);
-    const double j0 = std::floor((min_y - o.margin_m) / o.resolution);
-    const double i1 = std::ceil((max_x + o.margin_m) / o.resolution);
-    const double j1 = std::ceil((max_y + o.margin_m) / o.resolution);
-    if ((i1 - i0) * (j1 - j0) > kMaxCells) return fail("the extent exceeds 10^8 cells");
-    grid.origin_x = i0 * o.resolution;
-    grid.origin_y = j0 * o.resolution;
-    grid.width = static_cast<int>(i1 - i0);
-    grid.height = static_cast<int>(j1 - j0);
-  } else {
-    if (static_cast<double>(o.width) * o.height > kMaxCells)
-      return fail("the extent exceeds 10^8 cells");
-    grid.origin_x = o.origin_x;
-    grid.origin_y = o.origin_y;
-    grid.width = o.width;
-    grid.height = o.height;
+// The grid's origin and size: the footprints' bounds plus the margin on multiples of the
+// resolution (auto_extent), or the options' fixed extent. An error message, or empty.
+std::string PlaceGrid(const std::vector<Footprint>& footprints, const GroundTruthGridOptions& o,
+                      slam::ProbabilityGrid* grid) {
+  grid->resolution = o.resolution;
+  if (!o.auto_extent) {
+    if (static_cast<double>(o.width) * o.height > kMaxCells) return "the extent exceeds 10^8 cells";
+    grid->origin_x = o.origin_x;
+    grid->origin_y = o.origin_y;
+    grid->width = o.width;
+    grid->height = o.height;
+    return {};
   }
-  grid.probability.assign(static_cast<std::size_t>(grid.width) * grid.height, 0.0f);
-
-  const double res = o.resolution;
+  if (footprints.empty()) return "no geom cuts the height band, so there is no extent";
+  double min_x = INFINITY, max_x = -INFINITY, min_y = INFINITY, max_y = -INFINITY;
   for (const Footprint& f : footprints) {
-    const int i_lo = std::max(0, static_cast<int>(std::floor((f.min_x - grid.origin_x) / res)));
+    min_x = std::min(min_x, f.min_x);
+    max_x = std::max(max_x, f.max_x);
+    min_y = std::min(min_y, f.min_y);
+    max_y = std::max(max_y, f.max_y);
+  }
+  // Cell borders on multiples of the resolution, so grids of one scene line up.
+  const double i0 = std::floor((min_x - o.margin_m) / o.resolution);
+  const double j0 = std::floor((min_y - o.margin_m) / o.resolution);
+  const double i1 = std::ceil((max_x + o.margin_m) / o.resolution);
+  const double j1 = std::ceil((max_y + o.margin_m) / o.resolution);
+  if ((i1 - i0) * (j1 - j0) > kMaxCells) return "the extent exceeds 10^8 cells";
+  grid->origin_x = i0 * o.resolution;
+  grid->origin_y = j0 * o.resolution;
+  grid->width = static_cast<int>(i1 - i0);
+  grid->height = static_cast<int>(j1 - j0);
+  return {};
+}
+
+// Every cell a footprint covers is occupied (1).
+void FillFootprints(const std::vector<Footprint>& footprints, slam::ProbabilityGrid* grid) {
+  grid->probability.assign(static_cast<std::size_t>(grid->width) * grid->height, 0.0f);
+  const double res = grid->resolution;
+  for (const Footprint& f : footprints) {
+    const int i_lo = std::max(0, static_cast<int>(std::floor((f.min_x - grid->origin_x) / res)));
     const int i_hi =
-        std::min(grid.width - 1, static_cast<int>(std::floor((f.max_x - grid.origin_x) / res)));
-    const int j_lo = std::max(0, static_cast<int>(std::floor((f.min_y - grid.origin_y) / res)));
+        std::min(grid->width - 1, static_cast<int>(std::floor((f.max_x - grid->origin_x) / res)));
+    const int j_lo = std::max(0, static_cast<int>(std::floor((f.min_y - grid->origin_y) / res)));
     const int j_hi =
-        std::min(grid.height - 1, static_cast<int>(std::floor((f.max_y - grid.origin_y) / res)));
+        std::min(grid->height - 1, static_cast<int>(std::floor((f.max_y - grid->origin_y) / res)));
     for (int j = j_lo; j <= j_hi; ++j) {
-      const double y0 = grid.origin_y + j * res;
+      const double y0 = grid->origin_y + j * res;
       for (int i = i_lo; i <= i_hi; ++i) {
-        float& cell = grid.probability[static_cast<std::size_t>(j) * grid.width + i];
+        float& cell = grid->probability[static_cast<std::size_t>(j) * grid->width + i];
         if (cell == 1.0f) continue;
-        const double x0 = grid.origin_x + i * res;
+        const double x0 = grid->origin_x + i * res;
         if (Covers(f, x0, x0 + res, y0, y0 + res)) cell = 1.0f;
       }
     }
   }
+}
+
+}  // namespace
+
+bool RasterizeGroundTruthGrid(const mjModel* m, const mjData* d, const GroundTruthGridOptions& o,
+                              GroundTruthGrid* out, std::string* error) {
+  auto fail = [&](const std::string& message) {
+    *error = "ground-truth grid: " + message;
+    return false;
+  };
+  if (!(o.resolution > 0.0)) return fail("resolution must be > 0 m");
+  if (!(o.band_min_z < o.band_max_z)) return fail("band_min_z must be below band_max_z");
+  if (o.round_segments < 8) return fail("round_segments must be >= 8");
+  if (!o.auto_extent && (o.width <= 0 || o.height <= 0)) {
+    return fail("a fixed extent needs width and height > 0 cells");
+  }
+  std::set<int> excluded;
+  for (const std::string& name : o.exclude_bodies) {
+    const int id = mj_name2id(m, mjOBJ_BODY, name.c_str());
+    if (id < 0) return fail("the model has no body named '" + name + "' to exclude");
+    excluded.insert(id);
+  }
+  *out = GroundTruthGrid();
+  const std::vector<Footprint> footprints = CollectFootprints(m, d, o, excluded, out);
+  out->rasterised_geoms = static_cast<int>(footprints.size());
+  if (const std::string why = PlaceGrid(footprints, o, &out->grid); !why.empty()) return fail(why);
+  FillFootprints(footprints, &out->grid);
   return true;
 }
 
