@@ -42,7 +42,7 @@ TEST(Cli, AReplayWhoseLogHangsWritesWhatItMappedWhenTheWatchdogEndsIt) {
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
   const Result r = RunTestbed("replay --log " + fifo + " --out " + dir + "/out --particles 3 " +
                               "--every-scan --threads 1 --watchdog 1 2>&1 & pid=$!; (head -n 61 " +
-                              kSlice + "/log; sleep 4) > " + fifo + "; wait $pid");
+                              kSlice + "/log; sleep 30) > " + fifo + " 2>/dev/null & wait $pid");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("no progress for"), std::string::npos) << r.output;
   const std::string metrics = ReadAll(dir + "/out/metrics.json");
@@ -58,23 +58,26 @@ TEST(Cli, AReplayWhoseLogHangsWritesWhatItMappedWhenTheWatchdogEndsIt) {
   std::filesystem::remove_all(dir);
 }
 
-// Ctrl-C while the log stops coming: the loop, blocked in the read, cannot see the request, so
-// after the 5 s grace the watcher writes every output as far as the filter got ("interrupted").
+// Ctrl-C while the log stops coming (its writer holds the FIFO open after one comment line): the
+// loop, blocked in the read, cannot see the request, so after the 5 s grace the watcher writes
+// every output ("interrupted", nothing mapped). What the outputs hold when scans were mapped is
+// the watchdog test's above. Nothing here depends on how fast the filter is.
 TEST(Cli, AReplayInterruptedWhileItsLogHangsStillWritesItsOutputs) {
   const std::string dir = FreshDir("cli_test_interrupt");
   const std::string fifo = dir + "/log.fifo";
   ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  const Result r = RunTestbed("replay --log " + fifo + " --out " + dir + "/out --particles 3 " +
-                              "--every-scan --threads 1 --watchdog 0 2>&1 & pid=$!; (head -n 61 " +
-                              kSlice + "/log; sleep 9) > " + fifo +
-                              " 2>/dev/null & sleep 1.5; kill -INT $pid; wait $pid");
+  const Result r =
+      RunTestbed("replay --log " + fifo + " --out " + dir + "/out --particles 3 " +
+                 "--every-scan --threads 1 --watchdog 0 2>&1 & pid=$!; (head -n 1 " + kSlice +
+                 "/log; sleep 10) > " + fifo + " 2>/dev/null & sleep 2; kill -INT $pid; wait $pid");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("did not stop within 5 s of Interrupt"), std::string::npos) << r.output;
   const std::string metrics = ReadAll(dir + "/out/metrics.json");
   EXPECT_NE(metrics.find("\"ended\": \"interrupted\""), std::string::npos) << metrics;
   EXPECT_NE(metrics.find("\"signal\": \"Interrupt\""), std::string::npos) << metrics;
-  const std::string trajectory = ReadAll(dir + "/out/trajectory.txt");
-  EXPECT_GE(std::count(trajectory.begin(), trajectory.end(), '\n'), 50) << metrics;
+  EXPECT_NE(metrics.find("nothing was mapped"), std::string::npos) << metrics;
+  for (const char* file : {"trajectory.txt", "odometry.txt", "map.pgm", "map.yaml", "updates.csv"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + file)) << file;
   std::filesystem::remove_all(dir);
 }
 
