@@ -8,6 +8,7 @@ add_library(testbed_slam
   prepared_scan.cpp
   proposal.cpp
   rbpf.cpp
+  rbpf_update.cpp
   rbpf_options.cpp
   resampling.cpp
   scan_consistency.cpp

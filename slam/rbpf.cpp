@@ -15,6 +15,7 @@
 #include "slam/prepared_scan.hpp"
 #include "slam/proposal.hpp"
 #include "slam/random.hpp"
+#include "slam/rbpf_impl.hpp"
 #include "slam/resampling.hpp"
 #include "slam/scan_matcher.hpp"
 #include "slam/thread_pool.hpp"
@@ -24,14 +25,6 @@
 namespace testbed::slam {
 
 namespace {
-
-struct Particle {
-  Pose2 pose;                      // current pose x_k^i, map frame
-  double log_weight = 0.0;         // log w_k^i, normalised after each update (eq. (18))
-  TiledGrid map;                   // m^i, tiles shared copy-on-write with relatives
-  std::shared_ptr<PathNode> path;  // newest node of x_(1:k)^i
-  explicit Particle(double resolution) : map(resolution) {}
-};
 
 MotionNoise NoiseFrom(const RbpfOptions& o) {
   MotionNoise n;
@@ -69,64 +62,23 @@ const RbpfOptions& Validated(const RbpfOptions& o) {
 
 }  // namespace
 
-struct RbpfSlam::Impl {
-  Impl(const RbpfOptions& o, std::uint64_t s, int threads)
-      : options(Validated(o)),
-        seed(s),
-        pool(threads),
-        gate(GateFor(o)),
-        motion(NoiseFrom(o)),
-        matcher(MatcherFrom(o)),
-        prepare{o.max_range, o.max_usable_range, o.no_return_range, o.match_beams,
-                o.likelihood_beams},
-        log_odds{o.log_odds_occupied, o.log_odds_free, o.log_odds_clamp},
-        // eq. (15) approximates an integral over poses by a sum over the lattice: its cell volume.
-        log_lattice_volume(
-            std::log(o.proposal_step_linear * o.proposal_step_linear * o.proposal_step_angular)),
-        threshold_q(QuantiseLogOdds(o.occupied_log_odds)),
-        search{o.search_sigma,      o.search_window_sigmas, o.search_min_linear,
-               o.search_max_linear, o.search_min_angular,   o.search_max_angular,
-               o.search_range,      o.search_prior_weight,  o.search_recover_linear} {}
-
-  void Initialise(const LaserScan& scan, const OdometryReading& odom);
-  void CheckExtent(const Pose2& odom) const;
-  void Update(const LaserScan& scan, const OdometryDelta& u);
-  void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
-                      const Pose2* correction, std::int64_t stamp);
-  bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction);
-  double HeadingSweep(const OdometryDelta& u) const;
-  void NormaliseAndResample();
-  Pose2 WeightedMean() const;
-
-  const RbpfOptions options;
-  const std::uint64_t seed;
-  ThreadPool pool;
-  UpdateGate gate;  // which scans are processed
-  const MotionModel motion;
-  const ScanMatcher matcher;
-  const PrepareOptions prepare;
-  const LogOddsUpdate log_odds;
-  const double log_lattice_volume;
-  const int threshold_q;  // occupied_log_odds in fixed point, for the search's field
-  const SearchOptions search;
-
-  std::vector<Particle> particles;
-  std::vector<double> weights;         // normalised, eq. (18)
-  std::vector<char> fell_back;         // per particle, last update used the motion model
-  std::vector<double> disagreement;    // per particle, Mahalanobis distance to the prediction
-  std::vector<double> score_fraction;  // per particle, match score per matched return
-  UpdateReport report;          // of the last update; SearchCorrection fills its search figures
-  double search_average = 0.0;  // moving average of the search's score per return
-  bool initialised = false;
-  Pose2 update_odom;               // odometry of the last processed scan
-  Pose2 first_odom;                // odometry of the first scan: the centre of the allowed extent
-  std::uint64_t update_index = 0;  // derives the random streams of each update
-  int processed = 0;
-  int resamplings = 0;
-  long long fallbacks = 0;
-  double n_eff = 0.0;
-  int best = 0;
-};
+RbpfSlam::Impl::Impl(const RbpfOptions& o, std::uint64_t s, int threads)
+    : options(Validated(o)),
+      seed(s),
+      pool(threads),
+      gate(GateFor(o)),
+      motion(NoiseFrom(o)),
+      matcher(MatcherFrom(o)),
+      prepare{o.max_range, o.max_usable_range, o.no_return_range, o.match_beams,
+              o.likelihood_beams},
+      log_odds{o.log_odds_occupied, o.log_odds_free, o.log_odds_clamp},
+      // eq. (15) approximates an integral over poses by a sum over the lattice: its cell volume.
+      log_lattice_volume(
+          std::log(o.proposal_step_linear * o.proposal_step_linear * o.proposal_step_angular)),
+      threshold_q(QuantiseLogOdds(o.occupied_log_odds)),
+      search{o.search_sigma,      o.search_window_sigmas, o.search_min_linear,
+             o.search_max_linear, o.search_min_angular,   o.search_max_angular,
+             o.search_range,      o.search_prior_weight,  o.search_recover_linear} {}
 
 void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& odom) {
   // Step 1: N particles, equal weights, at the first odometry pose (the map frame is the odometry
@@ -163,98 +115,6 @@ void RbpfSlam::Impl::CheckExtent(const Pose2& odom) const {
   throw std::out_of_range("RbpfSlam: odometry pose " + pose + " lies more than " + text(half) +
                           " m from the first scan's (max_map_extent " +
                           text(options.max_map_extent) + " m): a corrupt odometry jump?");
-}
-
-bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDelta& u,
-                                      Pose2* correction) {
-  if (search.kernel_sigma <= 0.0 || scan.match_points.empty()) return false;
-  const Particle& ref = particles[static_cast<std::size_t>(best)];
-  const MotionPrior prior = motion.Prior(ref.pose, u);
-  const Eigen::Matrix3d cov = motion.RelativeCovariance(u);
-  SearchResult r =
-      SearchMotionCorrection(ref.map, threshold_q, prior, cov, scan.match_points, search);
-  report.search_score_fraction = r.score_fraction;
-  // Lost: the map explains far less of this scan at the best pose of the step's window than it
-  // explained of the scans before. Search every heading and a wider area; take that pose only
-  // where it explains as much of the scan as a normal update does.
-  report.search_score_average = search_average;
-  const double floor = options.search_recover_ratio * search_average;
-  if (floor > 0.0 && r.score_fraction < floor) {
-    report.recovery_searched = true;
-    const SearchResult wide =
-        SearchMotionCorrection(ref.map, threshold_q, prior, cov, scan.match_points, search, true);
-    report.recovery_score_fraction = wide.score_fraction;
-    if (wide.score_fraction >= options.search_recover_accept * search_average &&
-        wide.score_fraction > r.score_fraction) {
-      r = wide;
-      report.recovered = true;
-    }
-  }
-  *correction = r.correction;
-  // An average over about the last ten updates: it follows the scene (a cropped scan explains
-  // less than a full one) but not one bad update.
-  search_average =
-      search_average > 0.0 ? 0.9 * search_average + 0.1 * r.score_fraction : r.score_fraction;
-  return true;
-}
-
-void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u,
-                                    double heading_sweep, const Pose2* correction,
-                                    std::int64_t stamp) {
-  RandomStream rng(DeriveStreamSeed(seed, update_index, static_cast<std::uint64_t>(i)));
-  Particle& p = particles[static_cast<std::size_t>(i)];
-  const Pose2 previous = p.pose;
-  // Eq. (2): the odometry prediction x-bar, drawn from the motion model.
-  const Pose2 predicted = motion.Sample(previous, u, rng);
-  Pose2 x = predicted;
-  double log_eta = 0.0;
-  const MotionPrior prior = motion.Prior(previous, u);
-  Pose2 start = predicted;
-  if (correction) {
-    // The wide search's correction applied to this particle: climb from it when it scores better
-    // on the particle's own map than the motion-model sample (same objective as the search).
-    const Pose2 corrected = Compose(previous, *correction);
-    auto objective = [&](const Pose2& x) {
-      return matcher.Score(p.map, x, scan.match_points) +
-             search.prior_weight * prior.LogLikelihood(x);
-    };
-    if (objective(corrected) > objective(predicted)) start = corrected;
-  }
-  const MatchResult match =
-      matcher.Match(p.map, start, scan.match_points, &prior, heading_sweep);  // eq. (11)
-  if (scan.match_points.empty() || match.score < options.min_score) {
-    // Poor match: the motion model is the proposal, and the weight is the likelihood at the sample.
-    log_eta = matcher.LogLikelihood(p.map, predicted, scan.likelihood_points);
-    fell_back[static_cast<std::size_t>(i)] = 1;
-  } else {
-    // Eq. (13)-(15) over K poses around the matched pose, then eq. (16).
-    const std::vector<Pose2> points =
-        ProposalPoints(match.pose, options.proposal_samples, options.proposal_step_linear,
-                       options.proposal_step_angular);
-    std::vector<double> log_w(points.size());
-    for (std::size_t j = 0; j < points.size(); ++j) {
-      log_w[j] = matcher.LogLikelihood(p.map, points[j], scan.likelihood_points) +
-                 prior.LogLikelihood(points[j]);
-    }
-    const GaussianProposal g = FitProposal(points, log_w);
-    x = SampleProposal(g, options.proposal_min_sigma_linear, options.proposal_min_sigma_angular,
-                       rng);
-    log_eta = g.log_eta + log_lattice_volume;
-    fell_back[static_cast<std::size_t>(i)] = 0;
-  }
-  // Eq. (17) in log space. The returns of a scan are not independent (neighbouring beams see the
-  // same wall, the map has errors), so the product of their densities is far too sharp for
-  // weighting particles against each other: the weight uses eta^(1 / likelihood_temperature).
-  p.log_weight += log_eta / options.likelihood_temperature;
-  p.pose = x;
-  // Report: the Mahalanobis distance of the new pose from the prediction, log p = -d^2/2 + c.
-  const double log_peak = prior.LogLikelihood(prior.Mean());
-  disagreement[static_cast<std::size_t>(i)] =
-      std::sqrt(std::max(0.0, 2.0 * (log_peak - prior.LogLikelihood(x))));
-  score_fraction[static_cast<std::size_t>(i)] =
-      scan.match_points.empty() ? 0.0 : match.score / static_cast<double>(scan.match_points.size());
-  IntegrateScan(p.map, x, scan, log_odds);  // eq. (21)-(26)
-  p.path = std::make_shared<PathNode>(StampedPose{stamp, x}, std::move(p.path));
 }
 
 void RbpfSlam::Impl::NormaliseAndResample() {
@@ -299,19 +159,6 @@ void RbpfSlam::Impl::NormaliseAndResample() {
   best = new_best;  // the best particle has weight >= 1/N, so it has at least one copy
   ++resamplings;
   report.resampled = true;
-}
-
-double RbpfSlam::Impl::HeadingSweep(const OdometryDelta& u) const {
-  // Over a short translation the direction of travel, hence rot1, is ill-defined, and an odometry
-  // model built on (rot1, trans, rot2) can be off by up to rot_from_rot * pi in each turn (the
-  // benchmark's corruption is): sweep the heading then, and whenever 3 sigma exceeds a climb step.
-  const double sigma = std::sqrt(motion.RelativeCovariance(u)(2, 2));
-  double sweep = 3.0 * sigma;
-  if (std::abs(u.trans) < options.match_sweep_below_trans) {
-    sweep = std::max(sweep, 3.0 * std::sqrt(2.0) * options.alpha_rot_from_rot * M_PI);
-  }
-  sweep = std::min(sweep, options.match_sweep_max);
-  return sweep > options.match_step_angular ? sweep : 0.0;
 }
 
 void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {

@@ -1,0 +1,73 @@
+// The filter's state and its parts (internal to slam/rbpf.cpp and slam/rbpf_update.cpp): the
+// particles, the components built from RbpfOptions, and the last update's figures.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "slam/correlative_search.hpp"
+#include "slam/map_update.hpp"
+#include "slam/motion_model.hpp"
+#include "slam/path_tree.hpp"
+#include "slam/prepared_scan.hpp"
+#include "slam/rbpf.hpp"
+#include "slam/scan_matcher.hpp"
+#include "slam/thread_pool.hpp"
+#include "slam/tiled_grid.hpp"
+#include "slam/update_gate.hpp"
+
+namespace testbed::slam {
+
+struct Particle {
+  Pose2 pose;                      // current pose x_k^i, map frame
+  double log_weight = 0.0;         // log w_k^i, normalised after each update (eq. (18))
+  TiledGrid map;                   // m^i, tiles shared copy-on-write with relatives
+  std::shared_ptr<PathNode> path;  // newest node of x_(1:k)^i
+  explicit Particle(double resolution) : map(resolution) {}
+};
+
+struct RbpfSlam::Impl {
+  Impl(const RbpfOptions& o, std::uint64_t s, int threads);
+
+  void Initialise(const LaserScan& scan, const OdometryReading& odom);
+  void CheckExtent(const Pose2& odom) const;
+  void Update(const LaserScan& scan, const OdometryDelta& u);
+  void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
+                      const Pose2* correction, std::int64_t stamp);
+  bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction);
+  double HeadingSweep(const OdometryDelta& u) const;
+  void NormaliseAndResample();
+  Pose2 WeightedMean() const;
+
+  const RbpfOptions options;
+  const std::uint64_t seed;
+  ThreadPool pool;
+  UpdateGate gate;  // which scans are processed
+  const MotionModel motion;
+  const ScanMatcher matcher;
+  const PrepareOptions prepare;
+  const LogOddsUpdate log_odds;
+  const double log_lattice_volume;
+  const int threshold_q;  // occupied_log_odds in fixed point, for the search's field
+  const SearchOptions search;
+
+  std::vector<Particle> particles;
+  std::vector<double> weights;         // normalised, eq. (18)
+  std::vector<char> fell_back;         // per particle, last update used the motion model
+  std::vector<double> disagreement;    // per particle, Mahalanobis distance to the prediction
+  std::vector<double> score_fraction;  // per particle, match score per matched return
+  UpdateReport report;          // of the last update; SearchCorrection fills its search figures
+  double search_average = 0.0;  // moving average of the search's score per return
+  bool initialised = false;
+  Pose2 update_odom;               // odometry of the last processed scan
+  Pose2 first_odom;                // odometry of the first scan: the centre of the allowed extent
+  std::uint64_t update_index = 0;  // derives the random streams of each update
+  int processed = 0;
+  int resamplings = 0;
+  long long fallbacks = 0;
+  double n_eff = 0.0;
+  int best = 0;
+};
+
+}  // namespace testbed::slam
