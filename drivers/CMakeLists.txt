@@ -30,6 +30,7 @@ if(TESTBED_HAVE_OPENNI2)
   add_library(testbed_openni2
     openni2/openni2_camera.cpp
     openni2/openni2_config.cpp
+    openni2/openni2_device.cpp
     openni2/openni2_modes.cpp
   )
   add_library(testbed::openni2 ALIAS testbed_openni2)
