@@ -124,6 +124,24 @@ bool WriteGroundTruthGrid(const Args& args, const sim::Simulation& simulation,
   return true;
 }
 
+// What was rendered: the robot's pose, the intrinsics, the time and how many pixels have depth.
+void PrintView(const Args& args, const sim::Simulation& simulation,
+               const sim::OffscreenRenderer& renderer, const hal::DepthFrame& depth,
+               double render_ms, bool noise_on) {
+  const hal::CameraIntrinsics k = renderer.Intrinsics();
+  const slam::Pose2 robot = simulation.TruePose();
+  std::printf("scene %s, camera '%s', robot at x %.3f m, y %.3f m, yaw %.4f rad\n",
+              args.Get("scene").c_str(), args.Get("camera").c_str(), robot.x, robot.y, robot.theta);
+  std::printf("intrinsics: %dx%d fx %.3f fy %.3f cx %.2f cy %.2f (px); clip planes %.3f..%.1f m\n",
+              k.width, k.height, k.fx, k.fy, k.cx, k.cy, renderer.near_m(), renderer.far_m());
+  std::size_t valid = 0;
+  for (float z : depth.depth_m) valid += z > 0.0f;
+  std::printf(
+      "rendered in %.1f ms (first frame, includes warm-up); %zu of %zu pixels with depth "
+      "(noise %s)\n",
+      render_ms, valid, depth.depth_m.size(), noise_on ? "on" : "off");
+}
+
 }  // namespace
 
 int RunRender(int argc, char** argv) {
@@ -186,19 +204,7 @@ int RunRender(int argc, char** argv) {
     sim::ApplyDepthNoise(r.noise, &rng, &depth);
   }
 
-  const hal::CameraIntrinsics k = renderer->Intrinsics();
-  const slam::Pose2 robot = simulation->TruePose();
-  std::printf("scene %s, camera '%s', robot at x %.3f m, y %.3f m, yaw %.4f rad\n",
-              sim_options.scene_file.c_str(), args.Get("camera").c_str(), robot.x, robot.y,
-              robot.theta);
-  std::printf("intrinsics: %dx%d fx %.3f fy %.3f cx %.2f cy %.2f (px); clip planes %.3f..%.1f m\n",
-              k.width, k.height, k.fx, k.fy, k.cx, k.cy, renderer->near_m(), renderer->far_m());
-  std::size_t valid = 0;
-  for (float z : depth.depth_m) valid += z > 0.0f;
-  std::printf(
-      "rendered in %.1f ms (first frame, includes warm-up); %zu of %zu pixels with depth "
-      "(noise %s)\n",
-      render_ms, valid, depth.depth_m.size(), r.noise_on ? "on" : "off");
+  PrintView(args, *simulation, *renderer, depth, render_ms, r.noise_on);
 
   const std::string out = args.Get("out");
   if (!hal::MakeDirectories(out, &error)) {
