@@ -1,5 +1,6 @@
 #include "hal/options_text.hpp"
 
+#include <map>
 #include <set>
 #include <type_traits>
 
@@ -55,6 +56,33 @@ bool SetRbpfOption(const std::string& key, const std::string& value, slam::RbpfO
   return true;
 }
 
+std::string CanonicalRbpfOptionName(const std::string& key) {
+  slam::RbpfOptions probe;
+  const void* field = nullptr;
+  slam::VisitRbpfOptions(probe, [&](const char* name, auto& f) {
+    if (!field && key == name) field = &f;
+  });
+  std::string canonical;
+  slam::VisitRbpfOptions(probe, [&](const char* name, auto& f) {
+    if (canonical.empty() && field == &f) canonical = name;  // the first name is the option's own
+  });
+  return canonical;
+}
+
+bool CheckNoAliasConflict(const std::vector<std::string>& keys, std::string* error) {
+  std::map<std::string, std::string> by_option;  // canonical name -> the key that set it
+  for (const std::string& key : keys) {
+    const std::string option = CanonicalRbpfOptionName(key);
+    if (option.empty()) continue;
+    const auto [it, fresh] = by_option.emplace(option, key);
+    if (!fresh && it->second != key) {
+      *error = "keys '" + it->second + "' and '" + key + "' set the same option '" + option + "'";
+      return false;
+    }
+  }
+  return true;
+}
+
 bool ApplyRbpfOptionAssignments(const std::vector<std::string>& assignments,
                                 const std::string& origin, slam::RbpfOptions* options,
                                 std::string* error) {
@@ -64,6 +92,10 @@ bool ApplyRbpfOptionAssignments(const std::vector<std::string>& assignments,
       *error = origin + " '" + a + "': key '" + a.substr(0, a.find('=')) + "' given twice";
       return false;
     }
+  }
+  if (!CheckNoAliasConflict(std::vector<std::string>(seen.begin(), seen.end()), error)) {
+    *error = origin + ": " + *error;
+    return false;
   }
   for (const std::string& a : assignments) {
     const auto eq = a.find('=');

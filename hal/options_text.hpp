@@ -16,7 +16,16 @@ namespace testbed::hal {
 bool SetRbpfOption(const std::string& key, const std::string& value, slam::RbpfOptions* options,
                    std::string* error);
 
-/// Applies "key=value" strings in order. `origin` (e.g. "--set") prefixes error messages.
+/// The option's own name for `key` ("alpha_trans_from_trans" for the GMapping alias "srr"; a
+/// name for itself), or empty when no option has that key.
+std::string CanonicalRbpfOptionName(const std::string& key);
+
+/// Whether `keys` name one option twice, under two names (an alias and its option: which one would
+/// win depends on the order): false with `*error` "keys 'A' and 'B' set the same option 'C'".
+bool CheckNoAliasConflict(const std::vector<std::string>& keys, std::string* error);
+
+/// Applies "key=value" strings in order. `origin` (e.g. "--set") prefixes error messages. A key
+/// given twice, or an option given under two names, is an error before anything is applied.
 bool ApplyRbpfOptionAssignments(const std::vector<std::string>& assignments,
                                 const std::string& origin, slam::RbpfOptions* options,
                                 std::string* error);

@@ -21,6 +21,15 @@ TEST(OptionsText, SetsEachTypeAndAliases) {
   EXPECT_EQ(o.min_score, 50.0);
   ASSERT_TRUE(SetRbpfOption("update_every_scan", "0", &o, &error));
   EXPECT_FALSE(o.update_every_scan);
+  EXPECT_EQ(CanonicalRbpfOptionName("srr"), "alpha_trans_from_trans");
+  EXPECT_EQ(CanonicalRbpfOptionName("particles"), "particles");
+  EXPECT_EQ(CanonicalRbpfOptionName("nope"), "");
+  // One option under two names: the order would decide, so it is an error.
+  EXPECT_FALSE(
+      ApplyRbpfOptionAssignments({"srr=0.1", "alpha_trans_from_trans=0.2"}, "--set", &o, &error));
+  EXPECT_NE(error.find("keys 'alpha_trans_from_trans' and 'srr' set the same option"),
+            std::string::npos)
+      << error;
 }
 
 TEST(OptionsText, UnknownKeyAndBadValuesNameTheKey) {

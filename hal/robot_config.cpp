@@ -149,6 +149,13 @@ std::map<std::string, Setter> TypedSetters(RobotConfig* c, std::set<std::string>
   return s;
 }
 
+// Whether two keys are one SLAM option under two names ("slam.srr", "slam.alpha_trans_from_trans").
+bool SameSlamOption(const std::string& a, const std::string& b) {
+  if (a.rfind("slam.", 0) != 0 || b.rfind("slam.", 0) != 0) return false;
+  const std::string option = CanonicalRbpfOptionName(a.substr(5));
+  return !option.empty() && option == CanonicalRbpfOptionName(b.substr(5));
+}
+
 // `--set section.key=value` overrides on top of the file's entries (a key without a section is a
 // slam key); sim.* keys go into the simulation's node, creating sections on the way.
 bool ApplyOverrides(const std::vector<std::string>& overrides, RobotConfig* config,
@@ -199,9 +206,9 @@ bool ApplyOverrides(const std::vector<std::string>& overrides, RobotConfig* conf
       e.key = "sim";
     }
     bool replaced = false;
-    for (ConfigEntry& old : (*entries)) {
-      if (old.key == e.key) {
-        old = e;
+    for (ConfigEntry& old : *entries) {
+      if (old.key == e.key || SameSlamOption(old.key, e.key)) {
+        old = e;  // an override of an option replaces it under any of its names (srr, alpha_...)
         replaced = true;
       }
     }
@@ -217,6 +224,14 @@ bool ApplyEntries(const std::vector<ConfigEntry>& entries, RobotConfig* config,
                   std::set<std::string>* geometry_keys, std::set<std::string>* sections_used,
                   std::string* error) {
   RobotConfig& c = *config;
+  // An option under two names (srr and alpha_trans_from_trans): which one would win is file order.
+  std::vector<std::string> slam_keys;
+  for (const ConfigEntry& e : entries) {
+    if (e.key.rfind("slam.", 0) != 0) continue;
+    slam_keys.push_back(e.Name());
+    std::string why;
+    if (!CheckNoAliasConflict(slam_keys, &why)) return FailAt(e, why, error);
+  }
   const auto setters = TypedSetters(&c, geometry_keys);
   for (const ConfigEntry& e : entries) {
     const std::string section = e.key.substr(0, e.key.find('.'));

@@ -115,8 +115,11 @@ bool CheckGeometryAndOptions(const RobotConfig& c, const std::vector<ConfigEntry
   why = ValidateDepthToScanOptions(c.scan);
   if (!why.empty()) return ValidationError(entries, path, "scan", why, error);
   if (!ValidateRbpfOptions(c.slam, &why)) {
+    // The message starts with the option's name: the entry that set it, under any of its names
+    // (not a substring: match_sigma is not match_sigma_coarse).
     for (const ConfigEntry& e : entries) {
-      if (e.key.rfind("slam.", 0) == 0 && why.find(e.Name()) != std::string::npos)
+      if (e.key.rfind("slam.", 0) == 0 &&
+          why.rfind("SLAM option " + CanonicalRbpfOptionName(e.Name()) + " ", 0) == 0)
         return FailAt(e, why, error);
     }
     *error = path + ": slam: " + why;

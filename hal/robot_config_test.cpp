@@ -98,6 +98,31 @@ TEST(RobotConfig, OverridesApplyOnTopOfTheFile) {
       << error;
   EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"noequals"}));
   EXPECT_NE(error.find("KEY=VALUE"), std::string::npos) << error;
+  // An override of an option replaces the file's value under any of its names.
+  ASSERT_TRUE(Parse(kSimRobot, &c, &error, {"alpha_trans_from_trans=0.3"})) << error;
+  EXPECT_EQ(c.slam.alpha_trans_from_trans, 0.3);
+}
+
+// issue 14, finding 4: an option given under two names in one file (the order used to decide),
+// and a range error tied to its key by the whole name (match_sigma's line used to be blamed for
+// match_sigma_coarse's value).
+TEST(RobotConfig, AnOptionUnderTwoNamesIsAnErrorAndRangeErrorsNameTheirOwnLine) {
+  RobotConfig c;
+  std::string error;
+  std::string twice = kSimRobot;
+  twice += "  alpha_trans_from_trans: 0.2\n";
+  EXPECT_FALSE(Parse(twice, &c, &error));
+  EXPECT_NE(error.find(":21: key 'slam.alpha_trans_from_trans': keys 'srr' and "
+                       "'alpha_trans_from_trans' set the same option"),
+            std::string::npos)
+      << error;
+  std::string coarse = kSimRobot;
+  coarse += "  match_sigma: 0.05\n  match_sigma_coarse: -1\n";
+  EXPECT_FALSE(Parse(coarse, &c, &error));
+  EXPECT_NE(error.find(":22: key 'slam.match_sigma_coarse': SLAM option match_sigma_coarse must "
+                       "be >= 0"),
+            std::string::npos)
+      << error;
 }
 
 struct BadCase {
