@@ -45,13 +45,8 @@ bool ReadCount(const ConfigEntry& e, int* out, std::string* error) {
 }
 
 bool ReadBool(const ConfigEntry& e, bool* out, std::string* error) {
-  if (e.value == "true" || e.value == "1") {
-    *out = true;
-  } else if (e.value == "false" || e.value == "0") {
-    *out = false;
-  } else {
+  if (!ParseBool(e.value, out))
     return FailAt(e, "expected true or false, got '" + e.value + "'", error);
-  }
   return true;
 }
 

@@ -17,16 +17,7 @@ bool ParseValue(const std::string& text, int* out) {
   return true;
 }
 bool ParseValue(const std::string& text, double* out) { return ParseFiniteDouble(text, out); }
-bool ParseValue(const std::string& text, bool* out) {
-  if (text == "true" || text == "1") {
-    *out = true;
-  } else if (text == "false" || text == "0") {
-    *out = false;
-  } else {
-    return false;
-  }
-  return true;
-}
+bool ParseValue(const std::string& text, bool* out) { return ParseBool(text, out); }
 const char* TypeName(int*) { return "an integer"; }
 const char* TypeName(double*) { return "a number"; }
 const char* TypeName(bool*) { return "true or false"; }

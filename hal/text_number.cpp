@@ -41,6 +41,17 @@ bool ParseInt(std::string_view text, long long* out) {
   return true;
 }
 
+bool ParseBool(std::string_view text, bool* out) {
+  if (text == "true" || text == "1") {
+    *out = true;
+  } else if (text == "false" || text == "0") {
+    *out = false;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 bool ParseSecondsToNs(std::string_view text, std::int64_t* ns) {
   double as_double = 0.0;
   if (!ParseFiniteDouble(text, &as_double)) return false;

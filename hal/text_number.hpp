@@ -15,6 +15,10 @@ bool ParseFiniteDouble(std::string_view text, double* out);
 /// Parses the whole of `text` as a decimal integer. Returns false on anything else.
 bool ParseInt(std::string_view text, long long* out);
 
+/// Parses the whole of `text` as a bool: "true" or "1", "false" or "0" (the one bool grammar of
+/// robot files, `sim:` sections, scenarios and `--set`). Returns false on anything else.
+bool ParseBool(std::string_view text, bool* out);
+
 /// Parses a time in seconds ("1134864629.895182", "21.0199", "1.13486e+09") into integer
 /// nanoseconds. Plain decimals are converted exactly (digits beyond the ninth decimal are rounded);
 /// exponent forms go through a double. Returns false on a malformed or out-of-range value.

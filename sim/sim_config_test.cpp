@@ -43,6 +43,12 @@ gyro: {noise_density: 0.001, integrate_angle: false}
   fails("scene: a.xml\ncamera: {noise: {min_range_m: 4, max_range_m: 3}}\n", "min_range_m");
   fails("seed: 1\n", "needs a 'scene' or a 'scenario'");
   fails("scene: a.xml\nrealtime: maybe\n", "expects true or false");
+  // One bool grammar with the robot file's own keys and --set (hal::ParseBool): 1 and 0 too.
+  SimRobotOptions one;
+  ASSERT_TRUE(
+      ParseSimRobotOptions(YAML::Load("scene: a.xml\nrealtime: 1\n"), "r.yaml", ".", &one, &error))
+      << error;
+  EXPECT_TRUE(one.realtime);
 }
 
 TEST(SimConfig, ErrorPresetsAreRealisticByDefaultAndSectionsOverrideThem) {

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "hal/text_number.hpp"
+
 namespace testbed::sim {
 
 std::string YamlLocation(const std::string& file, const YAML::Node& node) {
@@ -138,13 +140,7 @@ void YamlFields::Bool(const std::string& key, bool* out, bool required) {
   const YAML::Node n = Get(key, required);
   if (!n) return;
   const std::string text = n.IsScalar() ? n.Scalar() : std::string();
-  if (text == "true") {
-    *out = true;
-  } else if (text == "false") {
-    *out = false;
-  } else {
-    Fail(key, "expects true or false, got '" + text + "'");
-  }
+  if (!hal::ParseBool(text, out)) Fail(key, "expects true or false, got '" + text + "'");
 }
 
 void YamlFields::String(const std::string& key, std::string* out, bool required) {
