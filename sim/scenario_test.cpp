@@ -120,6 +120,13 @@ TEST(ScenarioParse, BadValuesAreErrors) {
             std::string::npos);
   EXPECT_NE(ParseError("scene: a.xml\nduration_s: -1\n").find("must not be negative"),
             std::string::npos);
+  // issue 13, finding 2: 1e12 s overflowed llround in the runner and read as "the stream was
+  // empty"; times are bounded to a day at parse time.
+  EXPECT_NE(ParseError("scene: a.xml\nduration_s: 1e12\n").find("must be at most 86400 s (a day)"),
+            std::string::npos);
+  EXPECT_NE(ParseError("scene: a.xml\nroute: {waypoints: [[0, 0]], time_limit_s: 1e12}\n")
+                .find("time_limit_s"),
+            std::string::npos);
   EXPECT_NE(ParseError("scene: a.xml\nroute: {waypoints: [[0, 0, 1]]}\n").find("list of 2 numbers"),
             std::string::npos);
   EXPECT_NE(ParseError("scene: a.xml\nroute: {laps: 0, waypoints: [[0, 0]]}\n").find("at least 1"),

@@ -58,6 +58,30 @@ TEST(Cli, AReplayWhoseLogHangsWritesWhatItMappedWhenTheWatchdogEndsIt) {
   std::filesystem::remove_all(dir);
 }
 
+// Ctrl-C during a replay whose log keeps coming (a line every 20 ms through a FIFO): the run
+// stops after the scan in progress and writes every output, exit 0 (issue 13, finding 1: replay
+// used to write nothing, exit 130).
+TEST(Cli, AnInterruptedReplayStopsAfterTheScanInProgressAndWritesEverything) {
+  const std::string dir = FreshDir("cli_test_sigint");
+  const std::string fifo = dir + "/log.fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const Result r = RunTestbed(
+      "replay --log " + fifo + " --out " + dir + "/out --particles 3 --every-scan --threads 1 " +
+      "--watchdog 0 2>&1 & pid=$!; (while read -r line; do echo \"$line\"; sleep 0.02; done < " +
+      kSlice + "/log) > " + fifo + " 2>/dev/null & sleep 2; kill -INT $pid; wait $pid");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const std::string metrics = ReadAll(dir + "/out/metrics.json");
+  EXPECT_NE(metrics.find("\"ended\": \"interrupted\""), std::string::npos) << metrics;
+  EXPECT_NE(metrics.find("\"signal\": \"Interrupt\""), std::string::npos) << metrics;
+  const std::string trajectory = ReadAll(dir + "/out/trajectory.txt");
+  const long poses =
+      std::count(trajectory.begin(), trajectory.end(), '\n') - CountLines(trajectory, '#');
+  EXPECT_GT(poses, 5) << metrics;    // what came in the first 2 s
+  EXPECT_LT(poses, 290) << metrics;  // not the whole log: it stopped
+  EXPECT_EQ(ReadAll(dir + "/out/map.pgm").rfind("P5\n", 0), 0u);
+  std::filesystem::remove_all(dir);
+}
+
 // Ctrl-C while the log stops coming (its writer holds the FIFO open after one comment line): the
 // loop, blocked in the read, cannot see the request, so after the 5 s grace the watcher writes
 // every output ("interrupted", nothing mapped). What the outputs hold when scans were mapped is
