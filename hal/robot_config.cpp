@@ -12,6 +12,7 @@
 #include "hal/file_paths.hpp"
 #include "hal/options_text.hpp"
 #include "hal/robot_config_rules.hpp"
+#include "hal/sim_section.hpp"
 #include "hal/text_number.hpp"
 
 namespace testbed::hal {
@@ -180,7 +181,8 @@ bool ApplyOverrides(const std::vector<std::string>& overrides, RobotConfig* conf
       // Into the simulation's node, creating sections on the way.
       if (!c.has_sim) {
         c.has_sim = true;
-        c.sim = YAML::Node(YAML::NodeType::Map);
+        c.sim = std::make_shared<SimSection>();
+        c.sim->node = YAML::Node(YAML::NodeType::Map);
         c.sim_base_dir = ParentDirectory(path);
       }
       std::vector<std::string> parts;
@@ -189,7 +191,7 @@ bool ApplyOverrides(const std::vector<std::string>& overrides, RobotConfig* conf
         if (dot == std::string::npos) dot = key.size();
         parts.push_back(key.substr(start, dot - start));
       }
-      YAML::Node node = c.sim;
+      YAML::Node node = c.sim->node;
       for (size_t i = 0; i + 1 < parts.size(); ++i) {
         if (!node[parts[i]] || !node[parts[i]].IsMap())
           node[parts[i]] = YAML::Node(YAML::NodeType::Map);
@@ -311,7 +313,8 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
   RobotConfig c;
   c.path = path;
   if (const YAML::Node& const_root = root; const_root["sim"]) {
-    c.sim = const_root["sim"];  // keeps the marks (lines) for the simulation's error messages
+    c.sim = std::make_shared<SimSection>();
+    c.sim->node = const_root["sim"];  // keeps the marks (lines) for the simulation's error messages
     c.has_sim = true;
     c.sim_base_dir = ParentDirectory(path);
   }

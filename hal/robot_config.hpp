@@ -28,8 +28,7 @@
 // directory (`--set sim.scene=`, `sim.scenario=`, `sim.profile=` too).
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -41,6 +40,8 @@
 #include "slam/rbpf_options.hpp"
 
 namespace testbed::hal {
+
+struct SimSection;  // hal/sim_section.hpp
 
 enum class Backend { kNone, kSim, kOpenNi2, kKobuki, kReplay };
 const char* BackendName(Backend backend);
@@ -72,9 +73,10 @@ struct RobotConfig {
   RobotGeometry geometry;
   DeviceConfig camera, base, gyro;
   /// The `sim:` section as written (with `--set sim.a.b=v` applied), for the simulation backend's
-  /// own parser (has_sim false when absent). `sim_base_dir` anchors its relative paths.
+  /// own parser (hal/sim_section.hpp; null and has_sim false when absent). `sim_base_dir` anchors
+  /// its relative paths.
   bool has_sim = false;
-  YAML::Node sim;
+  std::shared_ptr<SimSection> sim;
   std::string sim_base_dir;
   ReplayConfig replay;
   DepthToScanOptions scan;

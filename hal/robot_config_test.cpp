@@ -9,6 +9,7 @@
 #include <map>
 #include <string>
 
+#include "hal/sim_section.hpp"
 #include "slam/rbpf_options_fields.hpp"
 
 namespace testbed::hal {
@@ -62,9 +63,9 @@ TEST(RobotConfig, ParsesACompleteFile) {
   EXPECT_EQ(c.geometry.camera.pitch, 0.05);
   EXPECT_EQ(c.camera.backend, Backend::kSim);
   EXPECT_EQ(c.gyro.backend, Backend::kSim);
-  ASSERT_TRUE(c.sim.IsMap());
-  EXPECT_EQ(c.sim["scene"].as<std::string>(), "../scenes/restaurant.xml");
-  EXPECT_EQ(c.sim["scene"].Mark().line + 1, 11);
+  ASSERT_TRUE(c.sim->node.IsMap());
+  EXPECT_EQ(c.sim->node["scene"].as<std::string>(), "../scenes/restaurant.xml");
+  EXPECT_EQ(c.sim->node["scene"].Mark().line + 1, 11);
   EXPECT_EQ(c.sim_base_dir, "robots");
   EXPECT_EQ(c.scan.mode, ScanMode::kRow);
   EXPECT_EQ(c.scan.beams, 160);
@@ -81,8 +82,8 @@ TEST(RobotConfig, OverridesApplyOnTopOfTheFile) {
                     {"scan.beams=90", "particles=7", "slam.srr=0.2", "sim.camera.pitch_deg=5"}))
       << error;
   EXPECT_EQ(c.scan.beams, 90);
-  EXPECT_EQ(c.sim["camera"]["pitch_deg"].as<std::string>(), "5");
-  EXPECT_EQ(c.sim["scene"].as<std::string>(), "../scenes/restaurant.xml");
+  EXPECT_EQ(c.sim->node["camera"]["pitch_deg"].as<std::string>(), "5");
+  EXPECT_EQ(c.sim->node["scene"].as<std::string>(), "../scenes/restaurant.xml");
   EXPECT_EQ(c.slam.particles, 7);
   EXPECT_EQ(c.slam.alpha_trans_from_trans, 0.2);
   EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"scan.beamz=90"}));

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "drivers/kobuki/kobuki_config.hpp"
+#include "hal/sim_section.hpp"
 #include "tools/testbed/robot_impl.hpp"
 #ifdef TESTBED_HAVE_SIM
 #include "sim/render/ground_truth_grid.hpp"
@@ -22,7 +23,7 @@ namespace {
 
 bool BuildSim(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
   sim::SimRobotOptions options;
-  if (c.has_sim && !sim::ParseSimRobotOptions(c.sim, c.path, c.sim_base_dir, &options, error))
+  if (c.has_sim && !sim::ParseSimRobotOptions(c.sim->node, c.path, c.sim_base_dir, &options, error))
     return false;
   if (options.scene_file.empty() && options.scenario_file.empty()) {
     *error = c.path + ": the sim backend needs sim.scenario (or sim.scene)";

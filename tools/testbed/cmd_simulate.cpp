@@ -11,6 +11,7 @@
 
 #include "hal/atomic_file.hpp"
 #include "hal/robot_config.hpp"
+#include "hal/sim_section.hpp"
 #include "hal/trajectory_io.hpp"
 #include "sim/error_presets.hpp"
 #include "sim/sim_config.hpp"
@@ -85,7 +86,7 @@ int ReadSimulateOptions(const Args& args, sim::SimRobotOptions* out, unsigned lo
       args.PrintError(config.path + ": no `sim` section (not a simulated robot)");
       return 1;
     }
-    if (!sim::ParseSimRobotOptions(config.sim, config.path, config.sim_base_dir, &options,
+    if (!sim::ParseSimRobotOptions(config.sim->node, config.path, config.sim_base_dir, &options,
                                    &error)) {
       args.PrintError(error);
       return 1;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "hal/output_set.hpp"
+#include "hal/sim_section.hpp"
 #include "hal/text_number.hpp"
 #include "hal/try_lock.hpp"
 #include "slam/random.hpp"
@@ -142,7 +143,7 @@ bool ReadMappingRunOptions(const Args& args, MappingRunRequest* request) {
 
 void SeedSimulation(std::uint64_t seed, hal::RobotConfig* config, const std::string& command) {
   if (!config->has_sim) return;
-  const YAML::Node& sim = config->sim;  // const access: a missing key is not inserted
+  const YAML::Node& sim = config->sim->node;  // const access: a missing key is not inserted
   if (sim["seed"]) {
     std::fprintf(stderr,
                  "testbed %s: note: sim.seed %s (robot file or --set) seeds the simulation, "
@@ -153,7 +154,7 @@ void SeedSimulation(std::uint64_t seed, hal::RobotConfig* config, const std::str
   }
   // An update index the filter never reaches, so no filter stream shares the derived seed.
   constexpr std::uint64_t kSimulationStream = 0x8000'0000'0000'0051u;
-  config->sim["seed"] = std::to_string(slam::DeriveStreamSeed(seed, kSimulationStream, 0));
+  config->sim->node["seed"] = std::to_string(slam::DeriveStreamSeed(seed, kSimulationStream, 0));
 }
 
 namespace {
