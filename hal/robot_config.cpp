@@ -14,6 +14,7 @@
 #include "hal/robot_config_rules.hpp"
 #include "hal/sim_section.hpp"
 #include "hal/text_number.hpp"
+#include "slam/rbpf_profiles.hpp"
 
 namespace testbed::hal {
 namespace {
@@ -226,6 +227,17 @@ bool ApplyEntries(const std::vector<ConfigEntry>& entries, RobotConfig* config,
                   std::set<std::string>* geometry_keys, std::set<std::string>* sections_used,
                   std::string* error) {
   RobotConfig& c = *config;
+  // A named profile first (slam/rbpf_profiles.hpp), whatever its place: the other slam keys go
+  // on top of it.
+  for (const ConfigEntry& e : entries) {
+    if (e.key != "slam.profile") continue;
+    if (!slam::RbpfProfile(e.value, &c.slam)) {
+      std::string names;
+      for (const std::string& n : slam::RbpfProfileNames())
+        names += (names.empty() ? "" : ", ") + n;
+      return FailAt(e, "unknown SLAM profile '" + e.value + "' (profiles: " + names + ")", error);
+    }
+  }
   // An option under two names (srr and alpha_trans_from_trans): which one would win is file order.
   std::vector<std::string> slam_keys;
   for (const ConfigEntry& e : entries) {
@@ -253,6 +265,8 @@ bool ApplyEntries(const std::vector<ConfigEntry>& entries, RobotConfig* config,
       }
     } else if (e.key == "sim") {
       // kept as c.sim
+    } else if (e.key == "slam.profile") {
+      // applied above
     } else if (section == "slam" && !rest.empty()) {
       std::string why;
       if (!SetRbpfOption(rest, e.value, &c.slam, &why)) return FailAt(e, why, error);

@@ -18,7 +18,8 @@
 //   scan:   {mode: band | row, beams, range_min, range_max, scan_height, band_min_z, band_max_z,
 //            band_row_step}            # hal::DepthToScanOptions
 //   odometry: {use_gyro, gyro_source: auto | rate | angle, gyro_scale, gyro_bias, gyro_max_gap}
-//   slam:     {particles: 30, ...}     # any slam::RbpfOptions key (hal/options_text.hpp)
+//   slam:     {profile: depth-camera, particles: 30, ...}  # a named profile
+//             (slam/rbpf_profiles.hpp) and any slam::RbpfOptions key on top (hal/options_text.hpp)
 //
 // Keys a backend understands are not known here (hal does not see the backends): they are kept as
 // entries with their file and line (the `sim` section as its YAML node), and the backend factory

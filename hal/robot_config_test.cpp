@@ -11,6 +11,7 @@
 
 #include "hal/sim_section.hpp"
 #include "slam/rbpf_options_fields.hpp"
+#include "slam/rbpf_profiles.hpp"
 
 namespace testbed::hal {
 namespace {
@@ -250,25 +251,41 @@ TEST(RobotConfig, ShippedRobotFilesParse) {
 // The real robot, its simulation and the replay of its recordings see the same sensor and base, so
 // a filter tuned on one must run unchanged on the others: their slam sections must agree, key by
 // key (a profile edited in one file only would silently switch the real robot to other options).
-TEST(RobotConfig, XtionKobukiRobotFilesShareOneSlamProfile) {
+// The four Xtion + Kobuki robot files name the depth-camera profile (slam/rbpf_profiles.hpp)
+// instead of copying its options; a profile is applied first wherever it stands, the other keys
+// go on top, and an unknown name lists the profiles.
+TEST(RobotConfig, XtionKobukiRobotFilesNameTheDepthCameraProfile) {
   const char* root = std::getenv("TESTBED_SOURCE_DIR");
   const std::string dir = std::string(root ? root : ".") + "/robots/";
-  auto values = [&](const char* name) {
-    RobotConfig c;
-    std::string error;
-    EXPECT_TRUE(LoadRobotConfig(dir + name, {}, &c, &error)) << error;
+  auto values = [](const slam::RbpfOptions& o) {
     std::map<std::string, double> out;
-    slam::VisitRbpfOptions(
-        c.slam, [&](const char* key, auto& field) { out[key] = static_cast<double>(field); });
+    slam::VisitRbpfOptions(o, [&](const char* key, auto& field) { out[key] = field; });
     return out;
   };
-  const std::map<std::string, double> reference = values("sim-restaurant.yaml");
-  EXPECT_NE(reference.at("match_prior_weight"), slam::RbpfOptions{}.match_prior_weight);
-  for (const char* name : {"xtion-kobuki.yaml", "sim-kobuki.yaml", "replay.yaml"}) {
-    const std::map<std::string, double> other = values(name);
-    for (const auto& [key, value] : reference)
-      EXPECT_EQ(other.at(key), value) << name << ": " << key;
+  slam::RbpfOptions profile;
+  ASSERT_TRUE(slam::RbpfProfile("depth-camera", &profile));
+  for (const char* name :
+       {"sim-restaurant.yaml", "xtion-kobuki.yaml", "sim-kobuki.yaml", "replay.yaml"}) {
+    RobotConfig c;
+    std::string error;
+    ASSERT_TRUE(LoadRobotConfig(dir + name, {}, &c, &error)) << error;
+    EXPECT_EQ(values(c.slam), values(profile)) << name;
   }
+  RobotConfig c;
+  std::string error;
+  std::string text = kSimRobot;  // slam: particles 12, srr 0.05, then the profile
+  text += "  profile: depth-camera\n";
+  ASSERT_TRUE(Parse(text, &c, &error)) << error;
+  EXPECT_EQ(c.slam.particles, 12);  // the file's keys on top of the profile
+  EXPECT_EQ(c.slam.alpha_trans_from_trans, 0.05);
+  EXPECT_EQ(c.slam.max_range, 4.0);  // the profile's
+  ASSERT_TRUE(Parse(kSimRobot, &c, &error, {"slam.profile=lidar"})) << error;
+  EXPECT_EQ(c.slam.max_range, slam::RbpfOptions{}.max_range);
+  EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"slam.profile=sonar"}));
+  EXPECT_NE(error.find("--set slam.profile: unknown SLAM profile 'sonar' (profiles: lidar, "
+                       "depth-camera)"),
+            std::string::npos)
+      << error;
 }
 
 }  // namespace

@@ -22,24 +22,10 @@ scan:
 odometry:
   use_gyro: true
 slam:
-  particles: 30
-  linear_update: 0.25
-  angular_update: 0.2
-  max_range: 4.0
-  max_usable_range: 3.5
-  # Gyro-fused odometry is good to about 1 % (heading from the gyro, not the wheels), so the motion
-  # noise is set to match it, and the narrow 58-degree scan is trusted less than for a lidar: matching
-  # keeps the odometry prior (weight 3) and does not sweep headings. Measured on a recording of
-  # scenarios/restaurant_loop.yaml, seeds 1-5: ATE 0.029-0.057 m (mean 0.041) against 0.060 m for
-  # odometry alone; the filter's lidar defaults gave 0.22-0.26 m.
-  # The motion noise models the realistic preset's odometry (sim/error_presets.hpp) with room
-  # to spare, about 3x its errors: the gyro's heading drifts about 3 deg/min (0.05 deg/s bias)
-  # and the wheels read 1 % short, with slip on turns. The narrow 58-degree scan is trusted less
-  # than a lidar's: matching keeps the odometry prior (weight 1) and does not sweep headings.
-  # Chosen on scenarios/restaurant_loop.yaml seeds 1-3 (`testbed run`, issue 12's closing note
-  # has the variants tried); seeds 4-6 and the other scenarios were not used to choose.
-  alpha_rot_from_rot: 0.03      # rad/rad
-  alpha_rot_from_trans: 0.015   # rad/m
-  alpha_trans_from_trans: 0.05  # m/m
-  match_prior_weight: 1
-  match_sweep_max: 0            # rad
+  # The depth-camera profile (slam/rbpf_profiles.cpp, with the reasons and where it was chosen):
+  # the virtual 58-degree, 4 m scan, gyro-fused odometry noise, matching that keeps the odometry
+  # prior and does not sweep headings. One place for the four Xtion + Kobuki robot files; keys
+  # given here go on top of it. On the simulated restaurant with the realistic sensor errors it
+  # scores ATE 0.081-0.104 m against 0.18-0.25 m for odometry alone (`testbed run`, seeds 1-3).
+  # Re-measure the motion noise on a recording of your own base.
+  profile: depth-camera

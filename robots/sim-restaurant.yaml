@@ -25,19 +25,10 @@ odometry:
   use_gyro: true      # delta_theta from the gyro (slip-free heading), eq. (3) replaced
   gyro_source: auto   # the simulated gyro integrates its angle, as a Kobuki's does
 slam:
-  particles: 30
-  linear_update: 0.25   # m: a 58 degree, 4 m scan overlaps little after GMapping's 1 m
-  angular_update: 0.2   # rad
-  max_range: 4.0        # m
-  max_usable_range: 3.5 # m
-  # The motion noise models the realistic preset's odometry (sim/error_presets.hpp) with room
-  # to spare, about 3x its errors: the gyro's heading drifts about 3 deg/min (0.05 deg/s bias)
-  # and the wheels read 1 % short, with slip on turns. The narrow 58-degree scan is trusted less
-  # than a lidar's: matching keeps the odometry prior (weight 1) and does not sweep headings.
-  # Chosen on scenarios/restaurant_loop.yaml seeds 1-3 (`testbed run`, issue 12's closing note
-  # has the variants tried); seeds 4-6 and the other scenarios were not used to choose.
-  alpha_rot_from_rot: 0.03      # rad/rad
-  alpha_rot_from_trans: 0.015   # rad/m
-  alpha_trans_from_trans: 0.05  # m/m
-  match_prior_weight: 1
-  match_sweep_max: 0            # rad
+  # The depth-camera profile (slam/rbpf_profiles.cpp, with the reasons and where it was chosen):
+  # the virtual 58-degree, 4 m scan, gyro-fused odometry noise, matching that keeps the odometry
+  # prior and does not sweep headings. One place for the four Xtion + Kobuki robot files; keys
+  # given here go on top of it. On the simulated restaurant with the realistic sensor errors it
+  # scores ATE 0.081-0.104 m against 0.18-0.25 m for odometry alone (`testbed run`, seeds 1-3).
+  # Re-measure the motion noise on a recording of your own base.
+  profile: depth-camera

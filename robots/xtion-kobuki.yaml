@@ -29,20 +29,10 @@ odometry:
   use_gyro: true
   gyro_source: auto  # the Kobuki reports its integrated angle
 slam:
-  # The same profile as the simulated robot (robots/sim-restaurant.yaml: gyro-fused odometry noise,
-  # matching that keeps the odometry prior and does not sweep headings on a narrow 58-degree scan);
-  # the slam sections of the Xtion + Kobuki robot files are kept identical (robot_config_test checks
-  # it). Its motion noise models a factory-calibrated base with a MEMS gyro (sim/error_presets.hpp,
-  # `realistic`) with room to spare; on the simulated restaurant with those errors it scores ATE
-  # 0.081-0.104 m against 0.18-0.25 m for odometry alone (`testbed run`, seeds 1-3). Re-measure the
-  # motion noise on a recording of your own base.
-  particles: 30
-  linear_update: 0.25
-  angular_update: 0.2
-  max_range: 4.0
-  max_usable_range: 3.5
-  alpha_rot_from_rot: 0.03      # rad/rad
-  alpha_rot_from_trans: 0.015   # rad/m
-  alpha_trans_from_trans: 0.05  # m/m
-  match_prior_weight: 1
-  match_sweep_max: 0            # rad
+  # The depth-camera profile (slam/rbpf_profiles.cpp, with the reasons and where it was chosen):
+  # the virtual 58-degree, 4 m scan, gyro-fused odometry noise, matching that keeps the odometry
+  # prior and does not sweep headings. One place for the four Xtion + Kobuki robot files; keys
+  # given here go on top of it. On the simulated restaurant with the realistic sensor errors it
+  # scores ATE 0.081-0.104 m against 0.18-0.25 m for odometry alone (`testbed run`, seeds 1-3).
+  # Re-measure the motion noise on a recording of your own base.
+  profile: depth-camera

@@ -10,6 +10,7 @@ add_library(testbed_slam
   rbpf.cpp
   rbpf_update.cpp
   rbpf_options.cpp
+  rbpf_profiles.cpp
   resampling.cpp
   scan_consistency.cpp
   scan_matcher.cpp
@@ -26,6 +27,7 @@ target_link_libraries(testbed_slam_synthetic PUBLIC testbed::slam PRIVATE testbe
 
 testbed_add_test(slam_tests
   SOURCES pose2_test.cpp
+          rbpf_profiles_test.cpp
           update_gate_test.cpp
           correlative_search_test.cpp
           map_update_test.cpp

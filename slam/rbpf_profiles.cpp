@@ -1,0 +1,45 @@
+#include "slam/rbpf_profiles.hpp"
+
+namespace testbed::slam {
+namespace {
+
+// The Xtion PRO LIVE's virtual scan (58 degrees, 4 m) on a Kobuki-class base with gyro-fused
+// odometry. Chosen on scenarios/restaurant_loop.yaml seeds 1-3 (`testbed run`; issue 12's
+// closing note has the variants tried); seeds 4-6 and the other scenarios were not used to
+// choose.
+RbpfOptions DepthCamera() {
+  RbpfOptions o;
+  o.particles = 30;
+  o.linear_update = 0.25;    // m: a 58-degree, 4 m scan overlaps little after GMapping's 1 m
+  o.angular_update = 0.2;    // rad
+  o.max_range = 4.0;         // m: the depth camera's useful range
+  o.max_usable_range = 3.5;  // m
+  // The motion noise models the realistic preset's odometry (sim/error_presets.hpp) with room to
+  // spare, about 3x its errors: the gyro's heading drifts about 3 deg/min (0.05 deg/s bias) and
+  // the wheels read 1 % short, with slip on turns.
+  o.alpha_rot_from_rot = 0.03;      // rad/rad
+  o.alpha_rot_from_trans = 0.015;   // rad/m
+  o.alpha_trans_from_trans = 0.05;  // m/m
+  // The narrow scan is trusted less than a lidar's: matching keeps the odometry prior (weight 1)
+  // and does not sweep headings.
+  o.match_prior_weight = 1.0;
+  o.match_sweep_max = 0.0;  // rad
+  return o;
+}
+
+}  // namespace
+
+bool RbpfProfile(const std::string& name, RbpfOptions* options) {
+  if (name == "lidar") {
+    *options = RbpfOptions{};
+  } else if (name == "depth-camera") {
+    *options = DepthCamera();
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::string> RbpfProfileNames() { return {"lidar", "depth-camera"}; }
+
+}  // namespace testbed::slam
