@@ -1,5 +1,6 @@
 #include "hal/odometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace testbed::hal {
@@ -14,6 +15,8 @@ std::string ValidateOdometry(const WheelGeometry& g, const OdometryOptions& o) {
   if (!(o.gyro_scale > 0.0) || !std::isfinite(o.gyro_scale)) return "gyro_scale must be positive";
   if (!std::isfinite(o.gyro_bias)) return "gyro_bias must be a finite number of rad/s";
   if (!(o.gyro_max_gap > 0.0)) return "gyro_max_gap must be a positive number of seconds";
+  if (!(o.max_wheel_speed >= 0.0) || !std::isfinite(o.max_wheel_speed))
+    return "max_wheel_speed must be a number of m/s >= 0 (0: no check)";
   return "";
 }
 
@@ -102,6 +105,14 @@ bool WheelOdometry::GyroHeadingAt(std::int64_t stamp_ns, double* heading, int* s
   return true;
 }
 
+bool WheelOdometry::ImplausibleWheelStep(double s_l, double s_r, std::int64_t dt_ns) const {
+  if (!(options_.max_wheel_speed > 0.0)) return false;
+  constexpr double kAlwaysPlausibleM = 0.05;  // a step this short passes whatever the stamps
+  const double limit =
+      std::max(kAlwaysPlausibleM, options_.max_wheel_speed * static_cast<double>(dt_ns) * 1e-9);
+  return std::abs(s_l) > limit || std::abs(s_r) > limit;
+}
+
 bool WheelOdometry::AddEncoders(const WheelEncoderSample& s) {
   if (has_encoders_ && s.stamp_ns < last_encoder_ns_) {
     error_ =
@@ -112,8 +123,12 @@ bool WheelOdometry::AddEncoders(const WheelEncoderSample& s) {
   int segment = 0;
   const bool gyro_here = options_.use_gyro && GyroHeadingAt(s.stamp_ns, &heading, &segment);
   if (has_encoders_) {
-    const double s_l = TickDelta(last_left_, s.left_ticks) * metres_per_tick_;
-    const double s_r = TickDelta(last_right_, s.right_ticks) * metres_per_tick_;
+    double s_l = TickDelta(last_left_, s.left_ticks) * metres_per_tick_;
+    double s_r = TickDelta(last_right_, s.right_ticks) * metres_per_tick_;
+    if (ImplausibleWheelStep(s_l, s_r, s.stamp_ns - last_encoder_ns_)) {
+      ++rejected_jumps_;
+      s_l = s_r = 0.0;  // no wheel motion; a gyro heading below still turns
+    }
     const double delta_s = 0.5 * (s_l + s_r);                  // eq. (4)
     double delta_theta = (s_r - s_l) / geometry_.track_width;  // eq. (3)
     if (gyro_here && heading_valid_ && segment == previous_segment_) {

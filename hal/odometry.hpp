@@ -40,6 +40,12 @@ struct OdometryOptions {
   /// s: a gap between gyro samples longer than this is a fault; headings fall back to the wheels
   /// over it rather than integrating a stale rate.
   double gyro_max_gap = 0.5;
+  /// m/s: an encoder sample whose wheel moved faster than this since the sample before (and more
+  /// than 5 cm) is a corrupt count no base makes (a bad packet, a counter reset): its wheel motion
+  /// is taken as none, the gyro's turn still counts, and it is counted (rejected_jumps()).
+  /// 5 m/s is over 3 times a fast indoor service robot (1.5 m/s) and 7 times the Kobuki's
+  /// 0.7 m/s. 0: never.
+  double max_wheel_speed = 5.0;
 };
 
 /// Checks geometry and options; empty when valid, else what is wrong (key named).
@@ -76,9 +82,13 @@ class WheelOdometry {
   /// Number of encoder intervals whose heading came from the gyro / from the wheels.
   long gyro_intervals() const { return gyro_intervals_; }
   long wheel_intervals() const { return wheel_intervals_; }
+  /// Encoder samples whose wheel motion was rejected (OdometryOptions::max_wheel_speed).
+  long rejected_jumps() const { return rejected_jumps_; }
   const std::string& LastError() const { return error_; }
 
  private:
+  // Whether wheel steps of s_l and s_r metres in dt_ns are faster than max_wheel_speed.
+  bool ImplausibleWheelStep(double s_l, double s_r, std::int64_t dt_ns) const;
   // Gyro heading (unwrapped, calibrated) at `stamp_ns` and its segment (headings of different
   // segments, separated by a gyro gap, are not comparable), if the gyro covers the stamp.
   bool GyroHeadingAt(std::int64_t stamp_ns, double* heading, int* segment) const;
@@ -100,7 +110,8 @@ class WheelOdometry {
   };
   std::deque<Knot> knots_;
   double last_raw_angle_ = 0.0;
-  bool heading_valid_ = false;     // the previous encoder stamp had a gyro heading
+  bool heading_valid_ = false;  // the previous encoder stamp had a gyro heading
+  long rejected_jumps_ = 0;
   double previous_heading_ = 0.0;  // gyro heading used at the previous encoder stamp
   int previous_segment_ = 0;
   long gyro_intervals_ = 0, wheel_intervals_ = 0;

@@ -29,6 +29,7 @@ TEST(Odometry, StraightTurnInPlaceAndOneArcStepByHand) {
   const WheelGeometry g = Geometry();
   const double m = MetresPerTick(g);
   OdometryOptions o;
+  o.max_wheel_speed = 0.0;  // the hand-checked steps are faster than a base drives (6.5 m/s)
   {
     WheelOdometry odo(g, o);
     ASSERT_TRUE(odo.AddEncoders({0, 65000, 65000}));
@@ -138,6 +139,37 @@ TEST(Odometry, RejectsOutOfOrderSamplesAndAMissingAngle) {
 // after four. Gyro heading error: b T + noise; the noise of a trapezoidal integral of n samples of
 // stddev sigma is at most sigma dt sqrt(n) (stddev), so |error| < |b| T + 5 sigma dt sqrt(n) with
 // overwhelming odds.
+// issue 13: an encoder count no base makes (a corrupt packet that passed its checksum, a counter
+// reset) is taken as no wheel motion and counted; the gyro's turn over that interval still
+// counts, and the wheels' next steps integrate from the new count. A slow step after a long gap
+// is no jump.
+TEST(Odometry, AWheelJumpFasterThanTheBaseCanDriveIsNoMotion) {
+  const WheelGeometry g = Geometry();
+  const double m = MetresPerTick(g);
+  WheelOdometry odo(g, OdometryOptions{});
+  ASSERT_TRUE(odo.AddEncoders({0, 0, 0}));
+  ASSERT_TRUE(odo.AddEncoders({20 * kMs, 100, 100}));      // 0.43 m/s
+  ASSERT_TRUE(odo.AddEncoders({40 * kMs, 30100, 30100}));  // +30000 ticks: 2.56 m in 20 ms
+  ASSERT_TRUE(odo.AddEncoders({60 * kMs, 30200, 30200}));  // driving on
+  EXPECT_EQ(odo.rejected_jumps(), 1);
+  EXPECT_NEAR(odo.Latest().pose.x, 200 * m, 1e-12);
+  ASSERT_TRUE(odo.AddEncoders({1060 * kMs, 30200 + 8200, 30200 + 8200}));  // 0.7 m in 1 s
+  EXPECT_EQ(odo.rejected_jumps(), 1);
+  EXPECT_NEAR(odo.Latest().pose.x, (200 + 8200) * m, 1e-9);
+  // With the gyro, the rejected interval still turns by the gyro's angle.
+  WheelOdometry fused(g, OdometryOptions{});
+  ASSERT_TRUE(fused.AddGyro({0, 0.0, true, 0.0}));
+  ASSERT_TRUE(fused.AddEncoders({0, 0, 0}));
+  ASSERT_TRUE(fused.AddGyro({20 * kMs, 0.0, true, 0.1}));
+  ASSERT_TRUE(fused.AddEncoders({20 * kMs, 30000, 30000}));
+  EXPECT_EQ(fused.rejected_jumps(), 1);
+  EXPECT_NEAR(fused.Latest().pose.x, 0.0, 1e-12);
+  EXPECT_NEAR(fused.Latest().pose.theta, 0.1, 1e-9);
+  OdometryOptions bad;
+  bad.max_wheel_speed = -1.0;
+  EXPECT_NE(ValidateOdometry(g, bad).find("max_wheel_speed"), std::string::npos);
+}
+
 TEST(Odometry, GyroFusionBeatsWheelsOnASlippingRun) {
   const WheelGeometry g = Geometry();
   const double m = MetresPerTick(g), L = g.track_width;

@@ -115,6 +115,7 @@ std::map<std::string, Setter> TypedSetters(RobotConfig* c, std::set<std::string>
   number("odometry.gyro_scale", &c->odometry.gyro_scale, false);
   number("odometry.gyro_bias", &c->odometry.gyro_bias, false);
   number("odometry.gyro_max_gap", &c->odometry.gyro_max_gap, false);
+  number("odometry.max_wheel_speed", &c->odometry.max_wheel_speed, false);
   s["replay.format"] = [c](const ConfigEntry& e, std::string* error) {
     if (e.value == "auto") {
       c->replay.format = ReplayFormat::kAuto;

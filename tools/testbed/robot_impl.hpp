@@ -38,7 +38,13 @@ class RobotImpl : public Robot {
   }
   const hal::RobotGeometry& geometry() const override { return geometry_; }
   std::string Description() const override { return description_; }
-  std::string Summary() const override { return summary_ ? summary_() : ""; }
+  std::string Summary() const override {
+    std::string s = summary_ ? summary_() : "";
+    // Encoder samples the odometry took as no wheel motion (OdometryOptions::max_wheel_speed).
+    if (device_source && device_source->odometry().rejected_jumps() > 0)
+      s += "; wheel jumps rejected " + std::to_string(device_source->odometry().rejected_jumps());
+    return s;
+  }
   std::vector<std::string> Notes() const override { return notes_; }
   hal::MappingOptions::BadStamps AutoBadStamps() const override {
     return carmen ? hal::MappingOptions::BadStamps::kKeep : hal::MappingOptions::BadStamps::kError;
