@@ -9,6 +9,7 @@
 #include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
 #include "tools/testbed/mapping_run.hpp"
+#include "tools/testbed/run_report.hpp"
 
 namespace testbed::cli {
 namespace {
@@ -70,7 +71,12 @@ int RunReplay(int argc, char** argv) {
   request.title =
       "testbed replay --log " + args.Get("log") + " --seed " + std::to_string(request.seed);
   MappingRunFigures figures;
-  return RunMappingAndWrite(request, nullptr, &figures);
+  const std::string log = args.Get("log");
+  // The log, as replay's metrics.json named it before it ran on the one mapping loop.
+  const auto extra = [&log](const MappingRunFigures&) {
+    return ",\n  \"log\": " + JsonString(log);
+  };
+  return RunMappingAndWrite(request, extra, &figures);
 }
 
 }  // namespace testbed::cli
