@@ -219,10 +219,11 @@ ReadStatus CarmenStream::Next(CarmenScan* out) {
 bool CarmenStream::HeadReady() const {
   if (max_gap_ns_ <= 0 || held_.size() > kMaxHeldScans) return true;
   const std::int64_t t = held_.front().scan.stamp_ns;
-  if (odometry_seen_ && latest_odometry_ns_ >= t) return true;
-  // Unsigned: stamps of opposite signs can be further apart than int64 holds.
-  return latest_scan_ns_ > t &&
-         static_cast<std::uint64_t>(latest_scan_ns_) - static_cast<std::uint64_t>(t) >
+  if (latest_odometry_ns_ && *latest_odometry_ns_ >= t) return true;
+  // Unsigned: stamps of opposite signs can be further apart than int64 holds. A scan is held, so
+  // a laser stamp was read.
+  return *latest_scan_ns_ > t &&
+         static_cast<std::uint64_t>(*latest_scan_ns_) - static_cast<std::uint64_t>(t) >
              static_cast<std::uint64_t>(max_gap_ns_);
 }
 
@@ -256,8 +257,7 @@ bool CarmenStream::ReadLine() {
                             : ParseRobotLaser(f, &scan, &what);
       if (ok) {
         latest_scan_ns_ =
-            scan_seen_ ? std::max(latest_scan_ns_, scan.scan.stamp_ns) : scan.scan.stamp_ns;
-        scan_seen_ = true;
+            std::max(latest_scan_ns_.value_or(scan.scan.stamp_ns), scan.scan.stamp_ns);
         held_.push_back(std::move(scan));
       }
     } else if (f[0] == "ODOM") {
@@ -278,9 +278,7 @@ bool CarmenStream::ReadLine() {
 
 void CarmenStream::AddOdometry(const slam::OdometryReading& odom) {
   if (on_odometry_) on_odometry_(odom);
-  latest_odometry_ns_ =
-      odometry_seen_ ? std::max(latest_odometry_ns_, odom.stamp_ns) : odom.stamp_ns;
-  odometry_seen_ = true;
+  latest_odometry_ns_ = std::max(latest_odometry_ns_.value_or(odom.stamp_ns), odom.stamp_ns);
   if (max_gap_ns_ <= 0) return;
   // After every message of an equal stamp: the order a stable sort of the whole log gives.
   const auto at =

@@ -19,6 +19,7 @@
 #include <deque>
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -92,10 +93,8 @@ class CarmenStream {
   std::vector<char> buffer_;
   std::deque<CarmenScan> held_;
   std::vector<slam::StampedPose> odometry_window_;  // ODOM messages, sorted by stamp
-  bool odometry_seen_ = false;
-  std::int64_t latest_odometry_ns_ = 0;  // the largest ODOM stamp read
-  bool scan_seen_ = false;
-  std::int64_t latest_scan_ns_ = 0;  // the largest laser stamp read
+  std::optional<std::int64_t> latest_odometry_ns_;  // the largest ODOM stamp read
+  std::optional<std::int64_t> latest_scan_ns_;      // the largest laser stamp read
   bool end_ = false;
   std::function<void(const slam::OdometryReading&)> on_odometry_;
   std::string error_;

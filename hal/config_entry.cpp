@@ -29,10 +29,8 @@ bool ReadDouble(const ConfigEntry& e, double* out, std::string* error) {
 }
 
 bool ReadInt(const ConfigEntry& e, int* out, std::string* error) {
-  long long v = 0;
-  if (!ParseInt(e.value, &v) || v < -2147483647LL || v > 2147483647LL)
+  if (!ParseInt32(e.value, out))
     return FailAt(e, "expected an integer, got '" + e.value + "'", error);
-  *out = static_cast<int>(v);
   return true;
 }
 

@@ -198,8 +198,7 @@ class LiveMapping {
   const slam::RbpfSlam* slam_ = nullptr;   // guarded by filter_mutex_
   const MappingResult* result_ = nullptr;  // guarded by filter_mutex_
   std::mutex snapshot_mutex_;
-  bool has_snapshot_ = false;  // guarded by snapshot_mutex_
-  MappingResult snapshot_;     // guarded by snapshot_mutex_
+  std::optional<MappingResult> snapshot_;  // guarded by snapshot_mutex_
   std::chrono::steady_clock::time_point snapshot_time_;
 };
 

@@ -10,12 +10,7 @@
 namespace testbed::hal {
 namespace {
 
-bool ParseValue(const std::string& text, int* out) {
-  long long v = 0;
-  if (!ParseInt(text, &v) || v < -2147483647LL || v > 2147483647LL) return false;
-  *out = static_cast<int>(v);
-  return true;
-}
+bool ParseValue(const std::string& text, int* out) { return ParseInt32(text, out); }
 bool ParseValue(const std::string& text, double* out) { return ParseFiniteDouble(text, out); }
 bool ParseValue(const std::string& text, bool* out) { return ParseBool(text, out); }
 const char* TypeName(int*) { return "an integer"; }
@@ -60,14 +55,17 @@ std::string CanonicalRbpfOptionName(const std::string& key) {
   return canonical;
 }
 
-bool CheckNoAliasConflict(const std::vector<std::string>& keys, std::string* error) {
+bool CheckNoAliasConflict(const std::vector<std::string>& keys, std::string* error,
+                          std::size_t* second) {
   std::map<std::string, std::string> by_option;  // canonical name -> the key that set it
-  for (const std::string& key : keys) {
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const std::string& key = keys[i];
     const std::string option = CanonicalRbpfOptionName(key);
     if (option.empty()) continue;
     const auto [it, fresh] = by_option.emplace(option, key);
     if (!fresh && it->second != key) {
       *error = "keys '" + it->second + "' and '" + key + "' set the same option '" + option + "'";
+      if (second) *second = i;
       return false;
     }
   }

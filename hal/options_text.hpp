@@ -3,6 +3,7 @@
 // settable.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -21,8 +22,10 @@ bool SetRbpfOption(const std::string& key, const std::string& value, slam::RbpfO
 std::string CanonicalRbpfOptionName(const std::string& key);
 
 /// Whether `keys` name one option twice, under two names (an alias and its option: which one would
-/// win depends on the order): false with `*error` "keys 'A' and 'B' set the same option 'C'".
-bool CheckNoAliasConflict(const std::vector<std::string>& keys, std::string* error);
+/// win depends on the order): false with `*error` "keys 'A' and 'B' set the same option 'C'" and,
+/// when `second` is given, `*second` = the index of B in `keys`.
+bool CheckNoAliasConflict(const std::vector<std::string>& keys, std::string* error,
+                          std::size_t* second = nullptr);
 
 /// Applies "key=value" strings in order. `origin` (e.g. "--set") prefixes error messages. A key
 /// given twice, or an option given under two names, is an error before anything is applied.

@@ -240,13 +240,17 @@ bool ApplyEntries(const std::vector<ConfigEntry>& entries, RobotConfig* config,
     }
   }
   // An option under two names (srr and alpha_trans_from_trans): which one would win is file order.
+  std::vector<const ConfigEntry*> slam_entries;
   std::vector<std::string> slam_keys;
   for (const ConfigEntry& e : entries) {
     if (e.key.rfind("slam.", 0) != 0) continue;
+    slam_entries.push_back(&e);
     slam_keys.push_back(e.Name());
-    std::string why;
-    if (!CheckNoAliasConflict(slam_keys, &why)) return FailAt(e, why, error);
   }
+  std::string why;
+  std::size_t second = 0;
+  if (!CheckNoAliasConflict(slam_keys, &why, &second))
+    return FailAt(*slam_entries[second], why, error);
   const auto setters = TypedSetters(&c, geometry_keys);
   for (const ConfigEntry& e : entries) {
     const std::string section = e.key.substr(0, e.key.find('.'));

@@ -194,7 +194,7 @@ void LiveMapping::Attach(const slam::RbpfSlam* slam, const MappingResult* result
   slam_ = slam;
   result_ = result;
   std::lock_guard<std::mutex> guard(snapshot_mutex_);
-  has_snapshot_ = false;
+  snapshot_.reset();
 }
 
 void LiveMapping::Detach() {
@@ -208,14 +208,13 @@ void LiveMapping::AfterUpdate() {
   const SteadyClock::time_point now = SteadyClock::now();
   {
     std::lock_guard<std::mutex> guard(snapshot_mutex_);
-    if (has_snapshot_ && Seconds(now - snapshot_time_) < snapshot_interval_s_) return;
+    if (snapshot_ && Seconds(now - snapshot_time_) < snapshot_interval_s_) return;
   }
   MappingResult copy = *result_;
   CompleteMappingResult(*slam_, &copy);
   std::lock_guard<std::mutex> guard(snapshot_mutex_);
   snapshot_ = std::move(copy);
   snapshot_time_ = now;
-  has_snapshot_ = true;
 }
 
 bool LiveMapping::Read(std::chrono::milliseconds wait, MappingResult* result, bool* from_snapshot) {
@@ -227,8 +226,8 @@ bool LiveMapping::Read(std::chrono::milliseconds wait, MappingResult* result, bo
     return true;
   }
   std::lock_guard<std::mutex> guard(snapshot_mutex_);
-  if (!has_snapshot_) return false;
-  *result = snapshot_;
+  if (!snapshot_) return false;
+  *result = *snapshot_;
   *from_snapshot = true;
   return true;
 }

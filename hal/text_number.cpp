@@ -41,6 +41,13 @@ bool ParseInt(std::string_view text, long long* out) {
   return true;
 }
 
+bool ParseInt32(std::string_view text, int* out) {
+  long long v = 0;
+  if (!ParseInt(text, &v) || v < -2147483647LL || v > 2147483647LL) return false;
+  *out = static_cast<int>(v);
+  return true;
+}
+
 bool ParseBool(std::string_view text, bool* out) {
   if (text == "true" || text == "1") {
     *out = true;

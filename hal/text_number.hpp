@@ -15,6 +15,9 @@ bool ParseFiniteDouble(std::string_view text, double* out);
 /// Parses the whole of `text` as a decimal integer. Returns false on anything else.
 bool ParseInt(std::string_view text, long long* out);
 
+/// ParseInt into an int: also false outside [-2147483647, 2147483647].
+bool ParseInt32(std::string_view text, int* out);
+
 /// Parses the whole of `text` as a bool: "true" or "1", "false" or "0" (the one bool grammar of
 /// robot files, `sim:` sections, scenarios and `--set`). Returns false on anything else.
 bool ParseBool(std::string_view text, bool* out);

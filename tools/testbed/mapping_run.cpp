@@ -31,6 +31,9 @@ constexpr std::size_t kOutputProbeBytes = 16u << 20;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+// "testbed map: ", the prefix of every message of a run.
+std::string Tag(const MappingRunRequest& request) { return "testbed " + request.command + ": "; }
+
 // |T p_est - p_gt| at the last associated pose.
 double FinalError(const std::vector<slam::StampedPose>& truth,
                   const std::vector<slam::StampedPose>& estimate, const slam::Pose2& alignment) {
@@ -163,7 +166,7 @@ namespace {
 // against the true walls (`*truth_grid`).
 void ScoreRun(Robot* robot, const MappingRunRequest& request, const hal::MappingResult& result,
               MappingRunFigures* f, slam::ProbabilityGrid* truth_grid) {
-  const std::string tag = "testbed " + request.command + ": ";
+  const std::string tag = Tag(request);
   const hal::RobotConfig& config = request.config;
   std::string note;
   f->scored = ScoreTrajectories(result, f, &note);
@@ -195,7 +198,7 @@ struct WatchdogShared {
 
 void WriteAfterHang(const MappingRunRequest& request, double stalled_s, int signal,
                     hal::LiveMapping* live, hal::OutputSet* outputs, WatchdogShared* shared) {
-  const std::string tag = "testbed " + request.command + ": ";
+  const std::string tag = Tag(request);
   std::unique_lock<std::mutex> lock(shared->mutex, std::defer_lock);
   if (!hal::TryLockFor(&lock, std::chrono::seconds(2)))
     return;  // the run is writing its own outputs
@@ -232,7 +235,7 @@ void WriteAfterHang(const MappingRunRequest& request, double stalled_s, int sign
 // Builds the robot and tells the watchdog its description and the memory before the filter;
 // null (after printing why) when it cannot be built.
 std::unique_ptr<Robot> BuildRobot(const MappingRunRequest& request, WatchdogShared* shared) {
-  const std::string tag = "testbed " + request.command + ": ";
+  const std::string tag = Tag(request);
   std::string error;
   std::unique_ptr<Robot> robot = MakeRobot(request.config, &error);
   if (!robot) {
@@ -280,7 +283,7 @@ void RecordTheEnd(const std::string& tag, const hal::MappingResult& result,
 int RunMappingAndWrite(const MappingRunRequest& request,
                        const std::function<std::string(const MappingRunFigures&)>& extra_metrics,
                        MappingRunFigures* figures) {
-  const std::string tag = "testbed " + request.command + ": ";
+  const std::string tag = Tag(request);
   const Clock::time_point start = Clock::now();
   std::string error;
   // The outputs are staged and committed as a set (hal/output_set.hpp); the probe finds a full
