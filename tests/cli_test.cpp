@@ -33,24 +33,36 @@ int CountLines(const std::string& text, char first) {
 
 const std::string kSlice = std::string(TESTBED_SOURCE_DIR_DEFAULT) + "/tests/data/intel-300";
 
+// `testbed replay --log FIFO --out DIR/out FLAGS` in the background, the FIFO (made in `dir`, a
+// fresh folder) fed by the shell command `writer` in the background, then `then` (e.g.
+// "sleep 2; kill -INT $pid; "), then waiting for the replay: its output and exit code in `*r`.
+void ReplayFromFifo(const std::string& dir, const std::string& flags, const std::string& writer,
+                    const std::string& then, Result* r) {
+  const std::string fifo = dir + "/log.fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  *r = RunTestbed("replay --log " + fifo + " --out " + dir + "/out " + flags + " 2>&1 & pid=$!; " +
+                  writer + " > " + fifo + " 2>/dev/null & " + then + "wait $pid");
+}
+
+// Poses in a trajectory file's text (lines but the `#` header).
+long Poses(const std::string& trajectory) {
+  return std::count(trajectory.begin(), trajectory.end(), '\n') - CountLines(trajectory, '#');
+}
+
 // A log that stops coming (a FIFO whose writer hangs after 61 lines): the watchdog ends the run
 // after 1 s without a scan and still writes every output, as far as the filter got (the stream
 // hands a scan out once a later one is more than 0.5 s after it, so the last few are held).
 TEST(Cli, AReplayWhoseLogHangsWritesWhatItMappedWhenTheWatchdogEndsIt) {
   const std::string dir = FreshDir("cli_test_watchdog");
-  const std::string fifo = dir + "/log.fifo";
-  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  const Result r = RunTestbed("replay --log " + fifo + " --out " + dir + "/out --particles 3 " +
-                              "--every-scan --threads 1 --watchdog 1 2>&1 & pid=$!; (head -n 61 " +
-                              kSlice + "/log; sleep 30) > " + fifo + " 2>/dev/null & wait $pid");
+  Result r;
+  ASSERT_NO_FATAL_FAILURE(ReplayFromFifo(dir, "--particles 3 --every-scan --threads 1 --watchdog 1",
+                                         "(head -n 61 " + kSlice + "/log; sleep 30)", "", &r));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("no progress for"), std::string::npos) << r.output;
   const std::string metrics = ReadAll(dir + "/out/metrics.json");
   EXPECT_NE(metrics.find("\"ended\": \"watchdog\""), std::string::npos) << metrics;
   EXPECT_NE(metrics.find("what was mapped up to scan"), std::string::npos) << metrics;
-  const std::string trajectory = ReadAll(dir + "/out/trajectory.txt");
-  const long poses =
-      std::count(trajectory.begin(), trajectory.end(), '\n') - CountLines(trajectory, '#');
+  const long poses = Poses(ReadAll(dir + "/out/trajectory.txt"));
   EXPECT_GE(poses, 50) << metrics;
   EXPECT_LE(poses, 60) << metrics;
   EXPECT_EQ(ReadAll(dir + "/out/map.pgm").rfind("P5\n", 0), 0u);
@@ -63,19 +75,16 @@ TEST(Cli, AReplayWhoseLogHangsWritesWhatItMappedWhenTheWatchdogEndsIt) {
 // used to write nothing, exit 130).
 TEST(Cli, AnInterruptedReplayStopsAfterTheScanInProgressAndWritesEverything) {
   const std::string dir = FreshDir("cli_test_sigint");
-  const std::string fifo = dir + "/log.fifo";
-  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  const Result r = RunTestbed(
-      "replay --log " + fifo + " --out " + dir + "/out --particles 3 --every-scan --threads 1 " +
-      "--watchdog 0 2>&1 & pid=$!; (while read -r line; do echo \"$line\"; sleep 0.02; done < " +
-      kSlice + "/log) > " + fifo + " 2>/dev/null & sleep 2; kill -INT $pid; wait $pid");
+  Result r;
+  ASSERT_NO_FATAL_FAILURE(ReplayFromFifo(
+      dir, "--particles 3 --every-scan --threads 1 --watchdog 0",
+      "(while read -r line; do echo \"$line\"; sleep 0.02; done < " + kSlice + "/log)",
+      "sleep 2; kill -INT $pid; ", &r));
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const std::string metrics = ReadAll(dir + "/out/metrics.json");
   EXPECT_NE(metrics.find("\"ended\": \"interrupted\""), std::string::npos) << metrics;
   EXPECT_NE(metrics.find("\"signal\": \"Interrupt\""), std::string::npos) << metrics;
-  const std::string trajectory = ReadAll(dir + "/out/trajectory.txt");
-  const long poses =
-      std::count(trajectory.begin(), trajectory.end(), '\n') - CountLines(trajectory, '#');
+  const long poses = Poses(ReadAll(dir + "/out/trajectory.txt"));
   EXPECT_GT(poses, 5) << metrics;    // what came in the first 2 s
   EXPECT_LT(poses, 290) << metrics;  // not the whole log: it stopped
   EXPECT_EQ(ReadAll(dir + "/out/map.pgm").rfind("P5\n", 0), 0u);
@@ -88,12 +97,10 @@ TEST(Cli, AnInterruptedReplayStopsAfterTheScanInProgressAndWritesEverything) {
 // the watchdog test's above. Nothing here depends on how fast the filter is.
 TEST(Cli, AReplayInterruptedWhileItsLogHangsStillWritesItsOutputs) {
   const std::string dir = FreshDir("cli_test_interrupt");
-  const std::string fifo = dir + "/log.fifo";
-  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
-  const Result r =
-      RunTestbed("replay --log " + fifo + " --out " + dir + "/out --particles 3 " +
-                 "--every-scan --threads 1 --watchdog 0 2>&1 & pid=$!; (head -n 1 " + kSlice +
-                 "/log; sleep 10) > " + fifo + " 2>/dev/null & sleep 2; kill -INT $pid; wait $pid");
+  Result r;
+  ASSERT_NO_FATAL_FAILURE(ReplayFromFifo(dir, "--particles 3 --every-scan --threads 1 --watchdog 0",
+                                         "(head -n 1 " + kSlice + "/log; sleep 10)",
+                                         "sleep 2; kill -INT $pid; ", &r));
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("did not stop within 5 s of Interrupt"), std::string::npos) << r.output;
   const std::string metrics = ReadAll(dir + "/out/metrics.json");
