@@ -60,6 +60,7 @@ add_subdirectory(hal)
 
 if(TESTBED_BUILD_SIM)
   add_subdirectory(sim)
+  add_subdirectory(loop)  # OpenCV, which only the simulation requires
 endif()
 
 set(TESTBED_HAVE_OPENNI2 OFF)
