@@ -32,6 +32,20 @@ bool DeviceScanSource::WantImage() const {
                                 std::max(m.step_angular[0], m.step_angular[1]));
 }
 
+void DeviceScanSource::RequestKeyframes(double distance_m, double angle_rad) {
+  keyframes_.enabled = true;
+  keyframes_.distance_m = distance_m;
+  keyframes_.angle_rad = angle_rad;
+}
+
+bool DeviceScanSource::KeyframeDue() const {
+  const KeyframeRequest& k = keyframes_;
+  if (!k.enabled) return false;
+  if (!k.last) return true;
+  const slam::Pose2 moved = slam::Between(*k.last, k.latest);
+  return std::hypot(moved.x, moved.y) >= k.distance_m || std::abs(moved.theta) >= k.angle_rad;
+}
+
 bool DeviceScanSource::MirrorAccepts(const slam::Pose2& pose, bool commit) {
   UpdateMirror& m = mirror_;
   if (!commit) return m.gate.WouldAccept(pose);
@@ -47,8 +61,9 @@ bool DeviceScanSource::MirrorAccepts(const slam::Pose2& pose, bool commit) {
   return accepts;
 }
 
-ReadStatus DeviceScanSource::ReadFrame(bool image) {
-  const ReadStatus status = camera_->Read(image ? &frame_ : nullptr, nullptr);
+ReadStatus DeviceScanSource::ReadFrame(bool image, bool color) {
+  const ReadStatus status =
+      camera_->Read(image ? &frame_ : nullptr, image && color ? &color_ : nullptr);
   if (status == ReadStatus::kError) {
     error_ = "camera: " + camera_->LastError();
     return status;
@@ -102,7 +117,9 @@ ReadStatus DeviceScanSource::DrainOdometry() {
 ReadStatus DeviceScanSource::Next(ScanReading* reading) {
   for (;;) {
     const bool image = WantImage();
-    if (const ReadStatus status = ReadFrame(image); status != ReadStatus::kOk) return status;
+    const bool color = image && KeyframeDue();
+    if (const ReadStatus status = ReadFrame(image, color); status != ReadStatus::kOk)
+      return status;
     if (!image) ++frames_without_image_;
     if (DrainOdometry() == ReadStatus::kError) return ReadStatus::kError;
     if (!odometry_.has_encoders()) {
@@ -110,13 +127,24 @@ ReadStatus DeviceScanSource::Next(ScanReading* reading) {
       continue;
     }
     reading->odometry = odometry_.Reading(frame_.stamp_ns);
+    bool processed = true;  // by the filter, as far as the source can tell
     if (mirror_.enabled) {
       if (!image && MirrorAccepts(reading->odometry.pose, false)) {
         mirror_.held = true;  // the filter would update here: the next frame (with image) will
         ++stats_.frames_held;
         continue;
       }
-      MirrorAccepts(reading->odometry.pose, true);
+      processed = MirrorAccepts(reading->odometry.pose, true);
+    }
+    keyframes_.latest = reading->odometry.pose;
+    reading->keyframe_depth.reset();
+    reading->keyframe_color.reset();
+    if (color && processed) {  // a keyframe: the filter's path will hold this stamp
+      reading->keyframe_depth = std::make_shared<const DepthFrame>(frame_);
+      reading->keyframe_color = std::make_shared<const ColorFrame>(std::move(color_));
+      color_ = ColorFrame{};
+      keyframes_.last = reading->odometry.pose;
+      ++stats_.keyframes;
     }
     reading->ground_truth.reset();
     slam::Pose2 truth;

@@ -48,6 +48,10 @@ struct ScanReading {
   bool without_image = false;
   /// Frames read without their image on the way to this reading, itself included.
   int frames_without_image = 0;
+  /// A keyframe for place recognition (DeviceScanSource::RequestKeyframes): the frame's full depth
+  /// image and its registered color, on a reading the filter will process; else both null.
+  std::shared_ptr<const DepthFrame> keyframe_depth;
+  std::shared_ptr<const ColorFrame> keyframe_color;
 };
 
 /// A stream of scans, each with the odometry at its stamp.
@@ -74,6 +78,12 @@ class DeviceScanSource : public ScanSource {
   ReadStatus Next(ScanReading* reading) override;
   std::string LastError() const override { return error_; }
 
+  /// Also read the color image, and hand out the frame's images (ScanReading::keyframe_*), on the
+  /// first frame the filter processes after the odometry moved `distance_m` (m) or turned
+  /// `angle_rad` (rad) from the last keyframe's (the first processed frame is one). A camera
+  /// without a color stream gives keyframes with an empty color image.
+  void RequestKeyframes(double distance_m, double angle_rad);
+
   struct Stats {
     std::int64_t frames = 0;                   ///< depth frames read
     std::int64_t frames_without_odometry = 0;  ///< skipped: no encoder sample yet
@@ -82,6 +92,7 @@ class DeviceScanSource : public ScanSource {
     long gyro_intervals = 0, wheel_intervals = 0;  ///< where delta_theta came from (WheelOdometry)
     std::int64_t images_skipped = 0;  ///< frames read without image (the filter skips them)
     std::int64_t frames_held = 0;     ///< the filter would have used them, image not asked: held
+    std::int64_t keyframes = 0;       ///< readings handed out with keyframe images
   };
   const Stats& stats() const { return stats_; }
   const WheelOdometry& odometry() const { return odometry_; }
@@ -98,9 +109,10 @@ class DeviceScanSource : public ScanSource {
     bool held = false;  // a frame the filter would have used was held back
   };
   bool WantImage() const;
+  bool KeyframeDue() const;
   // What AddScan would do with `pose` next; `commit`: update the mirror as AddScan would.
   bool MirrorAccepts(const slam::Pose2& pose, bool commit);
-  ReadStatus ReadFrame(bool image);
+  ReadStatus ReadFrame(bool image, bool color);
   ReadStatus DrainOdometry();
 
   DepthCamera* camera_;
@@ -113,6 +125,13 @@ class DeviceScanSource : public ScanSource {
   GroundTruthFn ground_truth_;
   DepthFrame frame_;
   UpdateMirror mirror_;
+  struct KeyframeRequest {
+    bool enabled = false;
+    double distance_m = 0.0, angle_rad = 0.0;
+    std::optional<slam::Pose2> last;  // odometry at the last keyframe
+    slam::Pose2 latest;               // odometry of the last reading handed out
+  } keyframes_;
+  ColorFrame color_;
   int frames_without_image_ = 0;  // since the last reading handed out
   std::vector<WheelEncoderSample> encoders_;
   std::vector<GyroSample> gyros_;
@@ -139,6 +158,10 @@ struct MappingOptions {
   double max_stamp_gap_s = 300.0;  ///< s; <= 0: no limit
   /// Lets another thread read what was mapped so far (may be null; must outlive the run).
   LiveMapping* live = nullptr;
+  /// Called after every filter update whose reading carries keyframe images
+  /// (ScanReading::keyframe_color), with the filter just updated by it: place recognition adds its
+  /// loop observations there (tools/testbed/loop_closure.hpp). May be null.
+  std::function<void(const ScanReading&, slam::RbpfSlam*)> on_keyframe;
 };
 
 struct MappingResult {

@@ -95,8 +95,8 @@ class LiveSession {
 
 // One scan into the filter, its figures into `result`. False with `*error` when the filter throws
 // (what was mapped before is kept) or the source's update mirror fell out of step.
-bool MapScan(const ScanReading& reading, double sensor_s, slam::RbpfSlam* slam,
-             MappingResult* result, std::string* error) {
+bool MapScan(const ScanReading& reading, double sensor_s, const MappingOptions& options,
+             slam::RbpfSlam* slam, MappingResult* result, std::string* error) {
   const slam::LaserScan& scan = reading.scan;
   const SteadyClock::time_point t0 = SteadyClock::now();
   bool updated = false;
@@ -118,6 +118,7 @@ bool MapScan(const ScanReading& reading, double sensor_s, slam::RbpfSlam* slam,
   if (slam->ProcessedScans() > 1) result->updates.push_back(slam->LastUpdate());
   result->odometry.push_back({scan.stamp_ns, reading.odometry.pose});
   if (reading.ground_truth) result->ground_truth.push_back({scan.stamp_ns, *reading.ground_truth});
+  if (reading.keyframe_color && options.on_keyframe) options.on_keyframe(reading, slam);
   return true;
 }
 
@@ -150,7 +151,7 @@ bool MapScans(ScanSource* source, const MappingOptions& options,
       return true;
     }
     ++result->scans_read;
-    if (!MapScan(reading, sensor_s, slam, result, error)) return false;
+    if (!MapScan(reading, sensor_s, options, slam, result, error)) return false;
     live->AfterUpdate();
     result->sensor_seconds = sensor_s;
     if (options.progress) options.progress(result->scans_read, slam->ProcessedScans(), sensor_s);

@@ -7,7 +7,9 @@ add_library(testbed_slam
   motion_model.cpp
   prepared_scan.cpp
   proposal.cpp
+  loop_observation.cpp
   rbpf.cpp
+  rbpf_loop.cpp
   rbpf_update.cpp
   rbpf_options.cpp
   rbpf_profiles.cpp
@@ -34,6 +36,7 @@ testbed_add_test(slam_tests
           motion_model_test.cpp
           proposal_test.cpp
           rbpf_test.cpp
+          rbpf_loop_test.cpp
           resampling_test.cpp
           scan_consistency_test.cpp
           scan_matcher_test.cpp

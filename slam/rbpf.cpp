@@ -117,7 +117,7 @@ void RbpfSlam::Impl::CheckExtent(const Pose2& odom) const {
                           text(options.max_map_extent) + " m): a corrupt odometry jump?");
 }
 
-void RbpfSlam::Impl::NormaliseAndResample() {
+void RbpfSlam::Impl::Normalise() {
   const int n = static_cast<int>(particles.size());
   std::vector<double> log_w(particles.size());
   for (int i = 0; i < n; ++i)
@@ -125,16 +125,26 @@ void RbpfSlam::Impl::NormaliseAndResample() {
   weights = NormalizeLogWeights(log_w);        // eq. (18)
   n_eff = slam::EffectiveSampleSize(weights);  // eq. (19)
   best = static_cast<int>(std::max_element(weights.begin(), weights.end()) - weights.begin());
-  // Report: the best particle's own figures, before resampling moves it.
-  report.odometry_disagreement_sigma = disagreement[static_cast<std::size_t>(best)];
-  report.match_score_fraction = score_fraction[static_cast<std::size_t>(best)];
   for (int i = 0; i < n; ++i) {
     particles[static_cast<std::size_t>(i)].log_weight =
         std::log(weights[static_cast<std::size_t>(i)]);
   }
-  if (n_eff >= options.resample_threshold * n) return;
-  // Algorithm 1, with its own stream (slot n: no particle uses it).
-  RandomStream rng(DeriveStreamSeed(seed, update_index, static_cast<std::uint64_t>(n)));
+}
+
+void RbpfSlam::Impl::NormaliseAndResample() {
+  Normalise();
+  // Report: the best particle's own figures, before resampling moves it.
+  report.odometry_disagreement_sigma = disagreement[static_cast<std::size_t>(best)];
+  report.match_score_fraction = score_fraction[static_cast<std::size_t>(best)];
+  // Slot n of the update's streams: no particle uses it.
+  if (ResampleIfNeeded(particles.size())) report.resampled = true;
+}
+
+bool RbpfSlam::Impl::ResampleIfNeeded(std::uint64_t slot) {
+  const int n = static_cast<int>(particles.size());
+  if (n_eff >= options.resample_threshold * n) return false;
+  // Algorithm 1, with its own stream.
+  RandomStream rng(DeriveStreamSeed(seed, update_index, slot));
   const std::vector<int> parents = SystematicResample(weights, rng.Uniform01());
   // The last copy of each parent takes the parent itself (a move): copying a grid copies its whole
   // tile index, one reference-count increment per tile.
@@ -158,7 +168,7 @@ void RbpfSlam::Impl::NormaliseAndResample() {
   weights.assign(particles.size(), 1.0 / n);
   best = new_best;  // the best particle has weight >= 1/N, so it has at least one copy
   ++resamplings;
-  report.resampled = true;
+  return true;
 }
 
 void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {

@@ -14,6 +14,7 @@
 #include <memory>
 #include <vector>
 
+#include "slam/loop_observation.hpp"
 #include "slam/pose2.hpp"
 #include "slam/rbpf_options.hpp"
 #include "slam/sensor_data.hpp"
@@ -79,6 +80,12 @@ class RbpfSlam {
   /// The update gate AddScan applies under `options`, before the first scan: a copy fed the same
   /// odometry tells in advance which scans the filter will process (hal::DeviceScanSource).
   static UpdateGate GateFor(const RbpfOptions& options);
+
+  /// A verified loop (docs/LOOP_CLOSURE.md): weighs every particle by how well its own path
+  /// explains `observation` (eq. (L1)-(L4)), then resamples when N_eff drops below the threshold.
+  /// `to_stamp_ns` must be the last processed scan's stamp and `from_stamp_ns` an earlier one's;
+  /// otherwise, or when no particle explains it within options.loop_gate_chi2, nothing changes.
+  LoopOutcome AddLoopObservation(const LoopObservation& observation);
 
   /// Eq. (20): the weighted mean of the particles' current poses (map frame).
   Pose2 Estimate() const;

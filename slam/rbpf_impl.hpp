@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "slam/correlative_search.hpp"
+#include "slam/loop_observation.hpp"
 #include "slam/map_update.hpp"
 #include "slam/motion_model.hpp"
 #include "slam/path_tree.hpp"
@@ -38,6 +39,9 @@ struct RbpfSlam::Impl {
   bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction);
   double HeadingSweep(const OdometryDelta& u) const;
   void NormaliseAndResample();
+  void Normalise();                         // eq. (18)-(19), the best particle
+  bool ResampleIfNeeded(std::uint64_t slot);  // Algorithm 1 when N_eff is low; slot: its stream
+  LoopOutcome ApplyLoop(const LoopObservation& z);  // slam/rbpf_loop.cpp
   Pose2 WeightedMean() const;
 
   const RbpfOptions options;

@@ -27,6 +27,8 @@ std::string BoundsError(const RbpfOptions& o) {
   if (!(o.resample_threshold >= 0.0 && o.resample_threshold <= 1.0))
     return Bad("resample_threshold", "in [0, 1]", o.resample_threshold);
   if (!FiniteNonNegative(o.linear_update)) return Bad("linear_update", ">= 0", o.linear_update);
+  if (!(o.loop_gate_chi2 > 0.0 && o.loop_gate_chi2 <= 1e6))
+    return Bad("loop_gate_chi2", "in (0, 1e6]", o.loop_gate_chi2);
   if (!FiniteNonNegative(o.angular_update)) return Bad("angular_update", ">= 0", o.angular_update);
   return {};
 }

@@ -105,6 +105,12 @@ struct RbpfOptions {
   double proposal_min_sigma_linear = 0.005;  ///< metres: added to the fitted Gaussian's x, y sigma
   double proposal_min_sigma_angular =
       0.002;  ///< radians: added to the fitted Gaussian's theta sigma
+  // --- loop observations, eq. (L1)-(L4) of docs/LOOP_CLOSURE.md (RbpfSlam::AddLoopObservation) ---
+  bool loop_closure = true;  ///< fold verified loops into the weights; false: ignore them
+  /// Eq. (L3): a loop is used when some particle explains it within this squared Mahalanobis
+  /// distance (the chi-square 99.9 % quantile for 3 degrees of freedom), and no particle's weight
+  /// falls by more than exp(-this / 2) for it (a false loop must not erase every hypothesis).
+  double loop_gate_chi2 = 16.27;
 };
 
 /// Empty when `options` is usable; otherwise a message naming the first impossible value

@@ -1,0 +1,47 @@
+// A loop observation for the filter (docs/LOOP_CLOSURE.md, eq. (L1)-(L4)): "the pose at the scan
+// stamped `to` lies at `relative` in the frame of the pose at the scan stamped `from`", with its
+// covariance. Where it comes from (place recognition on color images, loop/) is none of slam's
+// business: poses and covariances only.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "slam/pose2.hpp"
+
+namespace testbed::slam {
+
+struct LoopObservation {
+  std::int64_t from_stamp_ns = 0;  ///< an earlier processed scan's stamp
+  std::int64_t to_stamp_ns = 0;    ///< the last processed scan's stamp
+  Pose2 relative;  ///< z: the pose at `to` in the frame of the pose at `from` (m, m, rad)
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Identity();  ///< S, of z's (x, y, theta)
+};
+
+/// What AddLoopObservation did with an observation.
+struct LoopOutcome {
+  enum class Status {
+    kAccepted,      ///< folded into the weights (eq. (L4))
+    kDisabled,      ///< options.loop_closure is false
+    kUnknownScan,   ///< `to` is not the last processed scan, or `from` is not on every path
+    kBadCovariance, ///< S is not finite and positive definite
+    kInconsistent,  ///< no particle explains it within the gate (eq. (L3)): ignored
+  };
+  Status status = Status::kDisabled;
+  double min_mahalanobis_sq = 0.0;  ///< eq. (L2), the smallest over the particles
+  int consistent_particles = 0;     ///< particles within the gate
+  double n_eff_before = 0.0;        ///< eq. (19), before and after the loop's weights
+  double n_eff_after = 0.0;
+  bool resampled = false;  ///< Algorithm 1 ran after it
+};
+
+/// Short name of a status ("accepted", "disabled", "unknown scan", ...).
+const char* LoopStatusName(LoopOutcome::Status status);
+
+/// Eq. (L1)-(L2): the squared Mahalanobis distance between the observed relative pose and the one
+/// a particle's own path predicts, Between(from, to); `information` is S^-1. The heading's
+/// innovation is wrapped to [-pi, pi).
+double LoopMahalanobisSq(const Pose2& from, const Pose2& to, const Pose2& observed,
+                         const Eigen::Matrix3d& information);
+
+}  // namespace testbed::slam

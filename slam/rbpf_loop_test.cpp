@@ -1,0 +1,108 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "slam/loop_observation.hpp"
+#include "slam/rbpf.hpp"
+#include "slam/synthetic_room.hpp"
+
+namespace testbed::slam {
+namespace {
+
+TEST(LoopMahalanobisSq, HandChecked) {
+  const Eigen::Matrix3d info = 100.0 * Eigen::Matrix3d::Identity();  // sigma 0.1 everywhere
+  // Predicted relative pose (1, 0, 0); observed 0.1 m to the left: one sigma, d^2 = 1.
+  EXPECT_NEAR(LoopMahalanobisSq({0, 0, 0}, {1, 0, 0}, {1, 0.1, 0}, info), 1.0, 1e-12);
+  // The relative pose is taken in the first pose's frame: from (1, 1, 90 deg) to (1, 2, 90 deg)
+  // is one metre straight ahead.
+  EXPECT_NEAR(LoopMahalanobisSq({1, 1, M_PI / 2}, {1, 2, M_PI / 2}, {1, 0, 0}, info), 0.0, 1e-12);
+  // Headings wrap: predicted pi - 0.05, observed -pi + 0.05 differ by 0.1 rad, not 2 pi - 0.1.
+  EXPECT_NEAR(LoopMahalanobisSq({0, 0, 0}, {0, 0, M_PI - 0.05}, {0, 0, -M_PI + 0.05}, info), 1.0,
+              1e-9);
+}
+
+// A filter that ran a synthetic loop, its best path, and a loop observation built from that path
+// between the first scan and the last.
+struct Ran {
+  explicit Ran(RbpfOptions o = {}) {
+    o.particles = 20;
+    o.update_every_scan = true;
+    slam = std::make_unique<RbpfSlam>(o, 5, 1);
+    const SyntheticRun run = MakeSyntheticRun(30, 9);
+    for (std::size_t k = 0; k < run.scans.size(); ++k) slam->AddScan(run.scans[k], run.odometry[k]);
+    path = slam->BestTrajectory();
+    z.from_stamp_ns = path.front().stamp_ns;
+    z.to_stamp_ns = path.back().stamp_ns;
+    z.relative = Between(path.front().pose, path.back().pose);
+    z.covariance = Eigen::Matrix3d::Identity() * 1e-6;  // 1 mm, 1 mrad
+  }
+  std::unique_ptr<RbpfSlam> slam;
+  std::vector<StampedPose> path;
+  LoopObservation z;
+};
+
+TEST(AddLoopObservation, ALoopOnlyTheBestPathExplainsSelectsIt) {
+  Ran r;
+  const double before = r.slam->EffectiveSampleSize();
+  ASSERT_GT(before, 2.0);  // the particles differ, or the test says nothing
+  const LoopOutcome out = r.slam->AddLoopObservation(r.z);
+  EXPECT_EQ(out.status, LoopOutcome::Status::kAccepted);
+  EXPECT_EQ(out.min_mahalanobis_sq, 0.0);
+  EXPECT_GE(out.consistent_particles, 1);
+  EXPECT_EQ(out.n_eff_before, before);
+  // The other particles lie millimetres, i.e. many sigmas, away: each keeps exp(-gate / 2) = 3e-4
+  // of its weight, so N_eff falls to about 1 + 19 * 3e-4 and the filter resamples.
+  EXPECT_LT(out.n_eff_after, 1.1);
+  EXPECT_TRUE(out.resampled);
+  const std::vector<StampedPose> after = r.slam->BestTrajectory();
+  EXPECT_EQ(after.back().pose.x, r.path.back().pose.x);
+  EXPECT_EQ(after.back().pose.y, r.path.back().pose.y);
+}
+
+TEST(AddLoopObservation, ALoopNoParticleExplainsChangesNothing) {
+  Ran r;
+  r.z.relative.x += 5.0;  // 5 m off, sigma 5 cm: d^2 = 10^4 for every particle
+  r.z.covariance = Eigen::Matrix3d::Identity() * 0.0025;
+  const double before = r.slam->EffectiveSampleSize();
+  const LoopOutcome out = r.slam->AddLoopObservation(r.z);
+  EXPECT_EQ(out.status, LoopOutcome::Status::kInconsistent);
+  EXPECT_GT(out.min_mahalanobis_sq, 16.27);
+  EXPECT_EQ(out.consistent_particles, 0);
+  EXPECT_EQ(r.slam->EffectiveSampleSize(), before);
+  EXPECT_FALSE(out.resampled);
+  EXPECT_EQ(r.slam->BestTrajectory().back().pose.x, r.path.back().pose.x);
+}
+
+TEST(AddLoopObservation, RefusesUnknownScansAndBadCovariances) {
+  Ran r;
+  LoopObservation stale = r.z;
+  stale.to_stamp_ns = r.path[r.path.size() - 2].stamp_ns;  // not the last processed scan
+  EXPECT_EQ(r.slam->AddLoopObservation(stale).status, LoopOutcome::Status::kUnknownScan);
+  LoopObservation nowhere = r.z;
+  nowhere.from_stamp_ns = r.path.front().stamp_ns - 1;  // no processed scan has this stamp
+  EXPECT_EQ(r.slam->AddLoopObservation(nowhere).status, LoopOutcome::Status::kUnknownScan);
+  LoopObservation singular = r.z;
+  singular.covariance.setZero();
+  EXPECT_EQ(r.slam->AddLoopObservation(singular).status, LoopOutcome::Status::kBadCovariance);
+  LoopObservation nan = r.z;
+  nan.relative.theta = std::nan("");
+  EXPECT_EQ(r.slam->AddLoopObservation(nan).status, LoopOutcome::Status::kBadCovariance);
+}
+
+TEST(AddLoopObservation, OffIgnoresEveryLoop) {
+  RbpfOptions o;
+  o.loop_closure = false;
+  Ran r(o);
+  const double before = r.slam->EffectiveSampleSize();
+  EXPECT_EQ(r.slam->AddLoopObservation(r.z).status, LoopOutcome::Status::kDisabled);
+  EXPECT_EQ(r.slam->EffectiveSampleSize(), before);
+}
+
+TEST(AddLoopObservation, BeforeTheFirstScanNothingIsKnown) {
+  RbpfSlam slam(RbpfOptions{}, 1, 1);
+  LoopObservation z;
+  EXPECT_EQ(slam.AddLoopObservation(z).status, LoopOutcome::Status::kUnknownScan);
+}
+
+}  // namespace
+}  // namespace testbed::slam
