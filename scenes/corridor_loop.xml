@@ -34,6 +34,152 @@
     <material name="painting_b" rgba="1 1 1 1" specular="0.2" texture="painting_b"/>
     <material name="board" rgba="0.2 0.35 0.6 1" specular="0.2"/>
     <material name="cabinet" rgba="0.6 0.6 0.62 1" specular="0.2"/>
+    <texture name="poster_00" type="cube" file="textures/poster_00.png"/>
+    <material name="poster_00" rgba="1 1 1 1" specular="0.2" texture="poster_00"/>
+    <texture name="poster_01" type="cube" file="textures/poster_01.png"/>
+    <material name="poster_01" rgba="1 1 1 1" specular="0.2" texture="poster_01"/>
+    <texture name="poster_02" type="cube" file="textures/poster_02.png"/>
+    <material name="poster_02" rgba="1 1 1 1" specular="0.2" texture="poster_02"/>
+    <texture name="poster_03" type="cube" file="textures/poster_03.png"/>
+    <material name="poster_03" rgba="1 1 1 1" specular="0.2" texture="poster_03"/>
+    <texture name="poster_04" type="cube" file="textures/poster_04.png"/>
+    <material name="poster_04" rgba="1 1 1 1" specular="0.2" texture="poster_04"/>
+    <texture name="poster_05" type="cube" file="textures/poster_05.png"/>
+    <material name="poster_05" rgba="1 1 1 1" specular="0.2" texture="poster_05"/>
+    <texture name="poster_06" type="cube" file="textures/poster_06.png"/>
+    <material name="poster_06" rgba="1 1 1 1" specular="0.2" texture="poster_06"/>
+    <texture name="poster_07" type="cube" file="textures/poster_07.png"/>
+    <material name="poster_07" rgba="1 1 1 1" specular="0.2" texture="poster_07"/>
+    <texture name="poster_08" type="cube" file="textures/poster_08.png"/>
+    <material name="poster_08" rgba="1 1 1 1" specular="0.2" texture="poster_08"/>
+    <texture name="poster_09" type="cube" file="textures/poster_09.png"/>
+    <material name="poster_09" rgba="1 1 1 1" specular="0.2" texture="poster_09"/>
+    <texture name="poster_10" type="cube" file="textures/poster_10.png"/>
+    <material name="poster_10" rgba="1 1 1 1" specular="0.2" texture="poster_10"/>
+    <texture name="poster_11" type="cube" file="textures/poster_11.png"/>
+    <material name="poster_11" rgba="1 1 1 1" specular="0.2" texture="poster_11"/>
+    <texture name="poster_12" type="cube" file="textures/poster_12.png"/>
+    <material name="poster_12" rgba="1 1 1 1" specular="0.2" texture="poster_12"/>
+    <texture name="poster_13" type="cube" file="textures/poster_13.png"/>
+    <material name="poster_13" rgba="1 1 1 1" specular="0.2" texture="poster_13"/>
+    <texture name="poster_14" type="cube" file="textures/poster_14.png"/>
+    <material name="poster_14" rgba="1 1 1 1" specular="0.2" texture="poster_14"/>
+    <texture name="poster_15" type="cube" file="textures/poster_15.png"/>
+    <material name="poster_15" rgba="1 1 1 1" specular="0.2" texture="poster_15"/>
+    <texture name="poster_16" type="cube" file="textures/poster_16.png"/>
+    <material name="poster_16" rgba="1 1 1 1" specular="0.2" texture="poster_16"/>
+    <texture name="poster_17" type="cube" file="textures/poster_17.png"/>
+    <material name="poster_17" rgba="1 1 1 1" specular="0.2" texture="poster_17"/>
+    <texture name="poster_18" type="cube" file="textures/poster_18.png"/>
+    <material name="poster_18" rgba="1 1 1 1" specular="0.2" texture="poster_18"/>
+    <texture name="poster_19" type="cube" file="textures/poster_19.png"/>
+    <material name="poster_19" rgba="1 1 1 1" specular="0.2" texture="poster_19"/>
+    <texture name="poster_20" type="cube" file="textures/poster_20.png"/>
+    <material name="poster_20" rgba="1 1 1 1" specular="0.2" texture="poster_20"/>
+    <texture name="poster_21" type="cube" file="textures/poster_21.png"/>
+    <material name="poster_21" rgba="1 1 1 1" specular="0.2" texture="poster_21"/>
+    <texture name="poster_22" type="cube" file="textures/poster_22.png"/>
+    <material name="poster_22" rgba="1 1 1 1" specular="0.2" texture="poster_22"/>
+    <texture name="poster_23" type="cube" file="textures/poster_23.png"/>
+    <material name="poster_23" rgba="1 1 1 1" specular="0.2" texture="poster_23"/>
+    <texture name="poster_24" type="cube" file="textures/poster_24.png"/>
+    <material name="poster_24" rgba="1 1 1 1" specular="0.2" texture="poster_24"/>
+    <texture name="poster_25" type="cube" file="textures/poster_25.png"/>
+    <material name="poster_25" rgba="1 1 1 1" specular="0.2" texture="poster_25"/>
+    <texture name="poster_26" type="cube" file="textures/poster_26.png"/>
+    <material name="poster_26" rgba="1 1 1 1" specular="0.2" texture="poster_26"/>
+    <texture name="poster_27" type="cube" file="textures/poster_27.png"/>
+    <material name="poster_27" rgba="1 1 1 1" specular="0.2" texture="poster_27"/>
+    <texture name="poster_28" type="cube" file="textures/poster_28.png"/>
+    <material name="poster_28" rgba="1 1 1 1" specular="0.2" texture="poster_28"/>
+    <texture name="poster_29" type="cube" file="textures/poster_29.png"/>
+    <material name="poster_29" rgba="1 1 1 1" specular="0.2" texture="poster_29"/>
+    <texture name="poster_30" type="cube" file="textures/poster_30.png"/>
+    <material name="poster_30" rgba="1 1 1 1" specular="0.2" texture="poster_30"/>
+    <texture name="poster_31" type="cube" file="textures/poster_31.png"/>
+    <material name="poster_31" rgba="1 1 1 1" specular="0.2" texture="poster_31"/>
+    <texture name="poster_32" type="cube" file="textures/poster_32.png"/>
+    <material name="poster_32" rgba="1 1 1 1" specular="0.2" texture="poster_32"/>
+    <texture name="poster_33" type="cube" file="textures/poster_33.png"/>
+    <material name="poster_33" rgba="1 1 1 1" specular="0.2" texture="poster_33"/>
+    <texture name="poster_34" type="cube" file="textures/poster_34.png"/>
+    <material name="poster_34" rgba="1 1 1 1" specular="0.2" texture="poster_34"/>
+    <texture name="poster_35" type="cube" file="textures/poster_35.png"/>
+    <material name="poster_35" rgba="1 1 1 1" specular="0.2" texture="poster_35"/>
+    <texture name="poster_36" type="cube" file="textures/poster_36.png"/>
+    <material name="poster_36" rgba="1 1 1 1" specular="0.2" texture="poster_36"/>
+    <texture name="poster_37" type="cube" file="textures/poster_37.png"/>
+    <material name="poster_37" rgba="1 1 1 1" specular="0.2" texture="poster_37"/>
+    <texture name="poster_38" type="cube" file="textures/poster_38.png"/>
+    <material name="poster_38" rgba="1 1 1 1" specular="0.2" texture="poster_38"/>
+    <texture name="poster_39" type="cube" file="textures/poster_39.png"/>
+    <material name="poster_39" rgba="1 1 1 1" specular="0.2" texture="poster_39"/>
+    <texture name="poster_40" type="cube" file="textures/poster_40.png"/>
+    <material name="poster_40" rgba="1 1 1 1" specular="0.2" texture="poster_40"/>
+    <texture name="poster_41" type="cube" file="textures/poster_41.png"/>
+    <material name="poster_41" rgba="1 1 1 1" specular="0.2" texture="poster_41"/>
+    <texture name="poster_42" type="cube" file="textures/poster_42.png"/>
+    <material name="poster_42" rgba="1 1 1 1" specular="0.2" texture="poster_42"/>
+    <texture name="poster_43" type="cube" file="textures/poster_43.png"/>
+    <material name="poster_43" rgba="1 1 1 1" specular="0.2" texture="poster_43"/>
+    <texture name="poster_44" type="cube" file="textures/poster_44.png"/>
+    <material name="poster_44" rgba="1 1 1 1" specular="0.2" texture="poster_44"/>
+    <texture name="poster_45" type="cube" file="textures/poster_45.png"/>
+    <material name="poster_45" rgba="1 1 1 1" specular="0.2" texture="poster_45"/>
+    <texture name="poster_46" type="cube" file="textures/poster_46.png"/>
+    <material name="poster_46" rgba="1 1 1 1" specular="0.2" texture="poster_46"/>
+    <texture name="poster_47" type="cube" file="textures/poster_47.png"/>
+    <material name="poster_47" rgba="1 1 1 1" specular="0.2" texture="poster_47"/>
+    <texture name="poster_48" type="cube" file="textures/poster_48.png"/>
+    <material name="poster_48" rgba="1 1 1 1" specular="0.2" texture="poster_48"/>
+    <texture name="poster_49" type="cube" file="textures/poster_49.png"/>
+    <material name="poster_49" rgba="1 1 1 1" specular="0.2" texture="poster_49"/>
+    <texture name="poster_50" type="cube" file="textures/poster_50.png"/>
+    <material name="poster_50" rgba="1 1 1 1" specular="0.2" texture="poster_50"/>
+    <texture name="poster_51" type="cube" file="textures/poster_51.png"/>
+    <material name="poster_51" rgba="1 1 1 1" specular="0.2" texture="poster_51"/>
+    <texture name="poster_52" type="cube" file="textures/poster_52.png"/>
+    <material name="poster_52" rgba="1 1 1 1" specular="0.2" texture="poster_52"/>
+    <texture name="poster_53" type="cube" file="textures/poster_53.png"/>
+    <material name="poster_53" rgba="1 1 1 1" specular="0.2" texture="poster_53"/>
+    <texture name="poster_54" type="cube" file="textures/poster_54.png"/>
+    <material name="poster_54" rgba="1 1 1 1" specular="0.2" texture="poster_54"/>
+    <texture name="poster_55" type="cube" file="textures/poster_55.png"/>
+    <material name="poster_55" rgba="1 1 1 1" specular="0.2" texture="poster_55"/>
+    <texture name="poster_56" type="cube" file="textures/poster_56.png"/>
+    <material name="poster_56" rgba="1 1 1 1" specular="0.2" texture="poster_56"/>
+    <texture name="poster_57" type="cube" file="textures/poster_57.png"/>
+    <material name="poster_57" rgba="1 1 1 1" specular="0.2" texture="poster_57"/>
+    <texture name="poster_58" type="cube" file="textures/poster_58.png"/>
+    <material name="poster_58" rgba="1 1 1 1" specular="0.2" texture="poster_58"/>
+    <texture name="poster_59" type="cube" file="textures/poster_59.png"/>
+    <material name="poster_59" rgba="1 1 1 1" specular="0.2" texture="poster_59"/>
+    <texture name="poster_60" type="cube" file="textures/poster_60.png"/>
+    <material name="poster_60" rgba="1 1 1 1" specular="0.2" texture="poster_60"/>
+    <texture name="poster_61" type="cube" file="textures/poster_61.png"/>
+    <material name="poster_61" rgba="1 1 1 1" specular="0.2" texture="poster_61"/>
+    <texture name="poster_62" type="cube" file="textures/poster_62.png"/>
+    <material name="poster_62" rgba="1 1 1 1" specular="0.2" texture="poster_62"/>
+    <texture name="poster_63" type="cube" file="textures/poster_63.png"/>
+    <material name="poster_63" rgba="1 1 1 1" specular="0.2" texture="poster_63"/>
+    <texture name="poster_64" type="cube" file="textures/poster_64.png"/>
+    <material name="poster_64" rgba="1 1 1 1" specular="0.2" texture="poster_64"/>
+    <texture name="poster_65" type="cube" file="textures/poster_65.png"/>
+    <material name="poster_65" rgba="1 1 1 1" specular="0.2" texture="poster_65"/>
+    <texture name="poster_66" type="cube" file="textures/poster_66.png"/>
+    <material name="poster_66" rgba="1 1 1 1" specular="0.2" texture="poster_66"/>
+    <texture name="poster_67" type="cube" file="textures/poster_67.png"/>
+    <material name="poster_67" rgba="1 1 1 1" specular="0.2" texture="poster_67"/>
+    <texture name="poster_68" type="cube" file="textures/poster_68.png"/>
+    <material name="poster_68" rgba="1 1 1 1" specular="0.2" texture="poster_68"/>
+    <texture name="poster_69" type="cube" file="textures/poster_69.png"/>
+    <material name="poster_69" rgba="1 1 1 1" specular="0.2" texture="poster_69"/>
+    <texture name="poster_70" type="cube" file="textures/poster_70.png"/>
+    <material name="poster_70" rgba="1 1 1 1" specular="0.2" texture="poster_70"/>
+    <texture name="poster_71" type="cube" file="textures/poster_71.png"/>
+    <material name="poster_71" rgba="1 1 1 1" specular="0.2" texture="poster_71"/>
+    <texture name="door_sign" type="cube" file="textures/door_sign.png"/>
+    <material name="door_sign" rgba="1 1 1 1" specular="0.2" texture="door_sign"/>
   </asset>
   <worldbody>
     <light pos="-12 -8.75 2.7" dir="0 0 -1" diffuse="0.45 0.45 0.45" attenuation="1 0.05 0.01" castshadow="false"/>
@@ -102,6 +248,78 @@
     <geom type="box" pos="19.55 3 0.6" size="0.3 0.6 0.6" material="cabinet"/>
     <geom type="cylinder" pos="19.5 -9.5 0.25" size="0.2 0.25" material="dark_wood"/>
     <geom type="cylinder" pos="19.5 -9.5 0.85" size="0.3 0.35" material="plant"/>
+    <geom type="box" pos="-18.5 -9.915 0.8" size="0.4 0.01 0.3" material="poster_00"/>
+    <geom type="box" pos="-16 -9.915 0.8" size="0.4 0.01 0.3" material="poster_01"/>
+    <geom type="box" pos="-13.5 -9.915 0.8" size="0.4 0.01 0.3" material="poster_02"/>
+    <geom type="box" pos="-8.5 -9.915 0.8" size="0.4 0.01 0.3" material="poster_03"/>
+    <geom type="box" pos="-6 -9.915 0.8" size="0.4 0.01 0.3" material="poster_04"/>
+    <geom type="box" pos="-3.5 -9.915 0.8" size="0.4 0.01 0.3" material="poster_05"/>
+    <geom type="box" pos="-1 -9.915 0.8" size="0.4 0.01 0.3" material="poster_06"/>
+    <geom type="box" pos="1.5 -9.915 0.8" size="0.4 0.01 0.3" material="poster_07"/>
+    <geom type="box" pos="6.5 -9.915 0.8" size="0.4 0.01 0.3" material="poster_08"/>
+    <geom type="box" pos="9 -9.915 0.8" size="0.4 0.01 0.3" material="poster_09"/>
+    <geom type="box" pos="11.5 -9.915 0.8" size="0.4 0.01 0.3" material="poster_10"/>
+    <geom type="box" pos="16.5 -9.915 0.8" size="0.4 0.01 0.3" material="poster_11"/>
+    <geom type="box" pos="-16.25 9.915 0.8" size="0.4 0.01 0.3" material="poster_12"/>
+    <geom type="box" pos="-13.75 9.915 0.8" size="0.4 0.01 0.3" material="poster_13"/>
+    <geom type="box" pos="-11.25 9.915 0.8" size="0.4 0.01 0.3" material="poster_14"/>
+    <geom type="box" pos="-8.75 9.915 0.8" size="0.4 0.01 0.3" material="poster_15"/>
+    <geom type="box" pos="-6.25 9.915 0.8" size="0.4 0.01 0.3" material="poster_16"/>
+    <geom type="box" pos="-3.75 9.915 0.8" size="0.4 0.01 0.3" material="poster_17"/>
+    <geom type="box" pos="-1.25 9.915 0.8" size="0.4 0.01 0.3" material="poster_18"/>
+    <geom type="box" pos="1.25 9.915 0.8" size="0.4 0.01 0.3" material="poster_19"/>
+    <geom type="box" pos="3.75 9.915 0.8" size="0.4 0.01 0.3" material="poster_20"/>
+    <geom type="box" pos="6.25 9.915 0.8" size="0.4 0.01 0.3" material="poster_21"/>
+    <geom type="box" pos="8.75 9.915 0.8" size="0.4 0.01 0.3" material="poster_22"/>
+    <geom type="box" pos="11.25 9.915 0.8" size="0.4 0.01 0.3" material="poster_23"/>
+    <geom type="box" pos="13.75 9.915 0.8" size="0.4 0.01 0.3" material="poster_24"/>
+    <geom type="box" pos="16.25 9.915 0.8" size="0.4 0.01 0.3" material="poster_25"/>
+    <geom type="box" pos="-16.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_26"/>
+    <geom type="box" pos="-16.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_27"/>
+    <geom type="box" pos="-13.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_28"/>
+    <geom type="box" pos="-13.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_29"/>
+    <geom type="box" pos="-10.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_30"/>
+    <geom type="box" pos="-10.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_31"/>
+    <geom type="box" pos="-7.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_32"/>
+    <geom type="box" pos="-7.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_33"/>
+    <geom type="box" pos="-4.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_34"/>
+    <geom type="box" pos="-4.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_35"/>
+    <geom type="box" pos="-1.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_36"/>
+    <geom type="box" pos="-1.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_37"/>
+    <geom type="box" pos="1.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_38"/>
+    <geom type="box" pos="1.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_39"/>
+    <geom type="box" pos="4.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_40"/>
+    <geom type="box" pos="4.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_41"/>
+    <geom type="box" pos="7.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_42"/>
+    <geom type="box" pos="7.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_43"/>
+    <geom type="box" pos="10.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_44"/>
+    <geom type="box" pos="10.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_45"/>
+    <geom type="box" pos="13.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_46"/>
+    <geom type="box" pos="13.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_47"/>
+    <geom type="box" pos="16.5 -7.51 0.8" size="0.4 0.01 0.3" material="poster_48"/>
+    <geom type="box" pos="16.5 7.51 0.8" size="0.4 0.01 0.3" material="poster_49"/>
+    <geom type="box" pos="-19.915 -7.5 0.8" size="0.01 0.4 0.3" material="poster_50"/>
+    <geom type="box" pos="-19.915 -1.5 0.8" size="0.01 0.4 0.3" material="poster_51"/>
+    <geom type="box" pos="-19.915 3.5 0.8" size="0.01 0.4 0.3" material="poster_52"/>
+    <geom type="box" pos="-19.915 8 0.8" size="0.01 0.4 0.3" material="poster_53"/>
+    <geom type="box" pos="19.915 -8 0.8" size="0.01 0.4 0.3" material="poster_54"/>
+    <geom type="box" pos="19.915 -3.5 0.8" size="0.01 0.4 0.3" material="poster_55"/>
+    <geom type="box" pos="19.915 1.5 0.8" size="0.01 0.4 0.3" material="poster_56"/>
+    <geom type="box" pos="19.915 7 0.8" size="0.01 0.4 0.3" material="poster_57"/>
+    <geom type="box" pos="-17.51 -5 0.8" size="0.01 0.4 0.3" material="poster_58"/>
+    <geom type="box" pos="-17.51 -1 0.8" size="0.01 0.4 0.3" material="poster_59"/>
+    <geom type="box" pos="-17.51 3 0.8" size="0.01 0.4 0.3" material="poster_60"/>
+    <geom type="box" pos="-17.51 6 0.8" size="0.01 0.4 0.3" material="poster_61"/>
+    <geom type="box" pos="17.51 -6 0.8" size="0.01 0.4 0.3" material="poster_62"/>
+    <geom type="box" pos="17.51 -2 0.8" size="0.01 0.4 0.3" material="poster_63"/>
+    <geom type="box" pos="17.51 2 0.8" size="0.01 0.4 0.3" material="poster_64"/>
+    <geom type="box" pos="17.51 5.5 0.8" size="0.01 0.4 0.3" material="poster_65"/>
+    <geom type="box" pos="-14.2 -7.51 1.15" size="0.15 0.01 0.15" material="door_sign"/>
+    <geom type="box" pos="-8.2 7.51 1.15" size="0.15 0.01 0.15" material="door_sign"/>
+    <geom type="box" pos="-2.2 -7.51 1.15" size="0.15 0.01 0.15" material="door_sign"/>
+    <geom type="box" pos="3.8 7.51 1.15" size="0.15 0.01 0.15" material="door_sign"/>
+    <geom type="box" pos="9.8 -7.51 1.15" size="0.15 0.01 0.15" material="door_sign"/>
+    <geom type="box" pos="15.8 7.51 1.15" size="0.15 0.01 0.15" material="door_sign"/>
   </worldbody>
   <custom>
     <!-- Robot start pose in the world: x (m), y (m), yaw (rad). -->

@@ -38,6 +38,48 @@
     <material name="partition" rgba="0.35 0.45 0.55 1" specular="0.2"/>
     <material name="glass" rgba="0.6 0.75 0.8 1" specular="0.2"/>
     <material name="sofa" rgba="0.5 0.2 0.45 1" specular="0.2"/>
+    <texture name="poster_20" type="cube" file="textures/poster_20.png"/>
+    <material name="poster_20" rgba="1 1 1 1" specular="0.2" texture="poster_20"/>
+    <texture name="poster_21" type="cube" file="textures/poster_21.png"/>
+    <material name="poster_21" rgba="1 1 1 1" specular="0.2" texture="poster_21"/>
+    <texture name="poster_22" type="cube" file="textures/poster_22.png"/>
+    <material name="poster_22" rgba="1 1 1 1" specular="0.2" texture="poster_22"/>
+    <texture name="poster_23" type="cube" file="textures/poster_23.png"/>
+    <material name="poster_23" rgba="1 1 1 1" specular="0.2" texture="poster_23"/>
+    <texture name="poster_24" type="cube" file="textures/poster_24.png"/>
+    <material name="poster_24" rgba="1 1 1 1" specular="0.2" texture="poster_24"/>
+    <texture name="poster_25" type="cube" file="textures/poster_25.png"/>
+    <material name="poster_25" rgba="1 1 1 1" specular="0.2" texture="poster_25"/>
+    <texture name="poster_26" type="cube" file="textures/poster_26.png"/>
+    <material name="poster_26" rgba="1 1 1 1" specular="0.2" texture="poster_26"/>
+    <texture name="poster_27" type="cube" file="textures/poster_27.png"/>
+    <material name="poster_27" rgba="1 1 1 1" specular="0.2" texture="poster_27"/>
+    <texture name="poster_28" type="cube" file="textures/poster_28.png"/>
+    <material name="poster_28" rgba="1 1 1 1" specular="0.2" texture="poster_28"/>
+    <texture name="poster_29" type="cube" file="textures/poster_29.png"/>
+    <material name="poster_29" rgba="1 1 1 1" specular="0.2" texture="poster_29"/>
+    <texture name="poster_30" type="cube" file="textures/poster_30.png"/>
+    <material name="poster_30" rgba="1 1 1 1" specular="0.2" texture="poster_30"/>
+    <texture name="poster_31" type="cube" file="textures/poster_31.png"/>
+    <material name="poster_31" rgba="1 1 1 1" specular="0.2" texture="poster_31"/>
+    <texture name="poster_32" type="cube" file="textures/poster_32.png"/>
+    <material name="poster_32" rgba="1 1 1 1" specular="0.2" texture="poster_32"/>
+    <texture name="poster_33" type="cube" file="textures/poster_33.png"/>
+    <material name="poster_33" rgba="1 1 1 1" specular="0.2" texture="poster_33"/>
+    <texture name="poster_34" type="cube" file="textures/poster_34.png"/>
+    <material name="poster_34" rgba="1 1 1 1" specular="0.2" texture="poster_34"/>
+    <texture name="poster_35" type="cube" file="textures/poster_35.png"/>
+    <material name="poster_35" rgba="1 1 1 1" specular="0.2" texture="poster_35"/>
+    <texture name="poster_36" type="cube" file="textures/poster_36.png"/>
+    <material name="poster_36" rgba="1 1 1 1" specular="0.2" texture="poster_36"/>
+    <texture name="poster_37" type="cube" file="textures/poster_37.png"/>
+    <material name="poster_37" rgba="1 1 1 1" specular="0.2" texture="poster_37"/>
+    <texture name="poster_38" type="cube" file="textures/poster_38.png"/>
+    <material name="poster_38" rgba="1 1 1 1" specular="0.2" texture="poster_38"/>
+    <texture name="poster_39" type="cube" file="textures/poster_39.png"/>
+    <material name="poster_39" rgba="1 1 1 1" specular="0.2" texture="poster_39"/>
+    <texture name="door_sign" type="cube" file="textures/door_sign.png"/>
+    <material name="door_sign" rgba="1 1 1 1" specular="0.2" texture="door_sign"/>
   </asset>
   <worldbody>
     <light pos="-6 -3 2.7" dir="0 0 -1" diffuse="0.35 0.35 0.35" attenuation="1 0.05 0.01" castshadow="false"/>
@@ -201,6 +243,24 @@
     <geom type="cylinder" pos="2.5 5.5 0.25" size="0.2 0.25" material="dark_wood"/>
     <geom type="cylinder" pos="2.5 5.5 0.85" size="0.3 0.35" material="plant"/>
     <geom type="box" pos="-2 -5.92 1.6" size="0.6 0.015 0.3" material="painting_b"/>
+    <geom type="box" pos="-8.5 -5.915 0.8" size="0.4 0.01 0.3" material="poster_20"/>
+    <geom type="box" pos="-6 -5.915 0.8" size="0.4 0.01 0.3" material="poster_21"/>
+    <geom type="box" pos="-4 -5.915 0.8" size="0.4 0.01 0.3" material="poster_22"/>
+    <geom type="box" pos="-0.5 -5.915 0.8" size="0.4 0.01 0.3" material="poster_23"/>
+    <geom type="box" pos="2 -5.915 0.8" size="0.4 0.01 0.3" material="poster_24"/>
+    <geom type="box" pos="9 -5.915 0.8" size="0.4 0.01 0.3" material="poster_25"/>
+    <geom type="box" pos="-8 5.915 0.8" size="0.4 0.01 0.3" material="poster_26"/>
+    <geom type="box" pos="-5.5 5.915 0.8" size="0.4 0.01 0.3" material="poster_27"/>
+    <geom type="box" pos="0.5 5.915 0.8" size="0.4 0.01 0.3" material="poster_28"/>
+    <geom type="box" pos="-9.915 -4.8 0.8" size="0.01 0.4 0.3" material="poster_29"/>
+    <geom type="box" pos="-9.915 2 0.8" size="0.01 0.4 0.3" material="poster_30"/>
+    <geom type="box" pos="-9.915 4.5 0.8" size="0.01 0.4 0.3" material="poster_31"/>
+    <geom type="box" pos="9.915 -5.2 0.8" size="0.01 0.4 0.3" material="poster_32"/>
+    <geom type="box" pos="9.915 -0.6 0.8" size="0.01 0.4 0.3" material="poster_33"/>
+    <geom type="box" pos="9.915 0.8 0.8" size="0.01 0.4 0.3" material="poster_34"/>
+    <geom type="box" pos="3.915 2.5 0.8" size="0.01 0.4 0.3" material="poster_35"/>
+    <geom type="box" pos="3.915 4.5 0.8" size="0.01 0.4 0.3" material="poster_36"/>
+    <geom type="box" pos="6.3 1.415 1.15" size="0.15 0.01 0.15" material="door_sign"/>
     <body name="person_1" mocap="true" pos="2 -4.5 0">
       <geom type="capsule" fromto="0 0.09 0.08 0 0.09 0.9" size="0.07" material="trousers" contype="0" conaffinity="0"/>
       <geom type="capsule" fromto="0 -0.09 0.08 0 -0.09 0.9" size="0.07" material="trousers" contype="0" conaffinity="0"/>

@@ -36,6 +36,48 @@
     <material name="bar_front" rgba="0.4 0.22 0.12 1" specular="0.2"/>
     <material name="shelf" rgba="0.35 0.25 0.2 1" specular="0.2"/>
     <material name="bottles" rgba="0.2 0.45 0.25 1" specular="0.9"/>
+    <texture name="poster_00" type="cube" file="textures/poster_00.png"/>
+    <material name="poster_00" rgba="1 1 1 1" specular="0.2" texture="poster_00"/>
+    <texture name="poster_01" type="cube" file="textures/poster_01.png"/>
+    <material name="poster_01" rgba="1 1 1 1" specular="0.2" texture="poster_01"/>
+    <texture name="poster_02" type="cube" file="textures/poster_02.png"/>
+    <material name="poster_02" rgba="1 1 1 1" specular="0.2" texture="poster_02"/>
+    <texture name="poster_03" type="cube" file="textures/poster_03.png"/>
+    <material name="poster_03" rgba="1 1 1 1" specular="0.2" texture="poster_03"/>
+    <texture name="poster_04" type="cube" file="textures/poster_04.png"/>
+    <material name="poster_04" rgba="1 1 1 1" specular="0.2" texture="poster_04"/>
+    <texture name="poster_05" type="cube" file="textures/poster_05.png"/>
+    <material name="poster_05" rgba="1 1 1 1" specular="0.2" texture="poster_05"/>
+    <texture name="poster_06" type="cube" file="textures/poster_06.png"/>
+    <material name="poster_06" rgba="1 1 1 1" specular="0.2" texture="poster_06"/>
+    <texture name="poster_07" type="cube" file="textures/poster_07.png"/>
+    <material name="poster_07" rgba="1 1 1 1" specular="0.2" texture="poster_07"/>
+    <texture name="poster_08" type="cube" file="textures/poster_08.png"/>
+    <material name="poster_08" rgba="1 1 1 1" specular="0.2" texture="poster_08"/>
+    <texture name="poster_09" type="cube" file="textures/poster_09.png"/>
+    <material name="poster_09" rgba="1 1 1 1" specular="0.2" texture="poster_09"/>
+    <texture name="poster_10" type="cube" file="textures/poster_10.png"/>
+    <material name="poster_10" rgba="1 1 1 1" specular="0.2" texture="poster_10"/>
+    <texture name="poster_11" type="cube" file="textures/poster_11.png"/>
+    <material name="poster_11" rgba="1 1 1 1" specular="0.2" texture="poster_11"/>
+    <texture name="poster_12" type="cube" file="textures/poster_12.png"/>
+    <material name="poster_12" rgba="1 1 1 1" specular="0.2" texture="poster_12"/>
+    <texture name="poster_13" type="cube" file="textures/poster_13.png"/>
+    <material name="poster_13" rgba="1 1 1 1" specular="0.2" texture="poster_13"/>
+    <texture name="poster_14" type="cube" file="textures/poster_14.png"/>
+    <material name="poster_14" rgba="1 1 1 1" specular="0.2" texture="poster_14"/>
+    <texture name="poster_15" type="cube" file="textures/poster_15.png"/>
+    <material name="poster_15" rgba="1 1 1 1" specular="0.2" texture="poster_15"/>
+    <texture name="poster_16" type="cube" file="textures/poster_16.png"/>
+    <material name="poster_16" rgba="1 1 1 1" specular="0.2" texture="poster_16"/>
+    <texture name="poster_17" type="cube" file="textures/poster_17.png"/>
+    <material name="poster_17" rgba="1 1 1 1" specular="0.2" texture="poster_17"/>
+    <texture name="poster_18" type="cube" file="textures/poster_18.png"/>
+    <material name="poster_18" rgba="1 1 1 1" specular="0.2" texture="poster_18"/>
+    <texture name="poster_19" type="cube" file="textures/poster_19.png"/>
+    <material name="poster_19" rgba="1 1 1 1" specular="0.2" texture="poster_19"/>
+    <texture name="door_sign" type="cube" file="textures/door_sign.png"/>
+    <material name="door_sign" rgba="1 1 1 1" specular="0.2" texture="door_sign"/>
   </asset>
   <worldbody>
     <light pos="-4 -2.5 2.7" dir="0 0 -1" diffuse="0.35 0.35 0.35" attenuation="1 0.05 0.01" castshadow="false"/>
@@ -395,6 +437,22 @@
     <geom type="box" pos="-7.42 1.5 1.6" size="0.015 0.45 0.3" material="painting_b"/>
     <geom type="box" pos="0 -4.92 1.6" size="0.7 0.015 0.3" material="painting_b"/>
     <geom type="box" pos="7.42 -0.5 1.6" size="0.015 0.6 0.3" material="painting_a"/>
+    <geom type="box" pos="-6 -4.915 0.8" size="0.4 0.01 0.3" material="poster_00"/>
+    <geom type="box" pos="-3.5 -4.915 0.8" size="0.4 0.01 0.3" material="poster_01"/>
+    <geom type="box" pos="-1 -4.915 0.8" size="0.4 0.01 0.3" material="poster_02"/>
+    <geom type="box" pos="2 -4.915 0.8" size="0.4 0.01 0.3" material="poster_03"/>
+    <geom type="box" pos="4.5 -4.915 0.8" size="0.4 0.01 0.3" material="poster_04"/>
+    <geom type="box" pos="0 4.915 0.8" size="0.4 0.01 0.3" material="poster_05"/>
+    <geom type="box" pos="1.8 4.915 0.8" size="0.4 0.01 0.3" material="poster_06"/>
+    <geom type="box" pos="5.2 4.915 0.8" size="0.4 0.01 0.3" material="poster_07"/>
+    <geom type="box" pos="6.7 4.915 0.8" size="0.4 0.01 0.3" material="poster_08"/>
+    <geom type="box" pos="-7.415 -3.5 0.8" size="0.01 0.4 0.3" material="poster_09"/>
+    <geom type="box" pos="-7.415 0.3 0.8" size="0.01 0.4 0.3" material="poster_10"/>
+    <geom type="box" pos="-7.415 3.5 0.8" size="0.01 0.4 0.3" material="poster_11"/>
+    <geom type="box" pos="7.415 -1.8 0.8" size="0.01 0.4 0.3" material="poster_12"/>
+    <geom type="box" pos="7.415 2.6 0.8" size="0.01 0.4 0.3" material="poster_13"/>
+    <geom type="box" pos="7.415 4 0.8" size="0.01 0.4 0.3" material="poster_14"/>
+    <geom type="box" pos="4.2 4.915 1.15" size="0.15 0.01 0.15" material="door_sign"/>
     <body name="chair_free" pos="1 -0.62 0.002" euler="0 0 90">
       <freejoint name="chair_free_free"/>
       <geom type="box" pos="0 0 0.45" size="0.22 0.22 0.02" material="chair_free" density="180" contype="2" conaffinity="2"/>

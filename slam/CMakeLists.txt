@@ -7,6 +7,7 @@ add_library(testbed_slam
   motion_model.cpp
   prepared_scan.cpp
   proposal.cpp
+  loop_correction.cpp
   loop_observation.cpp
   rbpf.cpp
   rbpf_loop.cpp
@@ -37,6 +38,7 @@ testbed_add_test(slam_tests
           proposal_test.cpp
           rbpf_test.cpp
           rbpf_loop_test.cpp
+          loop_correction_test.cpp
           resampling_test.cpp
           scan_consistency_test.cpp
           scan_matcher_test.cpp

@@ -12,8 +12,12 @@ const char* LoopStatusName(LoopOutcome::Status status) {
       return "unknown scan";
     case LoopOutcome::Status::kBadCovariance:
       return "bad covariance";
-    case LoopOutcome::Status::kInconsistent:
-      return "inconsistent";
+    case LoopOutcome::Status::kImplausible:
+      return "implausible";
+    case LoopOutcome::Status::kPending:
+      return "pending";
+    case LoopOutcome::Status::kCorrected:
+      return "corrected";
   }
   return "?";
 }

@@ -21,16 +21,25 @@ struct LoopObservation {
 /// What AddLoopObservation did with an observation.
 struct LoopOutcome {
   enum class Status {
-    kAccepted,      ///< folded into the weights (eq. (L4))
-    kDisabled,      ///< options.loop_closure is false
-    kUnknownScan,   ///< `to` is not the last processed scan, or `from` is not on every path
-    kBadCovariance, ///< S is not finite and positive definite
-    kInconsistent,  ///< no particle explains it within the gate (eq. (L3)): ignored
+    kAccepted,       ///< some particle explains it: folded into the weights (eq. (L4))
+    kDisabled,       ///< options.loop_closure is false
+    kUnknownScan,    ///< `to` is not the last processed scan, or `from` is not on every path
+    kBadCovariance,  ///< S is not finite and positive definite
+    /// No particle explains it, nor could the motion model over the path it closes (eq. (L6)):
+    /// ignored.
+    kImplausible,
+    /// No particle explains it, the motion model could: held until a second loop confirms the
+    /// same correction (a false loop rarely repeats consistently).
+    kPending,
+    /// Confirmed: the best particle's path corrected (eq. (L7)), its map rebuilt from the kept
+    /// scans, and every particle restarted from it.
+    kCorrected,
   };
   Status status = Status::kDisabled;
-  double min_mahalanobis_sq = 0.0;  ///< eq. (L2), the smallest over the particles
-  int consistent_particles = 0;     ///< particles within the gate
-  double n_eff_before = 0.0;        ///< eq. (19), before and after the loop's weights
+  double min_mahalanobis_sq = 0.0;   ///< eq. (L2), the smallest over the particles
+  double path_mahalanobis_sq = 0.0;  ///< eq. (L6), for the best particle (none explains it only)
+  int consistent_particles = 0;      ///< particles within the gate
+  double n_eff_before = 0.0;         ///< eq. (19), before and after the loop's weights
   double n_eff_after = 0.0;
   bool resampled = false;  ///< Algorithm 1 ran after it
 };

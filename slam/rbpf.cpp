@@ -94,6 +94,7 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   disagreement.assign(static_cast<std::size_t>(n), 0.0);
   score_fraction.assign(static_cast<std::size_t>(n), 0.0);
   n_eff = n;
+  if (options.loop_closure) kept_scans.push_back(scan);
   update_odom = first_odom = odom.pose;
   initialised = true;
   processed = 1;
@@ -220,6 +221,7 @@ bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
   const OdometryDelta u = DecomposeMotion(m.update_odom, odom.pose);
   m.update_odom = odom.pose;
   m.Update(scan, u);
+  if (m.options.loop_closure) m.kept_scans.push_back(scan);  // for a loop's map rebuild
   return true;
 }
 

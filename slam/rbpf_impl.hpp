@@ -41,7 +41,11 @@ struct RbpfSlam::Impl {
   void NormaliseAndResample();
   void Normalise();                         // eq. (18)-(19), the best particle
   bool ResampleIfNeeded(std::uint64_t slot);  // Algorithm 1 when N_eff is low; slot: its stream
-  LoopOutcome ApplyLoop(const LoopObservation& z);  // slam/rbpf_loop.cpp
+  // slam/rbpf_loop.cpp: eq. (L1)-(L7).
+  LoopOutcome ApplyLoop(const LoopObservation& z);
+  void WeighByLoop(const std::vector<double>& d2, LoopOutcome* out);
+  void CorrectByLoop(const LoopObservation& z, LoopOutcome* out);
+  void RestartFromPath(const std::vector<StampedPose>& path);
   Pose2 WeightedMean() const;
 
   const RbpfOptions options;
@@ -57,6 +61,14 @@ struct RbpfSlam::Impl {
   const SearchOptions search;
 
   std::vector<Particle> particles;
+  std::vector<LaserScan> kept_scans;  // every processed scan, when options.loop_closure
+  // A loop no particle explained, waiting for a second one to confirm its correction.
+  struct PendingLoop {
+    int processed = -1;  // processed scans when it came; -1: none
+    Pose2 pose;          // the best particle's pose then
+    Pose2 target;        // where the loop put that pose
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  } pending_loop;
   std::vector<double> weights;         // normalised, eq. (18)
   std::vector<char> fell_back;         // per particle, last update used the motion model
   std::vector<double> disagreement;    // per particle, Mahalanobis distance to the prediction

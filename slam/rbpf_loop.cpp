@@ -1,16 +1,28 @@
 // RbpfSlam::AddLoopObservation: a verified loop weighs the particles by how well their own paths
-// explain it (docs/LOOP_CLOSURE.md, eq. (L1)-(L4)).
+// explain it, or, when none does but the motion model could, corrects the best path once a second
+// loop confirms it (docs/LOOP_CLOSURE.md, eq. (L1)-(L7)).
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <cassert>
 #include <cmath>
-#include <limits>
 
+#include "slam/loop_correction.hpp"
 #include "slam/rbpf_impl.hpp"
 
 namespace testbed::slam {
 namespace {
 
-// The pose a path held at the scan stamped `stamp`, or false when the path never had it.
+// A pending loop older than this many processed scans no longer confirms a new one: consecutive
+// keyframes are a few updates apart.
+constexpr int kPendingLoopScans = 10;
+
+// Index of the node stamped `stamp` on a path (oldest first), or -1.
+int IndexOf(const std::vector<StampedPose>& path, std::int64_t stamp) {
+  for (std::size_t j = path.size(); j-- > 0;)
+    if (path[j].stamp_ns == stamp) return static_cast<int>(j);
+  return -1;
+}
+
 bool PoseAt(const PathNode* leaf, std::int64_t stamp, Pose2* pose) {
   for (const PathNode* n = leaf; n != nullptr; n = n->parent.get()) {
     if (n->pose.stamp_ns == stamp) {
@@ -19,6 +31,11 @@ bool PoseAt(const PathNode* leaf, std::int64_t stamp, Pose2* pose) {
     }
   }
   return false;
+}
+
+double MahalanobisSq(const Pose2& a, const Pose2& b, const Eigen::Matrix3d& covariance) {
+  const Eigen::Vector3d e(a.x - b.x, a.y - b.y, NormalizeAngle(a.theta - b.theta));
+  return e.dot(covariance.ldlt().solve(e));
 }
 
 }  // namespace
@@ -49,21 +66,84 @@ LoopOutcome RbpfSlam::Impl::ApplyLoop(const LoopObservation& z) {
   out.min_mahalanobis_sq = *std::min_element(d2.begin(), d2.end());
   out.consistent_particles =
       static_cast<int>(std::count_if(d2.begin(), d2.end(), [gate](double v) { return v <= gate; }));
-  if (out.min_mahalanobis_sq > gate) {  // eq. (L3): no hypothesis explains it
-    out.status = LoopOutcome::Status::kInconsistent;
-    return out;
+  if (out.min_mahalanobis_sq <= gate) {
+    WeighByLoop(d2, &out);
+  } else {
+    CorrectByLoop(z, &out);
   }
+  return out;
+}
+
+void RbpfSlam::Impl::WeighByLoop(const std::vector<double>& d2, LoopOutcome* out) {
   // Eq. (L4): w_i <- w_i exp(-min(d2_i, gate) / 2), normalised (eq. (18)); beyond the gate every
   // particle gets the same factor, so a false loop that one particle happens to explain cannot
   // erase all others by more than exp(-gate / 2).
+  const double gate = options.loop_gate_chi2;
   for (std::size_t i = 0; i < particles.size(); ++i)
     particles[i].log_weight += -0.5 * std::min(d2[i], gate);
   Normalise();
-  out.n_eff_after = n_eff;
+  out->n_eff_after = n_eff;
   // Slot n + 1 of this update's streams (n is the update's resampling, 0..n-1 the particles).
-  out.resampled = ResampleIfNeeded(particles.size() + 1);
-  out.status = LoopOutcome::Status::kAccepted;
-  return out;
+  out->resampled = ResampleIfNeeded(particles.size() + 1);
+  out->status = LoopOutcome::Status::kAccepted;
+  pending_loop.processed = -1;
+}
+
+void RbpfSlam::Impl::CorrectByLoop(const LoopObservation& z, LoopOutcome* out) {
+  const std::vector<StampedPose> path =
+      PathToRoot(particles[static_cast<std::size_t>(best)].path.get());
+  const int from = IndexOf(path, z.from_stamp_ns);
+  assert(from >= 0);  // ApplyLoop found it on every path
+  const Pose2& now = path.back().pose;
+  // Eq. (L6): the loop against the best path, with the motion model's uncertainty of the stretch
+  // it closes added to S.
+  const Eigen::Matrix3d path_cov =
+      PathRelativeCovariance(path, static_cast<std::size_t>(from), motion);
+  const Eigen::Matrix3d both = path_cov + z.covariance;
+  const Pose2 predicted = Between(path[static_cast<std::size_t>(from)].pose, now);
+  out->path_mahalanobis_sq = MahalanobisSq(z.relative, predicted, both);
+  if (out->path_mahalanobis_sq > options.loop_gate_chi2) {
+    out->status = LoopOutcome::Status::kImplausible;
+    return;
+  }
+  const Pose2 target = Compose(path[static_cast<std::size_t>(from)].pose, z.relative);
+  const Eigen::Matrix3d& s = z.covariance;
+  // Confirmed when a recent pending loop, carried along the best path to now, puts the pose where
+  // this one does (within both loops' covariances).
+  const PendingLoop& p = pending_loop;
+  const bool confirmed = p.processed >= 0 && processed - p.processed <= kPendingLoopScans &&
+                         MahalanobisSq(Compose(p.target, Between(p.pose, now)), target,
+                                       p.covariance + s) <= options.loop_gate_chi2;
+  if (!confirmed) {
+    pending_loop = {processed, now, target, s};
+    out->status = LoopOutcome::Status::kPending;
+    return;
+  }
+  RestartFromPath(DistributeLoopCorrection(path, static_cast<std::size_t>(from), target));
+  pending_loop.processed = -1;
+  out->n_eff_after = n_eff;
+  out->resampled = true;
+  out->status = LoopOutcome::Status::kCorrected;
+}
+
+void RbpfSlam::Impl::RestartFromPath(const std::vector<StampedPose>& path) {
+  // Eq. (L7)'s path with the map rebuilt from the kept scans (eq. (21)-(26) at the new poses); the
+  // path holds one pose per processed scan, as kept_scans does.
+  assert(path.size() == kept_scans.size());
+  Particle p(options.resolution);
+  p.path.reset();
+  for (std::size_t j = 0; j < path.size(); ++j) {
+    IntegrateScan(p.map, path[j].pose, PrepareScan(kept_scans[j], prepare), log_odds);
+    p.path = std::make_shared<PathNode>(path[j], std::move(p.path));
+  }
+  p.pose = path.back().pose;
+  const double n = static_cast<double>(particles.size());
+  p.log_weight = -std::log(n);
+  particles.assign(particles.size(), p);  // copies share the map's tiles
+  weights.assign(particles.size(), 1.0 / n);
+  n_eff = n;
+  best = 0;
+  ++resamplings;
 }
 
 LoopOutcome RbpfSlam::AddLoopObservation(const LoopObservation& observation) {

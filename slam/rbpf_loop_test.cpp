@@ -24,7 +24,9 @@ TEST(LoopMahalanobisSq, HandChecked) {
 // A filter that ran a synthetic loop, its best path, and a loop observation built from that path
 // between the first scan and the last.
 struct Ran {
-  explicit Ran(RbpfOptions o = {}) {
+  explicit Ran(bool loop_closure = true) {
+    RbpfOptions o;
+    o.loop_closure = loop_closure;
     o.particles = 20;
     o.update_every_scan = true;
     slam = std::make_unique<RbpfSlam>(o, 5, 1);
@@ -65,12 +67,60 @@ TEST(AddLoopObservation, ALoopNoParticleExplainsChangesNothing) {
   r.z.covariance = Eigen::Matrix3d::Identity() * 0.0025;
   const double before = r.slam->EffectiveSampleSize();
   const LoopOutcome out = r.slam->AddLoopObservation(r.z);
-  EXPECT_EQ(out.status, LoopOutcome::Status::kInconsistent);
+  // Nor could the motion model over a path of 30 short steps explain 5 m.
+  EXPECT_EQ(out.status, LoopOutcome::Status::kImplausible);
   EXPECT_GT(out.min_mahalanobis_sq, 16.27);
+  EXPECT_GT(out.path_mahalanobis_sq, 16.27);
   EXPECT_EQ(out.consistent_particles, 0);
   EXPECT_EQ(r.slam->EffectiveSampleSize(), before);
   EXPECT_FALSE(out.resampled);
   EXPECT_EQ(r.slam->BestTrajectory().back().pose.x, r.path.back().pose.x);
+}
+
+TEST(AddLoopObservation, TwoAgreeingLoopsNoParticleExplainsCorrectThePath) {
+  // 0.3 m off the best path at 1 cm: every particle is far beyond the gate, but the motion model
+  // over 30 steps allows it. The first loop waits; a second one a scan later, putting the robot
+  // where the first did (carried along the path), corrects the best path and restarts the filter
+  // from it.
+  const SyntheticRun run = MakeSyntheticRun(31, 9);
+  RbpfOptions o;
+  o.loop_closure = true;
+  o.particles = 20;
+  o.update_every_scan = true;
+  RbpfSlam slam(o, 5, 1);
+  for (std::size_t k = 0; k + 1 < run.scans.size(); ++k)
+    slam.AddScan(run.scans[k], run.odometry[k]);
+  const std::vector<StampedPose> path = slam.BestTrajectory();
+  LoopObservation z;
+  z.from_stamp_ns = path.front().stamp_ns;
+  z.to_stamp_ns = path.back().stamp_ns;
+  z.relative = Between(path.front().pose, path.back().pose);
+  z.relative.y += 0.3;
+  z.covariance = Eigen::Matrix3d::Identity() * 1e-4;
+  const Pose2 target = Compose(path.front().pose, z.relative);
+  const LoopOutcome first = slam.AddLoopObservation(z);
+  EXPECT_EQ(first.status, LoopOutcome::Status::kPending);
+  EXPECT_LE(first.path_mahalanobis_sq, 16.27);
+  EXPECT_EQ(slam.BestTrajectory().back().pose.y, path.back().pose.y);  // nothing changed yet
+
+  slam.AddScan(run.scans.back(), run.odometry.back());
+  const std::vector<StampedPose> later = slam.BestTrajectory();
+  z.to_stamp_ns = later.back().stamp_ns;
+  const Pose2 target_now = Compose(target, Between(path.back().pose, later.back().pose));
+  z.relative = Between(later.front().pose, target_now);
+  const LoopOutcome second = slam.AddLoopObservation(z);
+  EXPECT_EQ(second.status, LoopOutcome::Status::kCorrected);
+  EXPECT_TRUE(second.resampled);
+  EXPECT_EQ(slam.EffectiveSampleSize(), 20.0);
+  const std::vector<StampedPose> corrected = slam.BestTrajectory();
+  ASSERT_EQ(corrected.size(), later.size());
+  EXPECT_EQ(corrected.front().pose.x, later.front().pose.x);  // the loop's start stays
+  EXPECT_NEAR(corrected.back().pose.x, target_now.x, 1e-9);
+  EXPECT_NEAR(corrected.back().pose.y, target_now.y, 1e-9);
+  EXPECT_NEAR(slam.Estimate().x, corrected.back().pose.x, 1e-9);  // every particle restarted there
+  // And the filter goes on from the corrected pose (one more loop now agrees).
+  const LoopOutcome third = slam.AddLoopObservation(z);
+  EXPECT_EQ(third.status, LoopOutcome::Status::kAccepted);
 }
 
 TEST(AddLoopObservation, RefusesUnknownScansAndBadCovariances) {
@@ -90,16 +140,16 @@ TEST(AddLoopObservation, RefusesUnknownScansAndBadCovariances) {
 }
 
 TEST(AddLoopObservation, OffIgnoresEveryLoop) {
-  RbpfOptions o;
-  o.loop_closure = false;
-  Ran r(o);
+  Ran r(false);
   const double before = r.slam->EffectiveSampleSize();
   EXPECT_EQ(r.slam->AddLoopObservation(r.z).status, LoopOutcome::Status::kDisabled);
   EXPECT_EQ(r.slam->EffectiveSampleSize(), before);
 }
 
 TEST(AddLoopObservation, BeforeTheFirstScanNothingIsKnown) {
-  RbpfSlam slam(RbpfOptions{}, 1, 1);
+  RbpfOptions o;
+  o.loop_closure = true;
+  RbpfSlam slam(o, 1, 1);
   LoopObservation z;
   EXPECT_EQ(slam.AddLoopObservation(z).status, LoopOutcome::Status::kUnknownScan);
 }

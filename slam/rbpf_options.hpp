@@ -106,7 +106,10 @@ struct RbpfOptions {
   double proposal_min_sigma_angular =
       0.002;  ///< radians: added to the fitted Gaussian's theta sigma
   // --- loop observations, eq. (L1)-(L4) of docs/LOOP_CLOSURE.md (RbpfSlam::AddLoopObservation) ---
-  bool loop_closure = true;  ///< fold verified loops into the weights; false: ignore them
+  /// Use verified loops (weights, and path corrections when no particle explains them). Keeps
+  /// every processed scan for the map rebuild a correction needs (a few hundred bytes each). Off
+  /// by default: loops come from a color camera (the depth-camera profile turns it on).
+  bool loop_closure = false;
   /// Eq. (L3): a loop is used when some particle explains it within this squared Mahalanobis
   /// distance (the chi-square 99.9 % quantile for 3 degrees of freedom), and no particle's weight
   /// falls by more than exp(-this / 2) for it (a false loop must not erase every hypothesis).

@@ -24,6 +24,8 @@ RbpfOptions DepthCamera() {
   // and does not sweep headings.
   o.match_prior_weight = 1.0;
   o.match_sweep_max = 0.0;  // rad
+  // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
+  o.loop_closure = true;
   return o;
 }
 

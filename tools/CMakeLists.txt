@@ -40,6 +40,10 @@ if(TESTBED_BUILD_SIM)
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
   target_sources(testbed PRIVATE testbed/report_image.cpp)
   target_link_libraries(testbed PRIVATE ${OpenCV_LIBS})
+  # Loop closure from color images (loop/, OpenCV).
+  target_sources(testbed PRIVATE testbed/loop_closure.cpp)
+  target_compile_definitions(testbed PRIVATE TESTBED_HAVE_LOOP)
+  target_link_libraries(testbed PRIVATE testbed::loop)
   testbed_add_test(report_image_tests SOURCES testbed/report_image_test.cpp testbed/report_image.cpp
                    LIBS testbed::slam testbed::hal ${OpenCV_LIBS})
   target_include_directories(report_image_tests PRIVATE ${PROJECT_SOURCE_DIR})

@@ -11,6 +11,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from mjcf import Scene  # noqa: E402
+from posters import poster, write_png  # noqa: E402
 
 ROOT = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
 
@@ -42,6 +43,43 @@ def common_materials(s):
     s.material("painting_a", (1, 1, 1, 1), texture="painting_a", texrepeat=(2, 2))
     s.texture("painting_b", "gradient", (0.9, 0.2, 0.3), (0.1, 0.7, 0.5), size=64)
     s.material("painting_b", (1, 1, 1, 1), texture="painting_b")
+
+
+def poster_textures(s, seeds):
+    """Textures poster_<seed> (scenes/textures/poster_<seed>.png, written here) for the given seeds,
+    and the door sign every scene repeats on purpose."""
+    folder = os.path.join(ROOT, "scenes", "textures")
+    os.makedirs(folder, exist_ok=True)
+    for k in list(seeds) + ["sign"]:
+        name = f"poster_{k:02d}" if k != "sign" else "door_sign"
+        write_png(os.path.join(folder, name + ".png"), 128, 128, poster(k if k != "sign" else 999))
+        s.image_texture(name, f"textures/{name}.png")
+
+
+class Posters:
+    """Hands out the next poster image, one per wall poster: no two places in a scene share one
+    (except the door sign)."""
+
+    def __init__(self, s, first, count):
+        poster_textures(s, range(first, first + count))
+        self.s, self.next, self.end = s, first, first + count
+
+    def put(self, x, y, facing, width=0.8, height=0.6, z=0.8, material=None):
+        """A poster flat on the wall face through (x, y), facing '+x', '-x', '+y' or '-y'."""
+        if material is None:
+            assert self.next < self.end, "more posters than images"
+            material = f"poster_{self.next:02d}"
+            self.next += 1
+        t = 0.01  # half thickness: the poster stands 2 cm off the wall
+        sign = 1.0 if facing[0] == "+" else -1.0
+        if facing[1] == "y":
+            self.s.box((x, y + sign * t, z), (0.5 * width, t, 0.5 * height), material)
+        else:
+            self.s.box((x + sign * t, y, z), (t, 0.5 * width, 0.5 * height), material)
+
+    def sign(self, x, y, facing):
+        """The door sign (the same image at every door)."""
+        self.put(x, y, facing, width=0.3, height=0.3, z=1.15, material="door_sign")
 
 
 def floor_and_ceiling(s, xmin, xmax, ymin, ymax, height=2.8):
@@ -132,6 +170,17 @@ def restaurant():
     painting(s, -7.42, 1.5, "y", "painting_b")
     painting(s, 0.0, -4.92, "x", "painting_b", width=1.4)
     painting(s, 7.42, -0.5, "y", "painting_a", width=1.2)
+    # Posters below the paintings, where no bar, door or plant stands (each image once).
+    p = Posters(s, 0, 20)
+    for x in (-6.0, -3.5, -1.0, 2.0, 4.5):
+        p.put(x, -4.925, "+y")
+    for x in (0.0, 1.8, 5.2, 6.7):
+        p.put(x, 4.925, "-y")
+    for y in (-3.5, 0.3, 3.5):
+        p.put(-7.425, y, "+x")
+    for y in (-1.8, 2.6, 4.0):
+        p.put(7.425, y, "-x")
+    p.sign(3.45 + 0.75, 4.925, "-y")  # by the kitchen door
     # People (mocap): a waiter along the bar, a guest by the east wall.
     s.person("person_1", -6.0, 2.55, "shirt_white")
     s.person("person_2", 6.9, -2.0, "shirt_red")
@@ -190,6 +239,30 @@ def corridor_loop():
     s.box((19.55, 3.0, 0.6), (0.3, 0.6, 0.6), "cabinet")
     s.cylinder((19.5, -9.5, 0.25), 0.2, 0.25, "dark_wood")
     s.cylinder((19.5, -9.5, 0.85), 0.3, 0.35, "plant")
+    # Posters between the pilasters, doors and boards (each image once), a sign at every door (the
+    # same image: doors that look alike on purpose).
+    p = Posters(s, 0, 72)
+    for i in range(15):
+        x = -18.5 + 2.5 * i
+        if all(abs(x - b) > 1.2 for b in (-12, 4, 14)):  # not under a notice board
+            p.put(x, -9.925, "+y")
+    for i in range(14):
+        p.put(-16.25 + 2.5 * i, 9.925, "-y")
+    for i in range(12):
+        p.put(-16.5 + 3.0 * i, -7.5, "-y")
+        p.put(-16.5 + 3.0 * i, 7.5, "+y")
+    for y in (-7.5, -1.5, 3.5, 8.0):
+        p.put(-19.925, y, "+x")
+    for y in (-8.0, -3.5, 1.5, 7.0):
+        p.put(19.925, y, "-x")
+    for y in (-5.0, -1.0, 3.0, 6.0):
+        p.put(-17.5, y, "-x")
+    for y in (-6.0, -2.0, 2.0, 5.5):
+        p.put(17.5, y, "+x")
+    for i, x in enumerate(range(-15, 16, 6)):
+        for y, sign in ((-7.5, -1), (7.5, 1)):
+            if (i + (sign > 0)) % 2 == 0:
+                p.sign(x + 0.8, y, "-y" if sign < 0 else "+y")
     s.start_pose(-15.0, -8.75, 0.0)
     s.write(os.path.join(ROOT, "scenes", "corridor_loop.xml"))
 
@@ -272,6 +345,19 @@ def office():
     s.cylinder((2.5, 5.5, 0.25), 0.2, 0.25, "dark_wood")
     s.cylinder((2.5, 5.5, 0.85), 0.3, 0.35, "plant")
     painting(s, -2.0, -5.92, "x", "painting_b", width=1.2)
+    # Posters where no desk, kitchenette or sofa stands (each image once), a sign by the door.
+    p = Posters(s, 20, 20)
+    for x in (-8.5, -6.0, -4.0, -0.5, 2.0, 9.0):
+        p.put(x, -5.925, "+y")
+    for x in (-8.0, -5.5, 0.5):
+        p.put(x, 5.925, "-y")
+    for y in (-4.8, 2.0, 4.5):
+        p.put(-9.925, y, "+x")
+    for y in (-5.2, -0.6, 0.8):
+        p.put(9.925, y, "-x")
+    for y in (2.5, 4.5):
+        p.put(3.925, y, "-x")
+    p.sign(6.3, 1.425, "-y")
     s.person("person_1", 2.0, -4.5, "shirt_red")
     s.start_pose(-7.7, -1.0, 0.0)
     s.write(os.path.join(ROOT, "scenes", "office.xml"))

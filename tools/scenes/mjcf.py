@@ -56,6 +56,12 @@ class Scene:
             attrs += f' random="{f(random)}"'
         self.assets.append(f"    <texture {attrs}/>")
 
+    def image_texture(self, name, file):
+        """A texture from a PNG (path relative to the scene's folder). Cube type: every face of a box
+        shows the whole image (a 2d texture would be projected across the box's thin sides)."""
+        self.assets.append(f'    <texture name="{name}" type="cube" file="{file}"/>')
+        self.material(name, (1, 1, 1, 1), texture=name)
+
     # -- static geometry (world body) -----------------------------------------------------------
     def box(self, center, half, material, yaw=0.0, name=None, indent=4, target=None):
         n = f' name="{name}"' if name else ""

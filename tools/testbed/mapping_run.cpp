@@ -1,5 +1,9 @@
 #include "tools/testbed/mapping_run.hpp"
 
+#ifdef TESTBED_HAVE_LOOP
+#include "tools/testbed/loop_closure.hpp"
+#endif
+
 #include <unistd.h>
 
 #include <chrono>
@@ -313,6 +317,18 @@ int RunMappingAndWrite(const MappingRunRequest& request,
     stop.Alive();
     progress.Update(read, processed, sensor_s);
   };
+#ifdef TESTBED_HAVE_LOOP
+  // Loop closure from the camera's color images, where the robot has a camera.
+  std::unique_ptr<LoopClosure> loops;
+  const LoopClosureOptions loop_options;
+  if (request.config.slam.loop_closure &&
+      robot->RequestKeyframes(loop_options.keyframe_distance_m, loop_options.keyframe_angle_rad)) {
+    loops = std::make_unique<LoopClosure>(robot->geometry().camera, loop_options);
+    options.on_keyframe = [&loops](const hal::ScanReading& r, slam::RbpfSlam* slam) {
+      loops->OnKeyframe(r, slam);
+    };
+  }
+#endif
   hal::MappingResult result;
   MappingRunFigures& f = *figures;
   f = MappingRunFigures{};
@@ -332,6 +348,12 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   const std::string devices = robot->Summary();
   std::string metrics = MetricsJson(request, backend, devices, result, f, baseline_mb,
                                     interrupted ? strsignal(stop.signal()) : "");
+#ifdef TESTBED_HAVE_LOOP
+  if (loops) {
+    metrics += loops->MetricsJson();
+    std::fprintf(stderr, "%s%s\n", tag.c_str(), loops->Summary().c_str());
+  }
+#endif
   if (extra_metrics) metrics += extra_metrics(f);
   metrics += "\n}\n";
 

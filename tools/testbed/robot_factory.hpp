@@ -51,6 +51,9 @@ class Robot {
   /// not always in order, e.g. intel-corrected.log steps back 4 times; the datasets README says not
   /// to rely on them), kError for devices and recordings, whose stamps are the sensors'.
   virtual hal::MappingOptions::BadStamps AutoBadStamps() const = 0;
+  /// Asks the scan source for keyframes (hal::DeviceScanSource::RequestKeyframes); false when the
+  /// robot has no camera frames (a CARMEN log).
+  virtual bool RequestKeyframes(double distance_m, double angle_rad) = 0;
 };
 
 /// Builds the robot. Null with `*error` ("FILE:LINE: key 'K': ...", or the backend's message) when

@@ -46,6 +46,11 @@ class RobotImpl : public Robot {
     return s;
   }
   std::vector<std::string> Notes() const override { return notes_; }
+  bool RequestKeyframes(double distance_m, double angle_rad) override {
+    if (!device_source) return false;
+    device_source->RequestKeyframes(distance_m, angle_rad);
+    return true;
+  }
   hal::MappingOptions::BadStamps AutoBadStamps() const override {
     return carmen ? hal::MappingOptions::BadStamps::kKeep : hal::MappingOptions::BadStamps::kError;
   }
