@@ -44,6 +44,7 @@ struct RbpfSlam::Impl {
   // slam/rbpf_loop.cpp: eq. (L1)-(L7).
   LoopOutcome ApplyLoop(const LoopObservation& z);
   void WeighByLoop(const std::vector<double>& d2, LoopOutcome* out);
+  double BestLoopDistance(const LoopObservation& z, const Eigen::Matrix3d& information) const;
   void CorrectByLoop(const LoopObservation& z, LoopOutcome* out);
   void RestartFromPath(const std::vector<StampedPose>& path);
   Pose2 WeightedMean() const;

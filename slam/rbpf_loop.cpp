@@ -66,12 +66,21 @@ LoopOutcome RbpfSlam::Impl::ApplyLoop(const LoopObservation& z) {
   out.min_mahalanobis_sq = *std::min_element(d2.begin(), d2.end());
   out.consistent_particles =
       static_cast<int>(std::count_if(d2.begin(), d2.end(), [gate](double v) { return v <= gate; }));
-  if (out.min_mahalanobis_sq <= gate) {
-    WeighByLoop(d2, &out);
-  } else {
-    CorrectByLoop(z, &out);
-  }
+  if (out.min_mahalanobis_sq <= gate) WeighByLoop(d2, &out);
+  // The best particle (after the weights) still far from the loop: its path, not only its
+  // weight, is wrong there; correct it once a second loop confirms.
+  const double best_d2 =
+      out.status == LoopOutcome::Status::kAccepted ? BestLoopDistance(z, information) : gate + 1;
+  if (best_d2 > options.loop_correct_chi2) CorrectByLoop(z, &out);
   return out;
+}
+
+double RbpfSlam::Impl::BestLoopDistance(const LoopObservation& z,
+                                       const Eigen::Matrix3d& information) const {
+  const Particle& p = particles[static_cast<std::size_t>(best)];
+  Pose2 from;
+  if (!PoseAt(p.path.get(), z.from_stamp_ns, &from)) return 0.0;
+  return LoopMahalanobisSq(from, p.pose, z.relative, information);
 }
 
 void RbpfSlam::Impl::WeighByLoop(const std::vector<double>& d2, LoopOutcome* out) {
@@ -86,7 +95,6 @@ void RbpfSlam::Impl::WeighByLoop(const std::vector<double>& d2, LoopOutcome* out
   // Slot n + 1 of this update's streams (n is the update's resampling, 0..n-1 the particles).
   out->resampled = ResampleIfNeeded(particles.size() + 1);
   out->status = LoopOutcome::Status::kAccepted;
-  pending_loop.processed = -1;
 }
 
 void RbpfSlam::Impl::CorrectByLoop(const LoopObservation& z, LoopOutcome* out) {
@@ -102,8 +110,9 @@ void RbpfSlam::Impl::CorrectByLoop(const LoopObservation& z, LoopOutcome* out) {
   const Eigen::Matrix3d both = path_cov + z.covariance;
   const Pose2 predicted = Between(path[static_cast<std::size_t>(from)].pose, now);
   out->path_mahalanobis_sq = MahalanobisSq(z.relative, predicted, both);
+  const bool weighed = out->status == LoopOutcome::Status::kAccepted;
   if (out->path_mahalanobis_sq > options.loop_gate_chi2) {
-    out->status = LoopOutcome::Status::kImplausible;
+    if (!weighed) out->status = LoopOutcome::Status::kImplausible;
     return;
   }
   const Pose2 target = Compose(path[static_cast<std::size_t>(from)].pose, z.relative);
@@ -116,7 +125,7 @@ void RbpfSlam::Impl::CorrectByLoop(const LoopObservation& z, LoopOutcome* out) {
                                        p.covariance + s) <= options.loop_gate_chi2;
   if (!confirmed) {
     pending_loop = {processed, now, target, s};
-    out->status = LoopOutcome::Status::kPending;
+    if (!weighed) out->status = LoopOutcome::Status::kPending;
     return;
   }
   RestartFromPath(DistributeLoopCorrection(path, static_cast<std::size_t>(from), target));

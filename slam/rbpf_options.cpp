@@ -29,6 +29,8 @@ std::string BoundsError(const RbpfOptions& o) {
   if (!FiniteNonNegative(o.linear_update)) return Bad("linear_update", ">= 0", o.linear_update);
   if (!(o.loop_gate_chi2 > 0.0 && o.loop_gate_chi2 <= 1e6))
     return Bad("loop_gate_chi2", "in (0, 1e6]", o.loop_gate_chi2);
+  if (!(o.loop_correct_chi2 > 0.0 && o.loop_correct_chi2 <= 1e6))
+    return Bad("loop_correct_chi2", "in (0, 1e6]", o.loop_correct_chi2);
   if (!FiniteNonNegative(o.angular_update)) return Bad("angular_update", ">= 0", o.angular_update);
   return {};
 }

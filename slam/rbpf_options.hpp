@@ -114,6 +114,11 @@ struct RbpfOptions {
   /// distance (the chi-square 99.9 % quantile for 3 degrees of freedom), and no particle's weight
   /// falls by more than exp(-this / 2) for it (a false loop must not erase every hypothesis).
   double loop_gate_chi2 = 16.27;
+  /// Eq. (L6)-(L7): when the best particle, after the weights, is still this far from a loop
+  /// (squared Mahalanobis distance; chi-square 95 % for 3 degrees of freedom), its path is
+  /// corrected, once a second loop confirms (a particle set that shares one path cannot be
+  /// re-weighted into the right place).
+  double loop_correct_chi2 = 7.81;
 };
 
 /// Empty when `options` is usable; otherwise a message naming the first impossible value

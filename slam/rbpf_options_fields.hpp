@@ -67,6 +67,7 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("proposal_min_sigma_angular", o.proposal_min_sigma_angular);
   visit("loop_closure", o.loop_closure);
   visit("loop_gate_chi2", o.loop_gate_chi2);
+  visit("loop_correct_chi2", o.loop_correct_chi2);
   // GMapping aliases.
   // As GMapping's code applies them (gridfastslam/motionmodel.cpp), so that a GMapping
   // configuration means here what it does there: srr translation from translation, str translation
