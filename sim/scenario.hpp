@@ -47,6 +47,12 @@ struct Expectations {
   double map_recall_min = 0.0;  ///< [0, 1], seen true walls within 2 cells of a mapped one
   bool has_real_time_factor_min = false;
   double real_time_factor_min = 0.0;  ///< sensor seconds per wall second of the whole run
+  /// Loop closure (docs/LOOP_CLOSURE.md), scored against the truth: loops the filter used that were
+  /// false (their relative pose off the true one), and true loops it used.
+  bool has_false_loops_max = false;
+  double false_loops_max = 0.0;
+  bool has_true_loops_min = false;
+  double true_loops_min = 0.0;
 };
 
 /// A person walking: a mocap body moved along a polyline at constant speed.

@@ -76,7 +76,7 @@ LoopOutcome RbpfSlam::Impl::ApplyLoop(const LoopObservation& z) {
 }
 
 double RbpfSlam::Impl::BestLoopDistance(const LoopObservation& z,
-                                       const Eigen::Matrix3d& information) const {
+                                        const Eigen::Matrix3d& information) const {
   const Particle& p = particles[static_cast<std::size_t>(best)];
   Pose2 from;
   if (!PoseAt(p.path.get(), z.from_stamp_ns, &from)) return 0.0;

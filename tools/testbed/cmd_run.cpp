@@ -51,6 +51,10 @@ std::vector<Verdict> Judge(const sim::Expectations& e, const MappingRunFigures& 
       false);
   add(e.has_real_time_factor_min, "real_time_factor_min", e.real_time_factor_min, f.ok,
       f.real_time_factor, false);
+  add(e.has_false_loops_max, "false_loops_max", e.false_loops_max, f.loops_scored,
+      static_cast<double>(f.false_loops), true);
+  add(e.has_true_loops_min, "true_loops_min", e.true_loops_min, f.loops_scored,
+      static_cast<double>(f.true_loops), false);
   return v;
 }
 

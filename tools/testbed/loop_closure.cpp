@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 namespace testbed::cli {
 namespace {
@@ -84,12 +83,6 @@ void LoopClosure::OnKeyframe(const hal::ScanReading& reading, slam::RbpfSlam* sl
     z.covariance = q.match.covariance;
     e.outcome = slam->AddLoopObservation(z);
     Score(&e, q.match.keyframe, q.keyframe);
-    if (std::getenv("TESTBED_LOOP_DEBUG"))
-      std::fprintf(stderr,
-                   "loop kf %d->%d inl %d err %.3f m %.3f rad status %s d2 %.1f path %.1f\n",
-                   q.match.keyframe, q.keyframe, e.inliers, e.error_m, e.error_rad,
-                   slam::LoopStatusName(e.outcome.status), e.outcome.min_mahalanobis_sq,
-                   e.outcome.path_mahalanobis_sq);
     events_.push_back(e);
   }
   seconds_ += std::chrono::duration<double>(SteadyClock::now() - t0).count();
@@ -177,6 +170,38 @@ std::string LoopClosure::MetricsJson() const {
          ", \"recall_accepted\": " + ratio(c.recalled, opportunities_) + "}";
   }
   return s + "}";
+}
+
+std::string LoopClosure::Csv() const {
+  std::string s =
+      "keyframe_stamp_ns,query_stamp_ns,matches,inliers,x_m,y_m,theta_rad,status,"
+      "min_mahalanobis_sq,path_mahalanobis_sq,consistent_particles,n_eff_before,n_eff_after,"
+      "true_loop,error_m,error_rad\n";
+  for (const LoopEvent& e : events_) {
+    char row[512];
+    std::snprintf(row, sizeof row, "%lld,%lld,%d,%d,%.4f,%.4f,%.5f,%s,%.3f,%.3f,%d,%.3f,%.3f,",
+                  static_cast<long long>(e.keyframe_stamp_ns),
+                  static_cast<long long>(e.query_stamp_ns), e.matches, e.inliers, e.relative.x,
+                  e.relative.y, e.relative.theta, slam::LoopStatusName(e.outcome.status),
+                  e.outcome.min_mahalanobis_sq, e.outcome.path_mahalanobis_sq,
+                  e.outcome.consistent_particles, e.outcome.n_eff_before, e.outcome.n_eff_after);
+    s += row;
+    if (e.scored) {
+      std::snprintf(row, sizeof row, "%s,%.4f,%.5f\n", e.correct ? "yes" : "no", e.error_m,
+                    e.error_rad);
+      s += row;
+    } else {
+      s += ",,\n";
+    }
+  }
+  return s;
+}
+
+bool LoopClosure::Scored(long* true_loops, long* false_loops) const {
+  const Counts c = Tally();
+  *true_loops = c.accepted_correct;
+  *false_loops = c.accepted_scored - c.accepted_correct;
+  return !truth_.empty() && truth_.front().known;
 }
 
 std::string LoopClosure::Summary() const {

@@ -56,8 +56,13 @@ class LoopClosure {
   /// `,\n  "loop_closure": {...}` for metrics.json (counts, cost, and with the truth precision and
   /// recall).
   std::string MetricsJson() const;
+  /// loops.csv: one row per verified loop (stamps, matches, inliers, relative pose, the filter's
+  /// verdict and distances, and with the truth whether it was true and its error).
+  std::string Csv() const;
   /// One line for the run summary.
   std::string Summary() const;
+  /// Whether the truth scored the loops, and the used loops that were true and false.
+  bool Scored(long* true_loops, long* false_loops) const;
 
  private:
   struct KeyframeTruth {

@@ -343,6 +343,16 @@ int RunMappingAndWrite(const MappingRunRequest& request,
 
   slam::ProbabilityGrid truth_grid;
   ScoreRun(robot.get(), request, result, &f, &truth_grid);
+#ifdef TESTBED_HAVE_LOOP
+  if (loops) {
+    f.loops_scored = loops->Scored(&f.true_loops, &f.false_loops);
+    for (const LoopEvent& e : loops->events()) {
+      if (e.outcome.status == slam::LoopOutcome::Status::kAccepted ||
+          e.outcome.status == slam::LoopOutcome::Status::kCorrected)
+        f.used_loops.push_back({e.keyframe_stamp_ns, e.query_stamp_ns, e.scored, e.correct});
+    }
+  }
+#endif
   f.wall_seconds = Seconds(Clock::now() - start);
   f.real_time_factor = f.wall_seconds > 0 ? result.sensor_seconds / f.wall_seconds : 0.0;
   const std::string devices = robot->Summary();
@@ -359,6 +369,12 @@ int RunMappingAndWrite(const MappingRunRequest& request,
 
   std::lock_guard<std::mutex> guard(shared.mutex);  // not with the watchdog's writes
   std::string png, write_error;
+#ifdef TESTBED_HAVE_LOOP
+  if (loops && !outputs->Add("loops.csv", loops->Csv(), &write_error)) {
+    std::fprintf(stderr, "%s%s\n", tag.c_str(), write_error.c_str());
+    return 1;
+  }
+#endif
   if (!ReportPng(request, result, f, truth_grid, &png, &write_error) ||
       !StageOutputs(result, png, metrics, outputs.get(), &write_error)) {
     std::fprintf(stderr, "%s%s\n", tag.c_str(), write_error.c_str());

@@ -60,6 +60,15 @@ struct MappingRunFigures {
   double odometry_final_error_m = 0.0;  ///< m, the same for the odometry (its own alignment)
   bool map_scored = false;              ///< the backend knows its world: `map` is set
   slam::MapAccuracy map;
+  /// Loop closure ran and the truth scored its loops: the loops the filter used, true and false.
+  bool loops_scored = false;
+  long true_loops = 0, false_loops = 0;
+  /// The loops the filter used, for report.png: the two scans' stamps; `correct` when scored.
+  struct UsedLoop {
+    std::int64_t from_stamp_ns = 0, to_stamp_ns = 0;
+    bool scored = false, correct = false;
+  };
+  std::vector<UsedLoop> used_loops;
 };
 
 /// One --seed drives the filter and the simulation: the filter's streams take `seed` itself, the

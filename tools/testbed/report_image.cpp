@@ -22,6 +22,7 @@ const cv::Scalar kTruthGreen(0, 170, 0);
 const cv::Scalar kEstimateBlue(230, 60, 0);
 const cv::Scalar kOdometryOrange(0, 140, 255);
 const cv::Scalar kGridGrey(215, 215, 215);
+const cv::Scalar kLoopMagenta(200, 0, 200);
 
 constexpr double kMaxMapPixels = 1600.0;
 constexpr double kMaxPixelsPerCell = 16.0;
@@ -92,6 +93,28 @@ void DrawMap(const ReportImageInputs& in, const slam::Pose2& estimate_to_frame,
 }
 
 cv::Point Floor(const cv::Point2d& p) { return {cvFloor(p.x), cvFloor(p.y)}; }
+
+// The used loops as lines between the estimate's poses at their two stamps (thin: many overlap).
+void DrawLoops(const ReportImageInputs& in, const slam::Pose2& to_frame, const ReportLayout& L,
+               cv::Mat* image) {
+  const auto pose_at = [&](std::int64_t stamp, slam::Pose2* pose) {
+    for (const slam::StampedPose& p : in.estimate) {
+      if (p.stamp_ns == stamp) {
+        *pose = slam::Compose(to_frame, p.pose);
+        return true;
+      }
+    }
+    return false;
+  };
+  for (const ReportImageInputs::Loop& loop : in.loops) {
+    slam::Pose2 a, b;
+    if (!pose_at(loop.from_stamp_ns, &a) || !pose_at(loop.to_stamp_ns, &b)) continue;
+    cv::line(*image, Floor(L.MapPixel(a.x, a.y)), Floor(L.MapPixel(b.x, b.y)),
+             loop.false_loop ? kWallRed : kLoopMagenta, 1, cv::LINE_AA);
+    cv::circle(*image, Floor(L.MapPixel(b.x, b.y)), 3, loop.false_loop ? kWallRed : kLoopMagenta, 1,
+               cv::LINE_AA);
+  }
+}
 
 void DrawPath(const std::vector<slam::StampedPose>& path, const slam::Pose2& to_frame,
               const cv::Scalar& colour, const ReportLayout& L, cv::Mat* image) {
@@ -186,6 +209,7 @@ void DrawLegend(const ReportImageInputs& in, int top, cv::Mat* image) {
   if (in.has_ground_truth && !in.odometry.empty()) {
     items.push_back({"odometry", kOdometryOrange, false});
   }
+  if (!in.loops.empty()) items.push_back({"loops used", kLoopMagenta, false});
   int x = kPad;
   const int y = top + kLegendHeight / 2;
   for (const Item& item : items) {
@@ -275,6 +299,7 @@ ReportImage RenderReportImage(const ReportImageInputs& in) {
   if (gt) DrawPath(in.odometry, in.odometry_to_truth, kOdometryOrange, L, &out.image);
   if (gt) DrawPath(in.ground_truth, slam::Pose2{}, kTruthGreen, L, &out.image);
   DrawPath(in.estimate, estimate_to_frame, kEstimateBlue, L, &out.image);
+  DrawLoops(in, estimate_to_frame, L, &out.image);
   if (gt) {
     const std::int64_t t0 = in.ground_truth.empty() ? 0 : in.ground_truth.front().stamp_ns;
     DrawPlot(PositionErrors(in.estimate, in.estimate_to_truth, in.ground_truth, t0),

@@ -26,6 +26,13 @@ struct ReportImageInputs {
   std::vector<slam::StampedPose> estimate;      ///< SLAM frame
   std::vector<slam::StampedPose> odometry;      ///< odometry frame (not yet aligned)
   std::vector<slam::StampedPose> ground_truth;  ///< truth frame, sorted by stamp
+  /// Loops the filter used (docs/LOOP_CLOSURE.md): a line from the estimate's pose at the older
+  /// scan to its pose at the newer one; `false_loop` when the truth says the loop was wrong.
+  struct Loop {
+    std::int64_t from_stamp_ns = 0, to_stamp_ns = 0;
+    bool false_loop = false;
+  };
+  std::vector<Loop> loops;
   /// Printed at the top, one per line, e.g. "sim-office seed 3, ATE 0.043 m (odometry 0.21 m)".
   std::vector<std::string> title_lines;
 };

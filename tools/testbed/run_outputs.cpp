@@ -130,6 +130,8 @@ bool ReportPng(const MappingRunRequest& request, const hal::MappingResult& resul
   image.estimate = result.trajectory;
   image.odometry = result.odometry;
   if (f.scored) image.ground_truth = result.ground_truth;
+  for (const MappingRunFigures::UsedLoop& l : f.used_loops)
+    image.loops.push_back({l.from_stamp_ns, l.to_stamp_ns, l.scored && !l.correct});
   image.title_lines = {request.title};
   if (f.scored) {
     char line[160];
