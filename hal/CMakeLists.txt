@@ -5,7 +5,8 @@ add_library(testbed_hal
 )
 add_library(testbed::hal ALIAS testbed_hal)
 target_include_directories(testbed_hal PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(testbed_hal PUBLIC testbed::slam yaml-cpp PRIVATE testbed::flags)
+find_package(ZLIB REQUIRED)  # recordings' color frames (deflate)
+target_link_libraries(testbed_hal PUBLIC testbed::slam yaml-cpp PRIVATE ZLIB::ZLIB testbed::flags)
 
 # hal-core: scan conversion, odometry, robot files, recordings, replay, the mapping loop.
 target_sources(testbed_hal PRIVATE

@@ -1,6 +1,7 @@
 #include "hal/recording.hpp"
 
 #include <unistd.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -68,6 +69,30 @@ bool DecodeColorRecord(ByteReader* p, ColorFrame* color) {
   color->width = w;
   color->height = hgt;
   color->rgb.assign(p->here(), p->here() + p->left());
+  return true;
+}
+
+// A compressed color record's payload (docs/RECORDING.md): width, height, then zlib's deflate of
+// the RGB bytes after PNG's Sub filter (each byte minus the one 3 before it in its row, mod 256).
+// The size must be the recording's (checked before the buffer is allocated).
+bool DecodeColorDeflateRecord(ByteReader* p, const CameraIntrinsics& k, ColorFrame* color) {
+  int w = 0, hgt = 0;
+  if (!(p->I32(&w) && p->I32(&hgt) && w > 0 && hgt > 0 && w == k.width && hgt == k.height))
+    return false;
+  const std::size_t row = static_cast<std::size_t>(w) * 3;
+  std::vector<std::uint8_t> rgb(row * static_cast<std::size_t>(hgt));
+  uLongf size = static_cast<uLongf>(rgb.size());
+  if (uncompress(rgb.data(), &size, reinterpret_cast<const Bytef*>(p->here()),
+                 static_cast<uLong>(p->left())) != Z_OK ||
+      size != rgb.size())
+    return false;
+  for (std::size_t r = 0; r < rgb.size(); r += row) {
+    for (std::size_t i = 3; i < row; ++i)
+      rgb[r + i] = static_cast<std::uint8_t>(rgb[r + i] + rgb[r + i - 3]);
+  }
+  color->width = w;
+  color->height = hgt;
+  color->rgb = std::move(rgb);
   return true;
 }
 
@@ -209,11 +234,25 @@ bool RecordingWriter::WriteColor(const ColorFrame& f) {
     return Fail("color frame of " + std::to_string(f.width) + "x" + std::to_string(f.height) +
                 " does not match the recording's intrinsics");
   }
+  // PNG's Sub filter, then deflate at level 1: a rendered or camera image's neighbouring pixels
+  // differ little, so the filtered bytes cluster at 0 and compress several times.
+  const std::size_t row = static_cast<std::size_t>(f.width) * 3;
+  filtered_.resize(f.rgb.size());
+  for (std::size_t r = 0; r < f.rgb.size(); r += row) {
+    for (std::size_t i = 0; i < row; ++i)
+      filtered_[r + i] = static_cast<std::uint8_t>(f.rgb[r + i] - (i >= 3 ? f.rgb[r + i - 3] : 0));
+  }
+  uLongf size = compressBound(static_cast<uLong>(filtered_.size()));
   buffer_.clear();
   PutU(&buffer_, static_cast<std::uint32_t>(f.width), 4);
   PutU(&buffer_, static_cast<std::uint32_t>(f.height), 4);
-  buffer_.append(reinterpret_cast<const char*>(f.rgb.data()), f.rgb.size());
-  return Write(RecordType::kColor, f.stamp_ns, buffer_);
+  buffer_.resize(8 + size);
+  if (compress2(reinterpret_cast<Bytef*>(&buffer_[8]), &size, filtered_.data(),
+                static_cast<uLong>(filtered_.size()), 1) != Z_OK) {
+    return Fail("cannot compress a color frame");
+  }
+  buffer_.resize(8 + size);
+  return Write(RecordType::kColorDeflate, f.stamp_ns, buffer_);
 }
 
 bool RecordingWriter::WriteEncoders(const WheelEncoderSample& s) {
@@ -340,6 +379,12 @@ ReadStatus RecordingReader::Next(Record* record) {
     case RecordType::kColor:
       record->color.stamp_ns = record->stamp_ns;
       if (!DecodeColorRecord(&p, &record->color)) return Fail("corrupt color frame");
+      break;
+    case RecordType::kColorDeflate:
+      record->type = RecordType::kColor;  // to the reader, one kind of color frame
+      record->color.stamp_ns = record->stamp_ns;
+      if (!DecodeColorDeflateRecord(&p, header_.intrinsics, &record->color))
+        return Fail("corrupt color frame");
       break;
     case RecordType::kEncoders: {
       std::uint64_t l = 0, r = 0;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "hal/devices.hpp"
 #include "hal/robot_config.hpp"
@@ -32,6 +33,7 @@ enum class RecordType : std::uint8_t {
   kEncoders = 3,
   kGyro = 4,
   kGroundTruth = 5,
+  kColorDeflate = 6,  ///< a color frame, Sub-filtered and deflated (what the writer writes)
   kEnd = 255,
 };
 
@@ -85,7 +87,8 @@ class RecordingWriter {
   RecordingHeader header_;
   std::uint64_t records_ = 0, bytes_ = 0;
   std::string error_;
-  std::string buffer_;  // reused payload buffer
+  std::string buffer_;                  // reused payload buffer
+  std::vector<std::uint8_t> filtered_;  // a color frame after the Sub filter
 };
 
 class RecordingReader {

@@ -154,6 +154,46 @@ TEST(Recording, RoundTripIsIdenticalRecordForRecord) {
   std::remove(path.c_str());
 }
 
+// A smooth image (as rendered or seen: neighbours differ little) is deflated well below its raw
+// 3 bytes a pixel, and comes back bit for bit.
+TEST(Recording, ColorFramesAreStoredCompressedAndLossless) {
+  const std::string path = TempPath("color.tbrec");
+  std::string error;
+  auto w = RecordingWriter::Create(path, Header(), &error);
+  ASSERT_TRUE(w) << error;
+  const int n = 20;
+  ColorFrame c{1, 64, 48, std::vector<std::uint8_t>(64 * 48 * 3)};
+  for (int v = 0; v < 48; ++v) {
+    for (int u = 0; u < 64; ++u) {
+      std::uint8_t* px = &c.rgb[static_cast<std::size_t>(3 * (v * 64 + u))];
+      px[0] = static_cast<std::uint8_t>(2 * u);
+      px[1] = static_cast<std::uint8_t>(3 * v);
+      px[2] = static_cast<std::uint8_t>(u + v < 40 ? 200 : 30);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    c.stamp_ns = 1 + i;
+    ASSERT_TRUE(w->WriteColor(c)) << w->error();
+  }
+  ASSERT_TRUE(w->Finish()) << w->error();
+  FILE* f = std::fopen(path.c_str(), "rb");
+  ASSERT_NE(f, nullptr);
+  std::fseek(f, 0, SEEK_END);
+  const long bytes = std::ftell(f);
+  std::fclose(f);
+  EXPECT_LT(bytes, n * 64 * 48 * 3 / 4);  // at least 4 times smaller than raw
+  auto r = RecordingReader::Open(path, &error);
+  ASSERT_TRUE(r) << error;
+  Record rec;
+  for (int i = 0; i < n; ++i) {
+    ASSERT_EQ(r->Next(&rec), ReadStatus::kOk) << r->error();
+    ASSERT_EQ(rec.type, RecordType::kColor);
+    EXPECT_EQ(rec.color.stamp_ns, 1 + i);
+    EXPECT_EQ(rec.color.rgb, c.rgb);
+  }
+  std::remove(path.c_str());
+}
+
 TEST(Recording, MillimetreConversion) {
   EXPECT_EQ(DepthToMillimetres(1.2344f), 1234);
   EXPECT_EQ(DepthToMillimetres(1.2346f), 1235);

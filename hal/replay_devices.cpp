@@ -34,6 +34,7 @@ struct RecordingReplay::State {
         ++stats.depth_frames;
         break;
       case RecordType::kColor:
+      case RecordType::kColorDeflate:  // Reader::Next reports both as kColor
         color.push_back(std::move(record.color));
         ++stats.color_frames;
         break;
@@ -90,9 +91,15 @@ class ReplayCamera : public DepthCamera {
     last_stamp_ns_ = s_->depth.front().stamp_ns;
     if (depth) *depth = std::move(s_->depth.front());  // null: the frame is consumed unseen
     s_->depth.pop_front();
-    // The writer puts a frame's color right after its depth: read one record further to see it.
+    // The writer puts a frame's color right after its depth: read one record further to see it,
+    // once the colors of earlier frames (read ahead, never asked for) are dropped.
+    const auto drop_older = [&] {
+      while (!s_->color.empty() && s_->color.front().stamp_ns < last_stamp_ns_)
+        s_->color.pop_front();
+    };
+    drop_older();
     if (s_->color.empty()) s_->ReadOne();
-    while (!s_->color.empty() && s_->color.front().stamp_ns < last_stamp_ns_) s_->color.pop_front();
+    drop_older();
     if (color) {
       *color = ColorFrame{};
       if (!s_->color.empty() && s_->color.front().stamp_ns == last_stamp_ns_) {

@@ -35,7 +35,7 @@ RecordingHeader Header() {
 // 50 Hz driving straight at 0.2 m/s, gyro at 100 Hz, ground truth at the frames; color every 3rd
 // frame. Written as `testbed record` writes: the samples up to a frame's stamp, the frame, its
 // color.
-Sample WriteRecording(const std::string& path) {
+Sample WriteRecording(const std::string& path, int color_every = 3) {
   const RecordingHeader h = Header();
   std::string error;
   auto w = RecordingWriter::Create(path, h, &error);
@@ -60,7 +60,7 @@ Sample WriteRecording(const std::string& path) {
     f.depth_m[i] = 0.0f;
     s.frames.push_back(f);
     EXPECT_TRUE(w->WriteDepth(f));
-    if (i % 3 == 0) {
+    if (i % color_every == 0) {
       s.colors.push_back(
           {t, 32, 24, std::vector<std::uint8_t>(32 * 24 * 3, static_cast<std::uint8_t>(i))});
       EXPECT_TRUE(w->WriteColor(s.colors.back()));
@@ -120,6 +120,27 @@ TEST(RecordingReplay, DevicesGiveBackTheRecordedStreamsFrameForFrame) {
   const RecordingReplay::Stats st = replay->stats();
   EXPECT_EQ(st.depth_frames, 10u);
   EXPECT_EQ(st.color_frames, 4u);
+  std::remove(path.c_str());
+}
+
+// Color on every frame, asked for on every third (as the mapping loop asks at keyframes): each
+// frame asked gets its own color, not an earlier frame's left in the read-ahead.
+TEST(RecordingReplay, AColorAskedForNowAndThenIsTheFramesOwn) {
+  const std::string path = TempPath("every.tbrec");
+  const Sample s = WriteRecording(path, 1);
+  std::string error;
+  auto replay = RecordingReplay::Open(path, &error);
+  ASSERT_TRUE(replay) << error;
+  DepthFrame depth;
+  ColorFrame color;
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    const bool ask = i % 3 == 2;
+    ASSERT_EQ(replay->camera().Read(ask ? &depth : nullptr, ask ? &color : nullptr),
+              ReadStatus::kOk);
+    if (!ask) continue;
+    EXPECT_EQ(color.stamp_ns, s.frames[i].stamp_ns) << "frame " << i;
+    EXPECT_EQ(color.rgb, s.colors[i].rgb) << "frame " << i;
+  }
   std::remove(path.c_str());
 }
 
