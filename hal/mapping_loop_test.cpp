@@ -309,7 +309,7 @@ class WallCamera : public DepthCamera {
     k.cy = 11.5;
     return k;
   }
-  ReadStatus Read(DepthFrame* depth, ColorFrame* /*color*/) override {
+  ReadStatus Read(DepthFrame* depth, ColorFrame* color) override {
     if (next_ >= frames_) return ReadStatus::kEndOfStream;
     stamp_ = StampOf(next_++);
     if (!depth) {
@@ -320,12 +320,16 @@ class WallCamera : public DepthCamera {
     depth->stamp_ns = stamp_;
     depth->intrinsics = Intrinsics();
     depth->depth_m.assign(32 * 24, 2.0f);
+    if (color) {
+      ++colors_;
+      *color = {stamp_, 32, 24, std::vector<std::uint8_t>(32 * 24 * 3, 7)};
+    }
     return ReadStatus::kOk;
   }
   std::int64_t LastStampNs() const override { return reports_stamps_ ? stamp_ : -1; }
   std::string LastError() const override { return {}; }
   static std::int64_t StampOf(int frame) { return (frame * 1000000000LL + 15) / 30; }
-  int images_ = 0, imageless_ = 0;
+  int images_ = 0, imageless_ = 0, colors_ = 0;
 
  private:
   int frames_;
@@ -439,6 +443,42 @@ TEST(MappingLoop, EveryImageIsReadWhenTheFilterUsesEveryScan) {
   EXPECT_EQ(run.images, 240);
   EXPECT_EQ(run.result.images_skipped, 0);
   EXPECT_EQ(run.result.scans_processed, 240 - run.stats.frames_without_odometry);
+}
+
+// Keyframes every 1 m or 1 rad: handed out with the frame's depth and color on readings the filter
+// processes (so the filter's path holds their stamps), at least that far apart.
+TEST(MappingLoop, KeyframesComeWithColorOnProcessedScansEverySoFar) {
+  const slam::RbpfOptions o = DistanceOptions();
+  RobotGeometry geometry;
+  WallCamera camera(240, true);
+  ScriptedBase base(geometry.wheels);
+  DeviceScanSource source(&camera, &base, nullptr, geometry, DepthToScanOptions{},
+                          OdometryOptions{}, slam::RbpfSlam::GateFor(o));
+  source.RequestKeyframes(1.0, 1.0);
+  std::vector<slam::Pose2> keyframe_odometry;
+  MappingOptions options;
+  options.on_keyframe = [&](const ScanReading& r, slam::RbpfSlam* slam) {
+    ASSERT_TRUE(r.keyframe_depth && r.keyframe_color);
+    EXPECT_EQ(r.keyframe_color->stamp_ns, r.scan.stamp_ns);
+    EXPECT_EQ(r.keyframe_depth->depth_m.size(), 32u * 24u);
+    EXPECT_EQ(slam->BestTrajectory().back().stamp_ns, r.scan.stamp_ns);  // processed
+    keyframe_odometry.push_back(r.odometry.pose);
+  };
+  MappingResult result;
+  std::string error;
+  ASSERT_TRUE(RunMapping(&source, o, options, nullptr, &result, &error)) << error;
+  // 0.5 m/s for 2 s, 2 rad on the spot, then 3 s at 0.2-1.6 m/s (about 2.7 m): about 1 + 1 + 2 + 2.
+  ASSERT_GE(keyframe_odometry.size(), 4u);
+  EXPECT_LE(keyframe_odometry.size(), 8u);
+  for (std::size_t k = 1; k < keyframe_odometry.size(); ++k) {
+    const slam::Pose2 d = slam::Between(keyframe_odometry[k - 1], keyframe_odometry[k]);
+    EXPECT_TRUE(std::hypot(d.x, d.y) >= 1.0 || std::abs(d.theta) >= 1.0) << "keyframe " << k;
+  }
+  EXPECT_EQ(source.stats().keyframes, static_cast<std::int64_t>(keyframe_odometry.size()));
+  // Color is read with the image the update policy's extrapolation asks for; when that comes one
+  // frame early (the filter skips it) the next frame is read with color again: at most twice.
+  EXPECT_GE(camera.colors_, static_cast<int>(keyframe_odometry.size()));
+  EXPECT_LE(camera.colors_, 2 * static_cast<int>(keyframe_odometry.size()));
 }
 
 }  // namespace
