@@ -110,6 +110,19 @@ TEST(PlaceRecognizer, AnotherWallIsNoLoop) {
   EXPECT_FALSE(q.found);
 }
 
+// Two places that look alike on purpose (the same poster on two walls, as the scenes' door signs):
+// appearance and geometry both agree, so verification passes. Only the filter, which knows the
+// places lie apart, can reject it (slam/rbpf_loop_test.cpp, ALoopToARepeatedPlace...).
+TEST(PlaceRecognizer, ARepeatedPlaceIsVerifiedLikeATrueOne) {
+  const cv::Mat poster = Texture(kWidth, 7);
+  PlaceRecognizer places = Recognizer();
+  places.AddKeyframe(View(poster, 0, 1), 0.0);    // the poster at one door
+  const PlaceQuery q = places.AddKeyframe(View(poster, 0, 2), 12.0);  // its copy 12 m on
+  ASSERT_TRUE(q.found);
+  EXPECT_NEAR(q.match.relative.x, 0.0, 0.01);  // "the same place"
+  EXPECT_NEAR(q.match.relative.y, 0.0, 0.01);
+}
+
 TEST(PlaceRecognizer, AFrameWithoutDepthHasNoFeatures) {
   PlaceRecognizer places = Recognizer();
   RgbdFrame f = View(Texture(kWidth, 6), 0, 1);

@@ -19,3 +19,4 @@ route:
 expect:
   ate_rmse_max_m: 0.17
   final_error_max_m: 0.38
+  false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -48,3 +48,4 @@ expect:
   final_error_max_m: 0.14
   map_precision_min: 0.57
   map_recall_min: 0.71
+  false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

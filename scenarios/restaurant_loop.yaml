@@ -25,3 +25,4 @@ expect:
   final_error_max_m: 0.11
   map_precision_min: 0.73
   map_recall_min: 0.78
+  false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -61,7 +61,9 @@ TEST(AddLoopObservation, ALoopOnlyTheBestPathExplainsSelectsIt) {
   EXPECT_EQ(after.back().pose.y, r.path.back().pose.y);
 }
 
-TEST(AddLoopObservation, ALoopNoParticleExplainsChangesNothing) {
+// A loop to a place that looks the same 5 m away (a repeated door, an identical table set): no
+// particle explains it, nor does the motion model over the short path. Nothing changes.
+TEST(AddLoopObservation, ALoopToARepeatedPlaceFarAwayChangesNothing) {
   Ran r;
   r.z.relative.x += 5.0;  // 5 m off, sigma 5 cm: d^2 = 10^4 for every particle
   r.z.covariance = Eigen::Matrix3d::Identity() * 0.0025;

@@ -343,6 +343,7 @@ int RunMappingAndWrite(const MappingRunRequest& request,
 
   slam::ProbabilityGrid truth_grid;
   ScoreRun(robot.get(), request, result, &f, &truth_grid);
+  f.loops_scored = f.scored;  // without loop closure: no loop used, true or false
 #ifdef TESTBED_HAVE_LOOP
   if (loops) {
     f.loops_scored = loops->Scored(&f.true_loops, &f.false_loops);
