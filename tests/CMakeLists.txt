@@ -51,7 +51,8 @@ endif()
 # a margin; issue 12's closing note has the figures). Exit 0 is the pass; 1 (stuck, time limit,
 # error) and 3 (a limit failed) fail the test.
 if(TESTBED_BUILD_SIM)
-  foreach(scenario restaurant_loop restaurant_busy office_loop corridor_loop kobuki_square)
+  foreach(scenario restaurant_loop restaurant_busy office_loop corridor_loop kobuki_square
+                   restaurant_two_laps)
     add_test(NAME groundtruth.${scenario}
              COMMAND testbed run ${PROJECT_SOURCE_DIR}/scenarios/${scenario}.yaml --seed 1
                      --threads 1 --out ${CMAKE_BINARY_DIR}/groundtruth/${scenario})
