@@ -118,8 +118,7 @@ ReadStatus DeviceScanSource::Next(ScanReading* reading) {
   for (;;) {
     const bool image = WantImage();
     const bool color = image && KeyframeDue();
-    if (const ReadStatus status = ReadFrame(image, color); status != ReadStatus::kOk)
-      return status;
+    if (const ReadStatus status = ReadFrame(image, color); status != ReadStatus::kOk) return status;
     if (!image) ++frames_without_image_;
     if (DrainOdometry() == ReadStatus::kError) return ReadStatus::kError;
     if (!odometry_.has_encoders()) {

@@ -116,7 +116,7 @@ TEST(PlaceRecognizer, AnotherWallIsNoLoop) {
 TEST(PlaceRecognizer, ARepeatedPlaceIsVerifiedLikeATrueOne) {
   const cv::Mat poster = Texture(kWidth, 7);
   PlaceRecognizer places = Recognizer();
-  places.AddKeyframe(View(poster, 0, 1), 0.0);    // the poster at one door
+  places.AddKeyframe(View(poster, 0, 1), 0.0);                        // the poster at one door
   const PlaceQuery q = places.AddKeyframe(View(poster, 0, 2), 12.0);  // its copy 12 m on
   ASSERT_TRUE(q.found);
   EXPECT_NEAR(q.match.relative.x, 0.0, 0.01);  // "the same place"

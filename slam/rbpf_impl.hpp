@@ -39,7 +39,7 @@ struct RbpfSlam::Impl {
   bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction);
   double HeadingSweep(const OdometryDelta& u) const;
   void NormaliseAndResample();
-  void Normalise();                         // eq. (18)-(19), the best particle
+  void Normalise();                           // eq. (18)-(19), the best particle
   bool ResampleIfNeeded(std::uint64_t slot);  // Algorithm 1 when N_eff is low; slot: its stream
   // slam/rbpf_loop.cpp: eq. (L1)-(L7).
   LoopOutcome ApplyLoop(const LoopObservation& z);
