@@ -1,7 +1,6 @@
 #include "hal/recording.hpp"
 
 #include <unistd.h>
-#include <zlib.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -72,27 +71,15 @@ bool DecodeColorRecord(ByteReader* p, ColorFrame* color) {
   return true;
 }
 
-// A compressed color record's payload (docs/RECORDING.md): width, height, then zlib's deflate of
-// the RGB bytes after PNG's Sub filter (each byte minus the one 3 before it in its row, mod 256).
-// The size must be the recording's (checked before the buffer is allocated).
+// A compressed color record's payload: width and height (the recording's), then the deflated
+// filtered pixels (codec::InflateColor).
 bool DecodeColorDeflateRecord(ByteReader* p, const CameraIntrinsics& k, ColorFrame* color) {
   int w = 0, hgt = 0;
-  if (!(p->I32(&w) && p->I32(&hgt) && w > 0 && hgt > 0 && w == k.width && hgt == k.height))
+  if (!(p->I32(&w) && p->I32(&hgt) && w == k.width && hgt == k.height && w > 0 && hgt > 0))
     return false;
-  const std::size_t row = static_cast<std::size_t>(w) * 3;
-  std::vector<std::uint8_t> rgb(row * static_cast<std::size_t>(hgt));
-  uLongf size = static_cast<uLongf>(rgb.size());
-  if (uncompress(rgb.data(), &size, reinterpret_cast<const Bytef*>(p->here()),
-                 static_cast<uLong>(p->left())) != Z_OK ||
-      size != rgb.size())
-    return false;
-  for (std::size_t r = 0; r < rgb.size(); r += row) {
-    for (std::size_t i = 3; i < row; ++i)
-      rgb[r + i] = static_cast<std::uint8_t>(rgb[r + i] + rgb[r + i - 3]);
-  }
+  if (!codec::InflateColor(p->here(), p->left(), w, hgt, &color->rgb)) return false;
   color->width = w;
   color->height = hgt;
-  color->rgb = std::move(rgb);
   return true;
 }
 
@@ -234,24 +221,11 @@ bool RecordingWriter::WriteColor(const ColorFrame& f) {
     return Fail("color frame of " + std::to_string(f.width) + "x" + std::to_string(f.height) +
                 " does not match the recording's intrinsics");
   }
-  // PNG's Sub filter, then deflate at level 1: a rendered or camera image's neighbouring pixels
-  // differ little, so the filtered bytes cluster at 0 and compress several times.
-  const std::size_t row = static_cast<std::size_t>(f.width) * 3;
-  filtered_.resize(f.rgb.size());
-  for (std::size_t r = 0; r < f.rgb.size(); r += row) {
-    for (std::size_t i = 0; i < row; ++i)
-      filtered_[r + i] = static_cast<std::uint8_t>(f.rgb[r + i] - (i >= 3 ? f.rgb[r + i - 3] : 0));
-  }
-  uLongf size = compressBound(static_cast<uLong>(filtered_.size()));
   buffer_.clear();
   PutU(&buffer_, static_cast<std::uint32_t>(f.width), 4);
   PutU(&buffer_, static_cast<std::uint32_t>(f.height), 4);
-  buffer_.resize(8 + size);
-  if (compress2(reinterpret_cast<Bytef*>(&buffer_[8]), &size, filtered_.data(),
-                static_cast<uLong>(filtered_.size()), 1) != Z_OK) {
+  if (!codec::DeflateColor(f.rgb, f.width, &filtered_, &buffer_))
     return Fail("cannot compress a color frame");
-  }
-  buffer_.resize(8 + size);
   return Write(RecordType::kColorDeflate, f.stamp_ns, buffer_);
 }
 

@@ -1,5 +1,7 @@
 #include "hal/recording_codec.hpp"
 
+#include <zlib.h>
+
 namespace testbed::hal::codec {
 
 // Depth rows, delta coded (docs/RECORDING.md): per row the prediction starts at 0 and is the last
@@ -62,6 +64,39 @@ bool DecodeDepthRows(ByteReader* r, int width, int height, std::vector<float>* d
       }
     }
     out += width;
+  }
+  return true;
+}
+
+bool DeflateColor(const std::vector<std::uint8_t>& rgb, int width,
+                  std::vector<std::uint8_t>* scratch, std::string* out) {
+  const std::size_t row = static_cast<std::size_t>(width) * 3;
+  scratch->resize(rgb.size());
+  for (std::size_t r = 0; r < rgb.size(); r += row) {
+    for (std::size_t i = 0; i < row; ++i)
+      (*scratch)[r + i] = static_cast<std::uint8_t>(rgb[r + i] - (i >= 3 ? rgb[r + i - 3] : 0));
+  }
+  uLongf size = compressBound(static_cast<uLong>(scratch->size()));
+  const std::size_t start = out->size();
+  out->resize(start + size);
+  if (compress2(reinterpret_cast<Bytef*>(&(*out)[start]), &size, scratch->data(),
+                static_cast<uLong>(scratch->size()), 1) != Z_OK) {
+    return false;
+  }
+  out->resize(start + size);
+  return true;
+}
+
+bool InflateColor(const unsigned char* data, std::size_t size, int width, int height,
+                  std::vector<std::uint8_t>* rgb) {
+  const std::size_t row = static_cast<std::size_t>(width) * 3;
+  rgb->resize(row * static_cast<std::size_t>(height));
+  uLongf got = static_cast<uLongf>(rgb->size());
+  if (uncompress(rgb->data(), &got, data, static_cast<uLong>(size)) != Z_OK || got != rgb->size())
+    return false;
+  for (std::size_t r = 0; r < rgb->size(); r += row) {
+    for (std::size_t i = 3; i < row; ++i)
+      (*rgb)[r + i] = static_cast<std::uint8_t>((*rgb)[r + i] + (*rgb)[r + i - 3]);
   }
   return true;
 }

@@ -61,4 +61,14 @@ void EncodeDepthRows(const std::vector<std::uint16_t>& mm, int width, std::strin
 /// Decodes width x height pixels from `r` into metres (mm / 1000). False on corrupt data.
 bool DecodeDepthRows(ByteReader* r, int width, int height, std::vector<float>* depth);
 
+// Color frames (docs/RECORDING.md, record type 6): PNG's Sub filter (each byte minus the one 3
+// before it in its row, mod 256), then zlib's deflate at level 1. A rendered or camera image's
+// neighbouring pixels differ little, so the filtered bytes cluster at 0 and compress several
+// times. DeflateColor appends to `out` (`scratch` is reused between frames); false when zlib fails.
+bool DeflateColor(const std::vector<std::uint8_t>& rgb, int width,
+                  std::vector<std::uint8_t>* scratch, std::string* out);
+// The inverse, into width x height x 3 bytes; false unless the data inflate to exactly that.
+bool InflateColor(const unsigned char* data, std::size_t size, int width, int height,
+                  std::vector<std::uint8_t>* rgb);
+
 }  // namespace testbed::hal::codec

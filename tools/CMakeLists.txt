@@ -14,6 +14,7 @@ add_executable(testbed
   testbed/cmd_consistency.cpp
   testbed/cmd_map.cpp
   testbed/mapping_run.cpp
+  testbed/run_loops.cpp
   testbed/run_outputs.cpp
   testbed/cmd_record.cpp
   testbed/robot_factory.cpp

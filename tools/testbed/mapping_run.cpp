@@ -1,9 +1,5 @@
 #include "tools/testbed/mapping_run.hpp"
 
-#ifdef TESTBED_HAVE_LOOP
-#include "tools/testbed/loop_closure.hpp"
-#endif
-
 #include <unistd.h>
 
 #include <chrono>
@@ -20,6 +16,7 @@
 #include "hal/try_lock.hpp"
 #include "slam/random.hpp"
 #include "tools/testbed/robot_factory.hpp"
+#include "tools/testbed/run_loops.hpp"
 #include "tools/testbed/run_outputs.hpp"
 #include "tools/testbed/run_report.hpp"
 #include "tools/testbed/stop_signals.hpp"
@@ -317,18 +314,7 @@ int RunMappingAndWrite(const MappingRunRequest& request,
     stop.Alive();
     progress.Update(read, processed, sensor_s);
   };
-#ifdef TESTBED_HAVE_LOOP
-  // Loop closure from the camera's color images, where the robot has a camera.
-  std::unique_ptr<LoopClosure> loops;
-  const LoopClosureOptions loop_options;
-  if (request.config.slam.loop_closure &&
-      robot->RequestKeyframes(loop_options.keyframe_distance_m, loop_options.keyframe_angle_rad)) {
-    loops = std::make_unique<LoopClosure>(robot->geometry().camera, loop_options);
-    options.on_keyframe = [&loops](const hal::ScanReading& r, slam::RbpfSlam* slam) {
-      loops->OnKeyframe(r, slam);
-    };
-  }
-#endif
+  const RunLoops loops(request.config, robot.get(), &options);  // color loop closure
   hal::MappingResult result;
   MappingRunFigures& f = *figures;
   f = MappingRunFigures{};
@@ -343,40 +329,18 @@ int RunMappingAndWrite(const MappingRunRequest& request,
 
   slam::ProbabilityGrid truth_grid;
   ScoreRun(robot.get(), request, result, &f, &truth_grid);
-  f.loops_scored = f.scored;  // without loop closure: no loop used, true or false
-#ifdef TESTBED_HAVE_LOOP
-  if (loops) {
-    f.loops_scored = loops->Scored(&f.true_loops, &f.false_loops);
-    for (const LoopEvent& e : loops->events()) {
-      if (e.outcome.status == slam::LoopOutcome::Status::kAccepted ||
-          e.outcome.status == slam::LoopOutcome::Status::kCorrected)
-        f.used_loops.push_back({e.keyframe_stamp_ns, e.query_stamp_ns, e.scored, e.correct});
-    }
-  }
-#endif
+  loops.Score(&f);
   f.wall_seconds = Seconds(Clock::now() - start);
   f.real_time_factor = f.wall_seconds > 0 ? result.sensor_seconds / f.wall_seconds : 0.0;
   const std::string devices = robot->Summary();
+  std::lock_guard<std::mutex> guard(shared.mutex);  // not with the watchdog's writes
   std::string metrics = MetricsJson(request, backend, devices, result, f, baseline_mb,
                                     interrupted ? strsignal(stop.signal()) : "");
-#ifdef TESTBED_HAVE_LOOP
-  if (loops) {
-    metrics += loops->MetricsJson();
-    std::fprintf(stderr, "%s%s\n", tag.c_str(), loops->Summary().c_str());
-  }
-#endif
+  std::string png, write_error;
+  const bool loops_out = loops.Output(tag, &metrics, outputs.get(), &write_error);
   if (extra_metrics) metrics += extra_metrics(f);
   metrics += "\n}\n";
-
-  std::lock_guard<std::mutex> guard(shared.mutex);  // not with the watchdog's writes
-  std::string png, write_error;
-#ifdef TESTBED_HAVE_LOOP
-  if (loops && !outputs->Add("loops.csv", loops->Csv(), &write_error)) {
-    std::fprintf(stderr, "%s%s\n", tag.c_str(), write_error.c_str());
-    return 1;
-  }
-#endif
-  if (!ReportPng(request, result, f, truth_grid, &png, &write_error) ||
+  if (!loops_out || !ReportPng(request, result, f, truth_grid, &png, &write_error) ||
       !StageOutputs(result, png, metrics, outputs.get(), &write_error)) {
     std::fprintf(stderr, "%s%s\n", tag.c_str(), write_error.c_str());
     return 1;
