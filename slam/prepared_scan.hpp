@@ -55,4 +55,8 @@ struct PreparedScan {
 ///   -inf, NaN, r < range_min, r > max_range: ignored.
 PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options);
 
+/// Drops the match and likelihood points farther than `reach` (metres) from the sensor; the map
+/// beams stay (RbpfOptions::match_within_reach).
+void KeepWithinReach(double reach, PreparedScan* scan);
+
 }  // namespace testbed::slam

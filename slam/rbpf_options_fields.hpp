@@ -37,6 +37,7 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("match_beams", o.match_beams);
   visit("match_sigma", o.match_sigma);
   visit("match_front_check", o.match_front_check);
+  visit("match_within_reach", o.match_within_reach);
   visit("match_sigma_coarse", o.match_sigma_coarse);
   visit("match_coarse_levels", o.match_coarse_levels);
   visit("match_step_linear", o.match_step_linear);
