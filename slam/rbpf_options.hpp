@@ -60,15 +60,6 @@ struct RbpfOptions {
   double match_sigma = 0.075;
   bool match_front_check = false;    ///< a return matches a cell only if the cell before it along
                                      ///< the beam is not an obstacle (GMapping's free-cell check)
-  /// Match and weigh with only the returns the previous update's scan could have mapped: those
-  /// within max_usable_range minus the distance travelled since. A return beyond lands where the
-  /// map has no wall yet, and a pose that pulls it back onto the known part of the wall scores
-  /// higher, so every update pulls the path short: with the 4 m virtual scan along the simulated
-  /// corridor, 3.6 % of the distance with perfect odometry and depth. On there it cuts the corridor
-  /// loop's ATE from 0.68 to 0.42 m (gyro) and 0.52 to 0.20 m (no gyro), seeds 1-8; but the busy
-  /// restaurant gets worse (0.11 to 0.15 m, seeds 1-3), so it is not on in any profile yet (issue
-  /// 15's closing note). The map still gets every return.
-  bool match_within_reach = false;
   double match_sigma_coarse = 0.0;   ///< metres: wider score for the sweep and the first
                                      ///< match_coarse_levels climb steps (0 = match_sigma only)
   int match_coarse_levels = 2;       ///< climb step sizes scored with match_sigma_coarse
@@ -79,6 +70,15 @@ struct RbpfOptions {
   double match_sweep_below_trans = 0.1;   ///< metres: below, sweep headings as if rot1 were +-pi
   double match_sweep_max = 0.6;           ///< radians: widest heading sweep before the climb
   double match_sweep_prior_weight = 0.0;  ///< weight of log p(x | x_(k-1), u) in the sweep only
+  /// Match and weigh with only the returns the previous update's scan could have mapped: those
+  /// within max_usable_range minus the distance travelled since. A return beyond lands where the
+  /// map has no wall yet, and a pose that pulls it back onto the known part of the wall scores
+  /// higher, so every update pulls the path short: with the 4 m virtual scan along the simulated
+  /// corridor, 3.6 % of the distance with perfect odometry and depth. On there it cuts the corridor
+  /// loop's ATE from 0.68 to 0.42 m (gyro) and 0.52 to 0.20 m (no gyro), seeds 1-8; but the busy
+  /// restaurant gets worse (0.11 to 0.15 m, seeds 1-3), so it is not on in any profile yet (issue
+  /// 15's closing note). The map still gets every return.
+  bool match_within_reach = false;
   // --- wide-basin search before the climb (slam/correlative_search.hpp), once per update on the
   //     best particle's map; each particle then climbs from the better of its motion-model sample
   //     and its own previous pose moved by the correction found ---
