@@ -42,27 +42,23 @@ Keyframe ExtractKeyframe(const RgbdFrame& frame, const PinholeCamera& camera,
   orb->detect(gray, detected);
   // Keep the keypoints with a 3-D point, then describe only those.
   std::vector<cv::KeyPoint> kept;
+  std::vector<Eigen::Vector3d> points;  // of `kept`
   for (const cv::KeyPoint& k : detected) {
     const int u = cvRound(k.pt.x), v = cvRound(k.pt.y);
     const float d = StableDepth(frame.depth, u, v, options);
     if (d <= 0.0f) continue;
     const Eigen::Vector3d optical((k.pt.x - camera.cx) * d / camera.fx,
                                   (k.pt.y - camera.cy) * d / camera.fy, d);
-    kf.points.push_back(extrinsics.rotation * optical + extrinsics.translation);
+    points.push_back(extrinsics.rotation * optical + extrinsics.translation);
     kept.push_back(k);
   }
-  if (kept.empty()) {
-    kf.points.clear();
-    return kf;
-  }
+  if (kept.empty()) return kf;
   // compute() may drop keypoints near the border: keep the points of the survivors only. Each
   // keypoint's class_id carries its index into `kept`.
   for (std::size_t i = 0; i < kept.size(); ++i) kept[i].class_id = static_cast<int>(i);
-  const std::vector<Eigen::Vector3d> all_points = std::move(kf.points);
   orb->compute(gray, kept, kf.descriptors);
-  kf.points.clear();
   for (const cv::KeyPoint& k : kept)
-    kf.points.push_back(all_points[static_cast<std::size_t>(k.class_id)]);
+    kf.points.push_back(points[static_cast<std::size_t>(k.class_id)]);
   return kf;
 }
 

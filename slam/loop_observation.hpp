@@ -42,6 +42,8 @@ struct LoopOutcome {
   double n_eff_before = 0.0;         ///< eq. (19), before and after the loop's weights
   double n_eff_after = 0.0;
   bool resampled = false;  ///< Algorithm 1 ran after it
+  /// The filter used the loop: weighed the particles with it or corrected the path.
+  bool used() const { return status == Status::kAccepted || status == Status::kCorrected; }
 };
 
 /// Short name of a status ("accepted", "disabled", "unknown scan", ...).

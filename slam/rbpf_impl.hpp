@@ -43,8 +43,7 @@ struct RbpfSlam::Impl {
   bool ResampleIfNeeded(std::uint64_t slot);  // Algorithm 1 when N_eff is low; slot: its stream
   // slam/rbpf_loop.cpp: eq. (L1)-(L7).
   LoopOutcome ApplyLoop(const LoopObservation& z);
-  void WeighByLoop(const std::vector<double>& d2, LoopOutcome* out);
-  double BestLoopDistance(const LoopObservation& z, const Eigen::Matrix3d& information) const;
+  double WeighByLoop(const std::vector<double>& d2, LoopOutcome* out);  // the best's d2 after
   void CorrectByLoop(const LoopObservation& z, LoopOutcome* out);
   void RestartFromPath(const std::vector<StampedPose>& path);
   Pose2 WeightedMean() const;

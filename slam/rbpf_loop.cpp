@@ -66,24 +66,14 @@ LoopOutcome RbpfSlam::Impl::ApplyLoop(const LoopObservation& z) {
   out.min_mahalanobis_sq = *std::min_element(d2.begin(), d2.end());
   out.consistent_particles =
       static_cast<int>(std::count_if(d2.begin(), d2.end(), [gate](double v) { return v <= gate; }));
-  if (out.min_mahalanobis_sq <= gate) WeighByLoop(d2, &out);
-  // The best particle (after the weights) still far from the loop: its path, not only its
-  // weight, is wrong there; correct it once a second loop confirms.
-  const double best_d2 =
-      out.status == LoopOutcome::Status::kAccepted ? BestLoopDistance(z, information) : gate + 1;
-  if (best_d2 > options.loop_correct_chi2) CorrectByLoop(z, &out);
+  // No particle explains it, or the best one (after the weights) still lies far from it: its
+  // path, not only its weight, is wrong there; correct it once a second loop confirms.
+  if (out.min_mahalanobis_sq > gate || WeighByLoop(d2, &out) > options.loop_correct_chi2)
+    CorrectByLoop(z, &out);
   return out;
 }
 
-double RbpfSlam::Impl::BestLoopDistance(const LoopObservation& z,
-                                        const Eigen::Matrix3d& information) const {
-  const Particle& p = particles[static_cast<std::size_t>(best)];
-  Pose2 from;
-  if (!PoseAt(p.path.get(), z.from_stamp_ns, &from)) return 0.0;
-  return LoopMahalanobisSq(from, p.pose, z.relative, information);
-}
-
-void RbpfSlam::Impl::WeighByLoop(const std::vector<double>& d2, LoopOutcome* out) {
+double RbpfSlam::Impl::WeighByLoop(const std::vector<double>& d2, LoopOutcome* out) {
   // Eq. (L4): w_i <- w_i exp(-min(d2_i, gate) / 2), normalised (eq. (18)); beyond the gate every
   // particle gets the same factor, so a false loop that one particle happens to explain cannot
   // erase all others by more than exp(-gate / 2).
@@ -91,10 +81,14 @@ void RbpfSlam::Impl::WeighByLoop(const std::vector<double>& d2, LoopOutcome* out
   for (std::size_t i = 0; i < particles.size(); ++i)
     particles[i].log_weight += -0.5 * std::min(d2[i], gate);
   Normalise();
+  // The best particle's distance, before resampling reorders the particles (its copies keep it).
+  const double best_d2 = d2[static_cast<std::size_t>(best)];
   out->n_eff_after = n_eff;
-  // Slot n + 1 of this update's streams (n is the update's resampling, 0..n-1 the particles).
+  // Slot n + 1 of the streams of update_index (already the next update's: slot n is its
+  // resampling, 0..n-1 its particles, so n + 1 is free).
   out->resampled = ResampleIfNeeded(particles.size() + 1);
   out->status = LoopOutcome::Status::kAccepted;
+  return best_d2;
 }
 
 void RbpfSlam::Impl::CorrectByLoop(const LoopObservation& z, LoopOutcome* out) {
@@ -140,7 +134,6 @@ void RbpfSlam::Impl::RestartFromPath(const std::vector<StampedPose>& path) {
   // path holds one pose per processed scan, as kept_scans does.
   assert(path.size() == kept_scans.size());
   Particle p(options.resolution);
-  p.path.reset();
   for (std::size_t j = 0; j < path.size(); ++j) {
     IntegrateScan(p.map, path[j].pose, PrepareScan(kept_scans[j], prepare), log_odds);
     p.path = std::make_shared<PathNode>(path[j], std::move(p.path));

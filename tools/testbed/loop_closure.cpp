@@ -61,10 +61,8 @@ void LoopClosure::OnKeyframe(const hal::ScanReading& reading, slam::RbpfSlam* sl
   frame.rgb = cv::Mat(k.height, k.width, CV_8UC3, const_cast<std::uint8_t*>(color.rgb.data()));
   frame.depth = cv::Mat(k.height, k.width, CV_32FC1, const_cast<float*>(depth.depth_m.data()));
   const loop::PlaceQuery q = places_->AddKeyframe(frame, travelled_m_);
-  truth_.push_back({reading.ground_truth.has_value(), reading.ground_truth.value_or(slam::Pose2{}),
-                    travelled_m_});
+  truth_.push_back(reading.ground_truth);
   opportunity_.push_back(HadOpportunity(q.keyframe));
-  if (opportunity_.back()) ++opportunities_;
   features_ += q.features;
   compared_ += q.compared;
   candidates_ += q.candidates;
@@ -89,10 +87,10 @@ void LoopClosure::OnKeyframe(const hal::ScanReading& reading, slam::RbpfSlam* sl
 }
 
 void LoopClosure::Score(LoopEvent* e, int old_keyframe, int new_keyframe) const {
-  const KeyframeTruth& a = truth_[static_cast<std::size_t>(old_keyframe)];
-  const KeyframeTruth& b = truth_[static_cast<std::size_t>(new_keyframe)];
-  if (!a.known || !b.known) return;
-  const slam::Pose2 truth = slam::Between(a.pose, b.pose);
+  const std::optional<slam::Pose2>& a = truth_[static_cast<std::size_t>(old_keyframe)];
+  const std::optional<slam::Pose2>& b = truth_[static_cast<std::size_t>(new_keyframe)];
+  if (!a || !b) return;
+  const slam::Pose2 truth = slam::Between(*a, *b);
   e->scored = true;
   e->error_m = std::hypot(e->relative.x - truth.x, e->relative.y - truth.y);
   e->error_rad = std::abs(slam::NormalizeAngle(e->relative.theta - truth.theta));
@@ -101,14 +99,16 @@ void LoopClosure::Score(LoopEvent* e, int old_keyframe, int new_keyframe) const 
 }
 
 bool LoopClosure::HadOpportunity(int new_keyframe) const {
-  const KeyframeTruth& b = truth_[static_cast<std::size_t>(new_keyframe)];
-  if (!b.known) return false;
+  const std::optional<slam::Pose2>& b = truth_[static_cast<std::size_t>(new_keyframe)];
+  if (!b) return false;
+  const std::vector<loop::Keyframe>& kf = places_->keyframes();
+  const double travelled = kf[static_cast<std::size_t>(new_keyframe)].travelled_m;
   for (int i = 0; i < new_keyframe; ++i) {
-    const KeyframeTruth& a = truth_[static_cast<std::size_t>(i)];
-    if (!a.known || b.travelled_m - a.travelled_m < options_.places.min_travel_m) continue;
-    if (std::hypot(a.pose.x - b.pose.x, a.pose.y - b.pose.y) <= options_.opportunity_within_m &&
-        std::abs(slam::NormalizeAngle(a.pose.theta - b.pose.theta)) <=
-            options_.opportunity_within_rad) {
+    const std::optional<slam::Pose2>& a = truth_[static_cast<std::size_t>(i)];
+    const double behind = travelled - kf[static_cast<std::size_t>(i)].travelled_m;
+    if (!a || behind < options_.places.min_travel_m) continue;
+    if (std::hypot(a->x - b->x, a->y - b->y) <= options_.opportunity_within_m &&
+        std::abs(slam::NormalizeAngle(a->theta - b->theta)) <= options_.opportunity_within_rad) {
       return true;
     }
   }
@@ -118,10 +118,9 @@ bool LoopClosure::HadOpportunity(int new_keyframe) const {
 LoopClosure::Counts LoopClosure::Tally() const {
   Counts c;
   std::vector<char> recalled(opportunity_.size(), 0);
+  for (char o : opportunity_) c.opportunities += o;
   for (const LoopEvent& e : events_) {
-    // Accepted: used by the filter, weighing the particles or correcting the path.
-    const bool accepted = e.outcome.status == slam::LoopOutcome::Status::kAccepted ||
-                          e.outcome.status == slam::LoopOutcome::Status::kCorrected;
+    const bool accepted = e.outcome.used();  // weighing the particles or correcting the path
     c.accepted += accepted;
     c.pending += e.outcome.status == slam::LoopOutcome::Status::kPending;
     c.corrected += e.outcome.status == slam::LoopOutcome::Status::kCorrected;
@@ -157,17 +156,17 @@ std::string LoopClosure::MetricsJson() const {
       ", \"rejected_implausible\": " + std::to_string(c.implausible) +
       ", \"rejected_other\": " + std::to_string(verified - c.accepted - c.pending - c.implausible) +
       ", \"ms_per_keyframe\": " + Fixed(keyframes_ > 0 ? 1e3 * seconds_ / keyframes_ : 0.0, 2);
-  if (!truth_.empty() && truth_.front().known) {
+  if (!truth_.empty() && truth_.front()) {
     const auto ratio = [](long a, long b) {
       return b > 0 ? Fixed(static_cast<double>(a) / b, 3) : "null";
     };
     s += ", \"truth\": {\"verified_correct\": " + std::to_string(c.verified_correct) +
          ", \"accepted_correct\": " + std::to_string(c.accepted_correct) +
-         ", \"opportunities\": " + std::to_string(opportunities_) +
+         ", \"opportunities\": " + std::to_string(c.opportunities) +
          ", \"opportunities_closed\": " + std::to_string(c.recalled) +
          ", \"precision_verified\": " + ratio(c.verified_correct, c.scored) +
          ", \"precision_accepted\": " + ratio(c.accepted_correct, c.accepted_scored) +
-         ", \"recall_accepted\": " + ratio(c.recalled, opportunities_) + "}";
+         ", \"recall_accepted\": " + ratio(c.recalled, c.opportunities) + "}";
   }
   return s + "}";
 }
@@ -201,7 +200,7 @@ bool LoopClosure::Scored(long* true_loops, long* false_loops) const {
   const Counts c = Tally();
   *true_loops = c.accepted_correct;
   *false_loops = c.accepted_scored - c.accepted_correct;
-  return !truth_.empty() && truth_.front().known;
+  return !truth_.empty() && truth_.front();
 }
 
 std::string LoopClosure::Summary() const {
@@ -214,7 +213,7 @@ std::string LoopClosure::Summary() const {
   if (c.scored > 0) {
     s += "; true: " + std::to_string(c.verified_correct) + " of the verified, " +
          std::to_string(c.accepted_correct) + " of the accepted; " + std::to_string(c.recalled) +
-         " of " + std::to_string(opportunities_) + " chances taken";
+         " of " + std::to_string(c.opportunities) + " chances taken";
   }
   return s;
 }

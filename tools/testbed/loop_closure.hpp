@@ -65,15 +65,11 @@ class LoopClosure {
   bool Scored(long* true_loops, long* false_loops) const;
 
  private:
-  struct KeyframeTruth {
-    bool known = false;
-    slam::Pose2 pose;
-    double travelled_m = 0.0;
-  };
   struct Counts {
     long accepted = 0, corrected = 0, pending = 0, implausible = 0;  // of the verified
     long scored = 0, verified_correct = 0, accepted_scored = 0, accepted_correct = 0;
-    long recalled = 0;  // keyframes with a chance that got an accepted true loop
+    long opportunities = 0;  // keyframes that had a true loop to find
+    long recalled = 0;       // of those, the ones that got an accepted true loop
   };
   void Score(LoopEvent* event, int old_keyframe, int new_keyframe) const;
   bool HadOpportunity(int new_keyframe) const;
@@ -82,12 +78,13 @@ class LoopClosure {
   const LoopClosureOptions options_;
   const hal::CameraMount mount_;
   std::unique_ptr<loop::PlaceRecognizer> places_;  // built at the first keyframe (its intrinsics)
-  std::vector<KeyframeTruth> truth_;               // per keyframe with color
-  std::vector<char> opportunity_;                  // per keyframe with color: a loop was there
+  // Per keyframe with color (indexed as places_->keyframes()): the true pose, when known.
+  std::vector<std::optional<slam::Pose2>> truth_;
+  std::vector<char> opportunity_;  // per keyframe with color: a loop was there
   std::vector<LoopEvent> events_;
   double travelled_m_ = 0.0;
   std::optional<slam::Pose2> last_odometry_;
-  long keyframes_ = 0, without_color_ = 0, compared_ = 0, candidates_ = 0, opportunities_ = 0;
+  long keyframes_ = 0, without_color_ = 0, compared_ = 0, candidates_ = 0;
   long features_ = 0;
   double seconds_ = 0.0;  // wall time in place recognition
 };

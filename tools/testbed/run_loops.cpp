@@ -27,8 +27,7 @@ void RunLoops::Score(MappingRunFigures* f) const {
   if (!loops_) return;
   f->loops_scored = loops_->Scored(&f->true_loops, &f->false_loops);
   for (const LoopEvent& e : loops_->events()) {
-    if (e.outcome.status == slam::LoopOutcome::Status::kAccepted ||
-        e.outcome.status == slam::LoopOutcome::Status::kCorrected)
+    if (e.outcome.used())
       f->used_loops.push_back({e.keyframe_stamp_ns, e.query_stamp_ns, e.scored, e.correct});
   }
 }
