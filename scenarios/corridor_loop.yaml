@@ -14,15 +14,14 @@ route:
     - [0.0, -8.75]
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-3 with robots/sim-restaurant.yaml (realistic errors, loop closure on) gave ATE <= 0.864 m, final
-# error <= 0.618 m, map precision >= 0.408 and recall >= 0.302 (within 2 cells), 8-9 true loops used
-# and no false one; the limits leave 50 % on the errors and 0.1 on the map fractions. The loop is
-# closed (one corridor, docs/LOOP_CLOSURE.md) but the ATE is far from the 0.25 m target: the filter
-# comes out about 4 % short along the corridors (issue 15's closing note), which a loop cannot see.
+# 1-12 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.662 m, final error <= 0.693 m,
+# map precision >= 0.413 and recall >= 0.358 (within 2 cells); the limits leave 50 % on the errors
+# and 0.1 on the map fractions. The loop is closed (one corridor, docs/LOOP_CLOSURE.md); the ATE is still above the 0.25 m
+# target (issue 15's closing note).
 expect:
-  ate_rmse_max_m: 1.3
-  final_error_max_m: 0.93
-  map_precision_min: 0.3
-  map_recall_min: 0.2
+  ate_rmse_max_m: 1
+  final_error_max_m: 1.04
+  map_precision_min: 0.31
+  map_recall_min: 0.25
   false_loops_max: 0
   true_loops_min: 1

@@ -14,6 +14,7 @@ add_library(testbed_slam
   rbpf_update.cpp
   rbpf_options.cpp
   rbpf_profiles.cpp
+  reachable_returns.cpp
   resampling.cpp
   scan_consistency.cpp
   scan_matcher.cpp
@@ -34,6 +35,7 @@ testbed_add_test(slam_tests
           update_gate_test.cpp
           correlative_search_test.cpp
           map_update_test.cpp
+          reachable_returns_test.cpp
           motion_model_test.cpp
           proposal_test.cpp
           rbpf_test.cpp

@@ -34,25 +34,6 @@ TiledGrid Integrate(const LaserScan& scan, double max_usable_range) {
   return grid;
 }
 
-// KeepWithinReach drops the returns beyond the reach from matching and weighing, never from the
-// map: three returns at 1, 2 and 3 m, reach 2.5 m.
-TEST(KeepWithinReach, DropsFarReturnsFromMatchingOnly) {
-  LaserScan scan = OneBeam(1.0f, 10.0);
-  scan.angle_increment = 0.1;
-  scan.ranges = {1.0f, 2.0f, 3.0f};
-  PrepareOptions prep;
-  prep.max_usable_range = 10.0;
-  PreparedScan p = PrepareScan(scan, prep);
-  ASSERT_EQ(p.match_points.size(), 3u);
-  ASSERT_EQ(p.likelihood_points.size(), 3u);
-  const std::size_t beams = p.map_beams.size();
-  KeepWithinReach(2.5, &p);
-  ASSERT_EQ(p.match_points.size(), 2u);
-  EXPECT_NEAR(std::hypot(p.match_points[1].x, p.match_points[1].y), 2.0, 1e-6);
-  EXPECT_EQ(p.likelihood_points.size(), 2u);
-  EXPECT_EQ(p.map_beams.size(), beams);
-}
-
 TEST(MapUpdate, ReturnMarksFreeCellsThenTheOccupiedEnd) {
   // End point (3.5, 0.5): cells 0..2 free, cell 3 occupied, beyond unknown (eq. (26)).
   const TiledGrid g = Integrate(OneBeam(3.0f, 80.0), 30.0);

@@ -60,17 +60,4 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
   return out;
 }
 
-void KeepWithinReach(double reach, PreparedScan* scan) {
-  const auto keep = [&](std::vector<MatchPoint>* points) {
-    std::vector<MatchPoint> kept;
-    kept.reserve(points->size());
-    for (const MatchPoint& p : *points) {
-      if (std::hypot(p.x - scan->sensor.x, p.y - scan->sensor.y) <= reach) kept.push_back(p);
-    }
-    *points = std::move(kept);
-  };
-  keep(&scan->match_points);
-  keep(&scan->likelihood_points);
-}
-
 }  // namespace testbed::slam

@@ -174,9 +174,7 @@ bool RbpfSlam::Impl::ResampleIfNeeded(std::uint64_t slot) {
 
 void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   PreparedScan prepared = PrepareScan(scan, prepare);
-  // The returns the last update's scan could have mapped (a cell's margin for rounding).
-  if (options.match_within_reach)
-    KeepWithinReach(options.max_usable_range - u.trans - options.resolution, &prepared);
+  if (options.match_within_reach) KeepReachable(scan, u, &prepared);
   report = UpdateReport{};
   const int n = static_cast<int>(particles.size());
   const double sweep = HeadingSweep(u);

@@ -37,6 +37,7 @@ struct RbpfSlam::Impl {
   void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
                       const Pose2* correction, std::int64_t stamp);
   bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction);
+  void KeepReachable(const LaserScan& scan, const OdometryDelta& u, PreparedScan* prepared) const;
   double HeadingSweep(const OdometryDelta& u) const;
   void NormaliseAndResample();
   void Normalise();                           // eq. (18)-(19), the best particle

@@ -6,6 +6,7 @@
 #include "slam/proposal.hpp"
 #include "slam/random.hpp"
 #include "slam/rbpf_impl.hpp"
+#include "slam/reachable_returns.hpp"
 
 namespace testbed::slam {
 
@@ -40,6 +41,19 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
   search_average =
       search_average > 0.0 ? 0.9 * search_average + 0.1 * r.score_fraction : r.score_fraction;
   return true;
+}
+
+// RbpfOptions::match_within_reach: the previous update's scan mapped returns up to the sensor's
+// usable range; since then the robot moved u.trans (a cell more for rounding). The map is the best
+// particle's, at its odometry-predicted pose: one set for every particle, chosen before any of
+// them is scored.
+void RbpfSlam::Impl::KeepReachable(const LaserScan& scan, const OdometryDelta& u,
+                                   PreparedScan* prepared) const {
+  const Particle& ref = particles[static_cast<std::size_t>(best)];
+  const double range = scan.range_max > 0.0 ? std::min(options.max_usable_range, scan.range_max)
+                                            : options.max_usable_range;
+  KeepReachableReturns(ref.map, static_cast<float>(options.occupied_log_odds),
+                       ApplyMotion(ref.pose, u), range - u.trans - options.resolution, prepared);
 }
 
 void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u,
