@@ -24,10 +24,11 @@ odometry:
 slam:
   # The depth-camera profile (slam/rbpf_profiles.cpp, with the reasons and where it was chosen):
   # the virtual 58-degree, 4 m scan, gyro-fused odometry noise, matching that keeps the odometry
-  # prior and does not sweep headings, loop closure from the color images (docs/LOOP_CLOSURE.md;
+  # prior and does not sweep headings, returns matched only where the last scan or the map
+  # reaches (slam/reachable_returns.hpp), loop closure from the color images (docs/LOOP_CLOSURE.md;
   # `--set slam.loop_closure=false` to compare). One place for the four Xtion + Kobuki robot
   # files; keys given here go on top of it. On the simulated restaurant with the realistic sensor
-  # errors it scores ATE 0.069-0.094 m against 0.16-0.27 m for odometry alone (`testbed run`,
+  # errors it scores ATE 0.057-0.086 m against 0.16-0.27 m for odometry alone (`testbed run`,
   # seeds 1-5).
   # Re-measure the motion noise on a recording of your own base.
   profile: depth-camera
