@@ -162,6 +162,9 @@ struct MappingOptions {
   /// (ScanReading::keyframe_color), with the filter just updated by it: place recognition adds its
   /// loop observations there (tools/testbed/loop_closure.hpp). May be null.
   std::function<void(const ScanReading&, slam::RbpfSlam*)> on_keyframe;
+  /// Called after every filter update with the reading it used (e.g. to write the processed scans
+  /// for a peer filter to map the same input). May be null.
+  std::function<void(const ScanReading&)> on_update;
 };
 
 struct MappingResult {

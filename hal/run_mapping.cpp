@@ -118,6 +118,7 @@ bool MapScan(const ScanReading& reading, double sensor_s, const MappingOptions& 
   if (slam->ProcessedScans() > 1) result->updates.push_back(slam->LastUpdate());
   result->odometry.push_back({scan.stamp_ns, reading.odometry.pose});
   if (reading.ground_truth) result->ground_truth.push_back({scan.stamp_ns, *reading.ground_truth});
+  if (options.on_update) options.on_update(reading);
   if (reading.keyframe_color && options.on_keyframe) options.on_keyframe(reading, slam);
   return true;
 }

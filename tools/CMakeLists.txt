@@ -14,6 +14,7 @@ add_executable(testbed
   testbed/cmd_consistency.cpp
   testbed/cmd_map.cpp
   testbed/mapping_run.cpp
+  testbed/peer_scan_log.cpp
   testbed/run_loops.cpp
   testbed/run_outputs.cpp
   testbed/cmd_record.cpp
@@ -88,6 +89,11 @@ if(TESTBED_GMAPPING_ROOT)
 endif()
 
 # The stop signals and the watchdog of the mapping commands.
+testbed_add_test(peer_scan_log_tests
+  SOURCES testbed/peer_scan_log_test.cpp testbed/peer_scan_log.cpp
+  LIBS testbed::hal)
+target_include_directories(peer_scan_log_tests PRIVATE ${PROJECT_SOURCE_DIR})
+
 testbed_add_test(stop_signals_tests
   SOURCES testbed/stop_signals_test.cpp testbed/stop_signals.cpp)
 target_include_directories(stop_signals_tests PRIVATE ${PROJECT_SOURCE_DIR})

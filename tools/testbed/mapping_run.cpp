@@ -15,6 +15,7 @@
 #include "hal/text_number.hpp"
 #include "hal/try_lock.hpp"
 #include "slam/random.hpp"
+#include "tools/testbed/peer_scan_log.hpp"
 #include "tools/testbed/robot_factory.hpp"
 #include "tools/testbed/run_loops.hpp"
 #include "tools/testbed/run_outputs.hpp"
@@ -112,6 +113,9 @@ void AddMappingRunOptions(Args* args, const std::string& set_example) {
                   "counted) or auto (keep for a CARMEN log, whose stamps are the logger's; error "
                   "otherwise)",
                   "auto");
+  args->AddFlag("scans-log",
+                "also write scans.clf: the scans the filter processed, with their odometry, as a "
+                "CARMEN log, for a peer filter to map the same input (tools/bench-sim)");
 }
 
 bool ReadMappingRunOptions(const Args& args, MappingRunRequest* request) {
@@ -121,6 +125,7 @@ bool ReadMappingRunOptions(const Args& args, MappingRunRequest* request) {
       !args.GetDouble("watchdog", &request->watchdog_s))
     return false;
   request->options.seed = request->seed = seed;
+  request->scans_log = args.Flag("scans-log");
   if (!(request->options.duration_s >= 0) || request->options.threads < 1) {
     args.PrintError("--duration must be >= 0 and --threads >= 1");
     return false;
@@ -315,6 +320,8 @@ int RunMappingAndWrite(const MappingRunRequest& request,
     progress.Update(read, processed, sensor_s);
   };
   const RunLoops loops(request.config, robot.get(), &options);  // color loop closure
+  PeerScanLog peer_log;
+  if (request.scans_log) options.on_update = [&](const hal::ScanReading& r) { peer_log.Add(r); };
   hal::MappingResult result;
   MappingRunFigures& f = *figures;
   f = MappingRunFigures{};
@@ -340,7 +347,8 @@ int RunMappingAndWrite(const MappingRunRequest& request,
   const bool loops_out = loops.Output(tag, &metrics, outputs.get(), &write_error);
   if (extra_metrics) metrics += extra_metrics(f);
   metrics += "\n}\n";
-  if (!loops_out || !ReportPng(request, result, f, truth_grid, &png, &write_error) ||
+  if (!loops_out || (request.scans_log && !peer_log.Stage(outputs.get(), &write_error)) ||
+      !ReportPng(request, result, f, truth_grid, &png, &write_error) ||
       !StageOutputs(result, png, metrics, outputs.get(), &write_error)) {
     std::fprintf(stderr, "%s%s\n", tag.c_str(), write_error.c_str());
     return 1;

@@ -36,10 +36,12 @@ struct MappingRunRequest {
   double watchdog_s = 60.0;
   /// `--bad-stamps auto`: options.bad_stamps is the robot's (Robot::AutoBadStamps).
   bool bad_stamps_auto = true;
+  /// `--scans-log`: also write scans.clf, the processed scans with their odometry (PeerScanLog).
+  bool scans_log = false;
 };
 
 /// The options `testbed map` and `testbed run` share: --seed, --duration, --threads, --set (its
-/// help: `set_example`, e.g. "scan.beams=90"), --watchdog, --bad-stamps.
+/// help: `set_example`, e.g. "scan.beams=90"), --watchdog, --bad-stamps, --scans-log.
 void AddMappingRunOptions(Args* args, const std::string& set_example);
 /// Reads them into `request` (the --set values stay in `args`); false (after printing the error)
 /// on a bad value.
