@@ -3,6 +3,7 @@
 // GMapping's figures beside ours in the same run. Our code; GMapping is only linked.
 //
 //   gmapping-carmen LOG SEED OUT_TRAJECTORY [--particles N] [--every-scan | --updates LIN ANG]
+//                   [--motion SRR SRT STR STT]
 //
 // Parameters are slam_gmapping's defaults (gmapping/src/slam_gmapping.cpp): 30 particles, sigma
 // 0.05, kernelSize 1, lstep = astep = 0.05, 5 iterations, lsigma 0.075, ogain 3, lskip 0,
@@ -44,9 +45,11 @@ bool ParseNumber(const char* text, double* out) {
   return end != text && *end == '\0' && std::isfinite(*out);
 }
 
-// The command line: LOG SEED OUT_TRAJECTORY [--particles N] [--every-scan | --updates LIN ANG].
+// The command line: LOG SEED OUT_TRAJECTORY [--particles N] [--every-scan | --updates LIN ANG]
+// [--motion SRR SRT STR STT] (GMapping's motion noise; default slam_gmapping's 0.1 0.2 0.1 0.2).
 struct PeerArgs {
   double seed = 0, particles = 30, linear_update = 0, angular_update = 0;
+  double srr = 0.1, srt = 0.2, str = 0.1, stt = 0.2;
 };
 
 // 0, or the exit code after printing why not.
@@ -54,7 +57,7 @@ int ParseArgs(int argc, char** argv, PeerArgs* a) {
   if (argc < 4) {
     std::fprintf(stderr,
                  "usage: gmapping-carmen LOG SEED OUT_TRAJECTORY [--particles N] "
-                 "[--updates LINEAR_M ANGULAR_RAD]\n");
+                 "[--updates LINEAR_M ANGULAR_RAD] [--motion SRR SRT STR STT]\n");
     return 2;
   }
   if (!ParseNumber(argv[2], &a->seed) || a->seed < 0) return Fail("SEED must be >= 0");
@@ -65,11 +68,16 @@ int ParseArgs(int argc, char** argv, PeerArgs* a) {
     } else if (flag == "--updates" && i + 2 < argc && ParseNumber(argv[i + 1], &a->linear_update) &&
                ParseNumber(argv[i + 2], &a->angular_update)) {
       i += 2;
+    } else if (flag == "--motion" && i + 4 < argc && ParseNumber(argv[i + 1], &a->srr) &&
+               ParseNumber(argv[i + 2], &a->srt) && ParseNumber(argv[i + 3], &a->str) &&
+               ParseNumber(argv[i + 4], &a->stt)) {
+      i += 4;
     } else if (flag != "--every-scan") {
       return Fail("unknown or incomplete option " + flag);
     }
   }
   if (a->particles < 1) return Fail("--particles must be >= 1");
+  if (a->srr < 0 || a->srt < 0 || a->str < 0 || a->stt < 0) return Fail("--motion must be >= 0");
   return 0;
 }
 
@@ -94,7 +102,7 @@ void Configure(const PeerArgs& a, const testbed::hal::CarmenLog& log, GMapping::
   sensors.insert({laser->getName(), laser});
   gsp->setSensorMap(sensors);
   gsp->setMatchingParameters(max_urange, max_range, 0.05, 1, 0.05, 0.05, 5, 0.075, 3.0, 0);
-  gsp->setMotionModelParameters(0.1, 0.2, 0.1, 0.2);
+  gsp->setMotionModelParameters(a.srr, a.srt, a.str, a.stt);
   gsp->setUpdateDistances(a.linear_update, a.angular_update, 0.5);
   gsp->setUpdatePeriod(-1.0);
   gsp->setgenerateMap(false);
