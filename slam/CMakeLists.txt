@@ -8,6 +8,7 @@ add_library(testbed_slam
   prepared_scan.cpp
   proposal.cpp
   loop_correction.cpp
+  loop_pose_graph.cpp
   loop_observation.cpp
   rbpf.cpp
   rbpf_loop.cpp
@@ -41,6 +42,7 @@ testbed_add_test(slam_tests
           rbpf_test.cpp
           rbpf_loop_test.cpp
           loop_correction_test.cpp
+          loop_pose_graph_test.cpp
           resampling_test.cpp
           scan_consistency_test.cpp
           scan_matcher_test.cpp

@@ -1,6 +1,5 @@
-// Correcting a particle's path with a loop no particle explains (docs/LOOP_CLOSURE.md, eq. (L5)-
-// (L7)): whether the loop is plausible under the motion model over the path it closes, and the
-// path with the loop's error spread over that stretch.
+// Whether a loop no particle explains is plausible under the motion model over the path it closes
+// (docs/LOOP_CLOSURE.md, eq. (L5)-(L6)); the correction itself is slam/loop_pose_graph.hpp.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,13 +17,5 @@ namespace testbed::slam {
 /// J1, J2 the Jacobians of composing the step. Zero when from is the last pose.
 Eigen::Matrix3d PathRelativeCovariance(const std::vector<StampedPose>& path, std::size_t from,
                                        const MotionModel& motion);
-
-/// Eq. (L7): the path with its last pose moved to `target` and the poses after path[from] moved
-/// progressively: the world transform C taking the last pose to `target`, written as a rotation
-/// about path[from]'s position and a translation, is applied to pose j in the fraction
-/// f_j = (s_j - s_from) / (s_last - s_from) of its angle and translation, s the path length. Poses
-/// up to `from` are unchanged; the last is exactly `target`.
-std::vector<StampedPose> DistributeLoopCorrection(const std::vector<StampedPose>& path,
-                                                  std::size_t from, const Pose2& target);
 
 }  // namespace testbed::slam

@@ -44,30 +44,5 @@ TEST(PathRelativeCovariance, HeadingNoiseGrowsTheLateralErrorWithTheLeverArm) {
   EXPECT_GT(four, 2.0 * two);
 }
 
-TEST(DistributeLoopCorrection, ASidewaysErrorIsSpreadByPathLength) {
-  // The last of 11 poses along x (10 m) belongs 1 m to the left: pose j moves j / 10 m.
-  const std::vector<StampedPose> path = Straight(11, 1.0);
-  const std::vector<StampedPose> out = DistributeLoopCorrection(path, 0, {10.0, 1.0, 0.0});
-  ASSERT_EQ(out.size(), path.size());
-  for (int j = 0; j <= 10; ++j) {
-    EXPECT_NEAR(out[j].pose.x, j, 1e-12);
-    EXPECT_NEAR(out[j].pose.y, 0.1 * j, 1e-12);
-    EXPECT_NEAR(out[j].pose.theta, 0.0, 1e-12);
-    EXPECT_EQ(out[j].stamp_ns, j);
-  }
-}
-
-TEST(DistributeLoopCorrection, PosesBeforeTheLoopStayAndTheLastIsTheTarget) {
-  const std::vector<StampedPose> path = Straight(11, 1.0);
-  const Pose2 target{9.5, 0.8, 0.2};
-  const std::vector<StampedPose> out = DistributeLoopCorrection(path, 4, target);
-  for (int j = 0; j <= 4; ++j) EXPECT_EQ(out[j].pose.x, path[j].pose.x);
-  EXPECT_EQ(out[10].pose.x, target.x);
-  EXPECT_EQ(out[10].pose.y, target.y);
-  EXPECT_EQ(out[10].pose.theta, target.theta);
-  // Halfway along the corrected stretch, half the turn.
-  EXPECT_NEAR(out[7].pose.theta, 0.1, 1e-12);
-}
-
 }  // namespace
 }  // namespace testbed::slam

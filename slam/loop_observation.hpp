@@ -31,7 +31,7 @@ struct LoopOutcome {
     /// No particle explains it, the motion model could: held until a second loop confirms the
     /// same correction (a false loop rarely repeats consistently).
     kPending,
-    /// Confirmed: the best particle's path corrected (eq. (L7)), its map rebuilt from the kept
+    /// Confirmed: the best particle's path corrected (eq. (L8)), its map rebuilt from the kept
     /// scans, and every particle restarted from it.
     kCorrected,
   };

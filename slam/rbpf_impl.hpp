@@ -42,7 +42,7 @@ struct RbpfSlam::Impl {
   void NormaliseAndResample();
   void Normalise();                           // eq. (18)-(19), the best particle
   bool ResampleIfNeeded(std::uint64_t slot);  // Algorithm 1 when N_eff is low; slot: its stream
-  // slam/rbpf_loop.cpp: eq. (L1)-(L7).
+  // slam/rbpf_loop.cpp: eq. (L1)-(L8).
   LoopOutcome ApplyLoop(const LoopObservation& z);
   double WeighByLoop(const std::vector<double>& d2, LoopOutcome* out);  // the best's d2 after
   void CorrectByLoop(const LoopObservation& z, LoopOutcome* out);

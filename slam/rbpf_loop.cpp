@@ -1,12 +1,13 @@
 // RbpfSlam::AddLoopObservation: a verified loop weighs the particles by how well their own paths
 // explain it, or, when none does but the motion model could, corrects the best path once a second
-// loop confirms it (docs/LOOP_CLOSURE.md, eq. (L1)-(L7)).
+// loop confirms it (docs/LOOP_CLOSURE.md, eq. (L1)-(L8)).
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 
 #include "slam/loop_correction.hpp"
+#include "slam/loop_pose_graph.hpp"
 #include "slam/rbpf_impl.hpp"
 
 namespace testbed::slam {
@@ -122,7 +123,8 @@ void RbpfSlam::Impl::CorrectByLoop(const LoopObservation& z, LoopOutcome* out) {
     if (!weighed) out->status = LoopOutcome::Status::kPending;
     return;
   }
-  RestartFromPath(DistributeLoopCorrection(path, static_cast<std::size_t>(from), target));
+  // Eq. (L8): the closed stretch as a pose graph with the loop as one more edge.
+  RestartFromPath(OptimiseLoopPath(path, static_cast<std::size_t>(from), z.relative, s, motion));
   pending_loop.processed = -1;
   out->n_eff_after = n_eff;
   out->resampled = true;
@@ -130,7 +132,7 @@ void RbpfSlam::Impl::CorrectByLoop(const LoopObservation& z, LoopOutcome* out) {
 }
 
 void RbpfSlam::Impl::RestartFromPath(const std::vector<StampedPose>& path) {
-  // Eq. (L7)'s path with the map rebuilt from the kept scans (eq. (21)-(26) at the new poses); the
+  // Eq. (L8)'s path with the map rebuilt from the kept scans (eq. (21)-(26) at the new poses); the
   // path holds one pose per processed scan, as kept_scans does.
   assert(path.size() == kept_scans.size());
   Particle p(options.resolution);

@@ -117,8 +117,10 @@ TEST(AddLoopObservation, TwoAgreeingLoopsNoParticleExplainsCorrectThePath) {
   const std::vector<StampedPose> corrected = slam.BestTrajectory();
   ASSERT_EQ(corrected.size(), later.size());
   EXPECT_EQ(corrected.front().pose.x, later.front().pose.x);  // the loop's start stays
-  EXPECT_NEAR(corrected.back().pose.x, target_now.x, 1e-9);
-  EXPECT_NEAR(corrected.back().pose.y, target_now.y, 1e-9);
+  // Eq. (L8) weighs the loop (1 cm sigma) against the stretch's 30 steps, whose motion-model
+  // covariance is far wider: the last pose lands within one loop sigma of the target.
+  EXPECT_NEAR(corrected.back().pose.x, target_now.x, 0.01);
+  EXPECT_NEAR(corrected.back().pose.y, target_now.y, 0.01);
   EXPECT_NEAR(slam.Estimate().x, corrected.back().pose.x, 1e-9);  // every particle restarted there
   // And the filter goes on from the corrected pose (one more loop now agrees).
   const LoopOutcome third = slam.AddLoopObservation(z);

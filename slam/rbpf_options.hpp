@@ -123,7 +123,7 @@ struct RbpfOptions {
   /// distance (the chi-square 99.9 % quantile for 3 degrees of freedom), and no particle's weight
   /// falls by more than exp(-this / 2) for it (a false loop must not erase every hypothesis).
   double loop_gate_chi2 = 16.27;
-  /// Eq. (L6)-(L7): when the best particle, after the weights, is still this far from a loop
+  /// Eq. (L6)-(L8): when the best particle, after the weights, is still this far from a loop
   /// (squared Mahalanobis distance; chi-square 95 % for 3 degrees of freedom), its path is
   /// corrected, once a second loop confirms (a particle set that shares one path cannot be
   /// re-weighted into the right place).
