@@ -141,6 +141,23 @@ TEST(Cli, CorruptReplayEvalEndToEnd) {
   std::filesystem::remove_all(dir);
 }
 
+// `--scans-log` writes the scans the filter processed as a CARMEN log a peer can map: replayed
+// with the same options and seed, it gives the same trajectory, byte for byte (the 300-scan intel
+// slice, every scan).
+TEST(Cli, AScansLogReplaysToTheSameTrajectory) {
+  const std::string dir = FreshDir("cli_test_scans_log");
+  const std::string flags = " --every-scan --particles 3 --threads 1";
+  const Result first =
+      RunTestbed("replay --log " + kSlice + "/log --scans-log --out " + dir + "/a" + flags);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const Result again =
+      RunTestbed("replay --log " + dir + "/a/scans.clf --out " + dir + "/b" + flags);
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  const std::string a = ReadAll(dir + "/a/trajectory.txt");
+  EXPECT_EQ(Poses(a), 300);
+  EXPECT_EQ(a, ReadAll(dir + "/b/trajectory.txt"));
+}
+
 TEST(CliErrors, ReplayMissingLogNamesTheFile) {
   const Result r =
       RunTestbed("replay --log /nonexistent/run.log --out " + ::testing::TempDir() + "/x");
