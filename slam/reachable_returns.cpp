@@ -1,10 +1,30 @@
 #include "slam/reachable_returns.hpp"
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "slam/scan_matcher.hpp"
 
 namespace testbed::slam {
+namespace {
+
+// Keeps the match and likelihood points for which `keep(point)` is true; the map beams stay.
+template <typename Keep>
+void KeepReturns(Keep&& keep, PreparedScan* scan) {
+  const auto filter = [&](std::vector<MatchPoint>* points) {
+    std::vector<MatchPoint> kept;
+    kept.reserve(points->size());
+    for (const MatchPoint& p : *points) {
+      if (keep(p)) kept.push_back(p);
+    }
+    *points = std::move(kept);
+  };
+  filter(&scan->match_points);
+  filter(&scan->likelihood_points);
+}
+
+}  // namespace
 
 void KeepReachableReturns(const TiledGrid& map, float threshold, const Pose2& reference,
                           double reach, PreparedScan* scan) {
