@@ -1,5 +1,6 @@
 // Cost of one depth -> scan conversion of a 640x480 frame (target: well under 1 ms), per mode and
-// beam count. The frame is a room-like synthetic scene: a wall at 3 m with a random per-pixel
+// beam count, and in band mode with the Xtion's surface window (hal::DepthToScanOptions). The
+// frame is a room-like synthetic scene: a wall at 3 m with a random per-pixel
 // jitter and 5 % of pixels without measurement, so the branches are not all predicted.
 #include <benchmark/benchmark.h>
 
@@ -33,6 +34,7 @@ void BM_DepthToScan(benchmark::State& state) {
   o.mode = state.range(0) == 0 ? ScanMode::kRow : ScanMode::kBand;
   o.beams = static_cast<int>(state.range(1));
   o.scan_height = 10;
+  o.surface_window = state.range(2) ? 0.010 : 0.0;
   CameraMount mount;
   mount.pitch = 0.1;
   const DepthToScan conv(o, mount, k);
@@ -44,13 +46,16 @@ void BM_DepthToScan(benchmark::State& state) {
     benchmark::DoNotOptimize(scan.ranges.data());
   }
   state.SetLabel(std::string(o.mode == ScanMode::kRow ? "row, 10 rows" : "band, every pixel") +
-                 ", " + std::to_string(o.beams == 0 ? k.width : o.beams) + " beams");
+                 ", " + std::to_string(o.beams == 0 ? k.width : o.beams) + " beams" +
+                 (o.surface_window > 0.0 ? ", surface window" : ""));
 }
 BENCHMARK(BM_DepthToScan)
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({1, 320})
-    ->Args({1, 59})
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 0})
+    ->Args({1, 320, 0})
+    ->Args({1, 59, 0})
+    ->Args({1, 160, 0})
+    ->Args({1, 160, 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -93,6 +93,8 @@ std::string ValidateDepthToScanOptions(const DepthToScanOptions& o) {
   if (o.scan_height < 1) return "scan_height must be >= 1";
   if (!(o.band_max_z > o.band_min_z)) return "band_max_z must be greater than band_min_z";
   if (o.band_row_step < 1) return "band_row_step must be >= 1";
+  if (!(o.surface_window >= 0.0) || !std::isfinite(o.surface_window))
+    return "surface_window must be a finite number >= 0 (1/m)";
   return "";
 }
 
@@ -212,26 +214,20 @@ void DepthToScan::RowKeys(const DepthFrame& frame, const PixelKey& key,
   }
 }
 
-void DepthToScan::BandKeys(const DepthFrame& frame, const PixelKey& key,
-                           std::vector<std::int32_t>* beam_key) const {
+template <typename Pixel, typename Changed>
+void DepthToScan::ForEachBandPixel(const DepthFrame& frame, const PixelKey& key,
+                                   std::vector<std::int32_t>* column_beam, Pixel&& pixel,
+                                   Changed&& changed) const {
   const PixelKey key_of = key;  // a local copy: no store in the loop can alias it
   const int w = intrinsics_.width;
   const float band_lo = static_cast<float>(options_.band_min_z) - camera_height_;
   const float band_hi = static_cast<float>(options_.band_max_z) - camera_height_;
   const float du0 = band_du_[0], du1 = band_du_[1], du2 = band_du_[2];
-  beam_key->push_back(kNothing);  // the extra beam: columns outside the scan
-  std::vector<std::int32_t> column_beam = band_first_beam_;
-  std::vector<std::int32_t> column_key(w, kNothing);
-  const auto flush = [&](int u) {
-    std::int32_t& k = (*beam_key)[column_beam[u]];
-    k = std::min(k, column_key[u]);
-    column_key[u] = kNothing;
-  };
-  std::int32_t* ck = column_key.data();
+  *column_beam = band_first_beam_;
   for (size_t i = 0; i < band_rows_.size(); ++i) {
     for (size_t c = band_row_changes_[i]; c < band_row_changes_[i + 1]; ++c) {
-      flush(band_changes_[c].u);
-      column_beam[band_changes_[c].u] = band_changes_[c].beam;
+      changed(band_changes_[c].u, band_changes_[c].beam);
+      (*column_beam)[band_changes_[c].u] = band_changes_[c].beam;
     }
     const BandRow& row = band_rows_[i];
     const float* depth = frame.depth_m.data() + static_cast<size_t>(row.v) * w;
@@ -240,12 +236,76 @@ void DepthToScan::BandKeys(const DepthFrame& frame, const PixelKey& key,
       const float z = depth[u], fu = static_cast<float>(u);
       const float rx = a0 + fu * du0, ry = a1 + fu * du1;  // ray per metre of depth, base frame
       const float dz = z * (a2 + fu * du2);                // height relative to the camera
-      const std::int32_t k =
-          key_of(z, z * z * (rx * rx + ry * ry), (dz >= band_lo) & (dz <= band_hi));
-      ck[u] = std::min(ck[u], k);
+      pixel(u, key_of(z, z * z * (rx * rx + ry * ry), (dz >= band_lo) & (dz <= band_hi)));
     }
   }
+}
+
+void DepthToScan::BandKeys(const DepthFrame& frame, const PixelKey& key_of,
+                           std::vector<std::int32_t>* beam_key) const {
+  const int w = intrinsics_.width;
+  beam_key->push_back(kNothing);  // the extra beam: columns outside the scan
+  std::vector<std::int32_t> column_beam;
+  std::vector<std::int32_t> column_key(w, kNothing);
+  std::int32_t* ck = column_key.data();
+  const auto flush = [&](int u) {
+    std::int32_t& k = (*beam_key)[column_beam[u]];
+    k = std::min(k, ck[u]);
+    ck[u] = kNothing;
+  };
+  ForEachBandPixel(
+      frame, key_of, &column_beam, [ck](int u, std::int32_t k) { ck[u] = std::min(ck[u], k); },
+      [&](int u, std::int32_t) { flush(u); });
   for (int u = 0; u < w; ++u) flush(u);
+}
+
+void DepthToScan::BandSurfaceMeans(const DepthFrame& frame, const PixelKey& key_of,
+                                   const std::vector<std::int32_t>& beam_key,
+                                   std::vector<float>* mean) const {
+  // Per beam, the largest key of the window (keys are the bits of squared ranges, so their order
+  // is the ranges'); -1 admits nothing. The extra last beam holds the columns outside the scan.
+  std::vector<std::int32_t> last_key(beam_key.size(), -1);
+  for (size_t b = 0; b < beam_key.size(); ++b) {
+    if (beam_key[b] >= kTooClose) continue;
+    const float r = std::sqrt(FromBits(beam_key[b]));
+    const float far = r + static_cast<float>(options_.surface_window) * r * r;
+    last_key[b] = std::min(Bits(far * far), kTooClose - 1);
+  }
+  // As BandKeys: each column sums its window's squared ranges while its beam stays, then flushes.
+  const int w = intrinsics_.width;
+  std::vector<double> sum(beam_key.size(), 0.0);
+  std::vector<std::int64_t> count(beam_key.size(), 0);
+  std::vector<std::int32_t> column_beam;
+  std::vector<std::int32_t> column_last(w);
+  for (int u = 0; u < w; ++u) column_last[u] = last_key[band_first_beam_[u]];
+  std::vector<float> column_sum(w, 0.0f);
+  std::vector<std::int32_t> column_count(w, 0);
+  std::int32_t *cl = column_last.data(), *cc = column_count.data();
+  float* cs = column_sum.data();
+  const auto flush = [&](int u) {
+    sum[column_beam[u]] += cs[u];
+    count[column_beam[u]] += cc[u];
+    cs[u] = 0.0f;
+    cc[u] = 0;
+  };
+  ForEachBandPixel(
+      frame, key_of, &column_beam,
+      [cl, cs, cc](int u, std::int32_t k) {
+        const int in = int{k <= cl[u]};
+        cs[u] += in ? FromBits(k) : 0.0f;
+        cc[u] += in;
+      },
+      [&](int u, std::int32_t beam) {
+        flush(u);
+        cl[u] = last_key[beam];
+      });
+  for (int u = 0; u < w; ++u) flush(u);
+  // sqrt of the mean squared range: above the mean range by var / (2 r), 0.04 mm for the Xtion's
+  // 17 mm at 3.5 m.
+  mean->assign(beam_key.size() - 1, std::numeric_limits<float>::quiet_NaN());
+  for (size_t b = 0; b + 1 < beam_key.size(); ++b) {
+    if (count[b] > 0) (*mean)[b] = static_cast<float>(std::sqrt(sum[b] / count[b]));
+  }
 }
 
 bool DepthToScan::Convert(const DepthFrame& frame, slam::LaserScan* scan,
@@ -267,10 +327,12 @@ bool DepthToScan::Convert(const DepthFrame& frame, slam::LaserScan* scan,
   std::vector<std::int32_t> beam_key(beams, kNothing);
   const PixelKey key_of{static_cast<float>(options_.range_min * options_.range_min),
                         static_cast<float>(options_.range_max * options_.range_max)};
+  std::vector<float> surface;  // kBand with a surface window: the beams' surface means
   if (options_.mode == ScanMode::kRow) {
     RowKeys(frame, key_of, &beam_key);
   } else {
     BandKeys(frame, key_of, &beam_key);
+    if (options_.surface_window > 0.0) BandSurfaceMeans(frame, key_of, beam_key, &surface);
   }
 
   scan->stamp_ns = frame.stamp_ns;
@@ -280,7 +342,10 @@ bool DepthToScan::Convert(const DepthFrame& frame, slam::LaserScan* scan,
   scan->range_max = geometry_.range_max;
   scan->sensor_pose = geometry_.sensor_pose;
   scan->ranges.resize(beams);
-  for (int i = 0; i < beams; ++i) scan->ranges[i] = RangeOfKey(beam_key[i]);
+  for (int i = 0; i < beams; ++i) {
+    const bool mean = !surface.empty() && beam_key[i] < kTooClose;
+    scan->ranges[i] = mean ? surface[i] : RangeOfKey(beam_key[i]);
+  }
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <random>
 
 namespace testbed::hal {
 namespace {
@@ -230,6 +231,76 @@ TEST(DepthToScan, InvalidPixelsFollowRep117AndAreNeverZero) {
     EXPECT_NEAR(scan.ranges[3], 2.0 * std::sqrt(1.25), 1e-6);
     EXPECT_EQ(scan.ranges[4], -inf);
     for (float r : scan.ranges) EXPECT_NE(r, 0.0f);
+  }
+}
+
+// DepthToScanOptions::surface_window on a 5 x 40 image (fx = 2; column u is beam 4 - u, and its
+// planar range is its depth times c = hypot(1, (u - 2) / 2): 1 for column 2, sqrt(1.25) for columns
+// 1 and 3). Column 2: a wall at 3 m whose rows read 3 -+ 1 or 3 cm; the nearest pixel is 2.97 m,
+// the window reaches 2.97 + 0.010 * 2.97^2 = 3.058 m, so the beam is their root mean square,
+// sqrt(9 + 0.0005) m. Column 1
+// (beam 3): a chair leg at 2 m (2.236 m of range) in four rows before the wall (3.354 m): the
+// window ends at 2.236 + 0.010 * 5 = 2.286 m, so the wall stays out and the beam is the leg.
+// Column 3 (beam 1): depths 2.00 and 2.04 m (2.281 m of range), both within the window:
+// sqrt((2^2 + 2.04^2) / 2) c.
+// Window 0 keeps the nearest pixel.
+TEST(DepthToScan, SurfaceWindowAveragesTheNearestSurface) {
+  const CameraIntrinsics k{5, 40, 2.0, 2.0, 2.0, 19.5};
+  const float wall[4] = {2.97f, 2.99f, 3.01f, 3.03f};
+  const auto depth = [&](int u, int v) {
+    if (u == 1 && v < 4) return 2.0f;
+    if (u == 3) return v % 2 ? 2.04f : 2.0f;
+    return wall[v % 4];
+  };
+  DepthToScanOptions o;
+  o.mode = ScanMode::kBand;
+  o.range_min = 0.5;
+  o.range_max = 4.0;
+  o.band_min_z = -100.0;  // every height: this test is about the range of a beam
+  o.band_max_z = 100.0;
+  slam::LaserScan scan;
+  std::string error;
+  o.surface_window = 0.010;
+  ASSERT_TRUE(DepthToScan(o, CameraMount{}, k).Convert(MakeFrame(k, depth), &scan, &error));
+  const double c = std::sqrt(1.25);
+  EXPECT_NEAR(scan.ranges[2], std::sqrt(9.0005), 1e-5);
+  EXPECT_NEAR(scan.ranges[3], 2.0 * c, 1e-5);
+  EXPECT_NEAR(scan.ranges[1], std::sqrt((4.0 + 2.04 * 2.04) / 2.0) * c, 1e-5);
+  o.surface_window = 0.0;
+  ASSERT_TRUE(DepthToScan(o, CameraMount{}, k).Convert(MakeFrame(k, depth), &scan, &error));
+  EXPECT_NEAR(scan.ranges[2], 2.97, 1e-6);
+  EXPECT_NEAR(scan.ranges[1], 2.0 * c, 1e-5);
+}
+
+// Why the window: a wall at 3.5 m seen by three columns of 400 rows (fx = 1000: the three planar
+// ranges are the depths to 2 micrometres), each pixel with the Xtion's axial noise, sigma = 1.4e-3
+// * 3.5^2 = 17 mm. The nearest of 400 normal draws lies about 2.97 sigma (51 mm) short, and below
+// 2 sigma short with probability 1 - 0.977^400, all but certainly. The surface mean is off by its
+// standard error, sigma / 20 = 0.9 mm, plus the window's cut of the far tail (the window ends 7
+// sigma past the nearest, 4 sigma past the wall: under 0.001 sigma; the
+// root mean square adds sigma^2 / (2 z), 0.04 mm): within 4 standard errors, 3.5 mm.
+TEST(DepthToScan, NearestPixelOfNoisyDepthIsShortAndTheSurfaceMeanIsNot) {
+  const CameraIntrinsics k{3, 400, 1000.0, 1000.0, 1.0, 199.5};
+  const double z = 3.5, sigma = 1.4e-3 * z * z;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, sigma);
+  std::vector<float> drawn(static_cast<size_t>(k.width) * k.height);
+  for (float& d : drawn) d = static_cast<float>(z + noise(rng));
+  const DepthFrame frame = MakeFrame(k, [&](int u, int v) { return drawn[v * k.width + u]; });
+  DepthToScanOptions o;
+  o.mode = ScanMode::kBand;
+  o.range_max = 5.0;
+  o.band_min_z = -1000.0;  // every row (the band's height test is not what this is about)
+  o.band_max_z = 1000.0;
+  slam::LaserScan nearest, mean;
+  std::string error;
+  ASSERT_TRUE(DepthToScan(o, CameraMount{}, k).Convert(frame, &nearest, &error)) << error;
+  o.surface_window = 0.010;
+  ASSERT_TRUE(DepthToScan(o, CameraMount{}, k).Convert(frame, &mean, &error)) << error;
+  ASSERT_EQ(mean.ranges.size(), 3u);
+  for (int b = 0; b < 3; ++b) {
+    EXPECT_LT(nearest.ranges[b], z - 2.0 * sigma) << "beam " << b;
+    EXPECT_NEAR(mean.ranges[b], z, 4.0 * sigma / 20.0) << "beam " << b;
   }
 }
 

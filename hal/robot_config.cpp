@@ -105,6 +105,7 @@ std::map<std::string, Setter> TypedSetters(RobotConfig* c, std::set<std::string>
   number("scan.band_min_z", &c->scan.band_min_z, false);
   number("scan.band_max_z", &c->scan.band_max_z, false);
   integer("scan.band_row_step", &c->scan.band_row_step);
+  number("scan.surface_window", &c->scan.surface_window, false);
   s["odometry.use_gyro"] = [c](const ConfigEntry& e, std::string* error) {
     return ReadBool(e, &c->odometry.use_gyro, error);
   };

@@ -16,7 +16,7 @@
 //   replay: {file: PATH, format: auto | recording | carmen, ground_truth: PATH,
 //            flaser_max_range: 80}
 //   scan:   {mode: band | row, beams, range_min, range_max, scan_height, band_min_z, band_max_z,
-//            band_row_step}            # hal::DepthToScanOptions
+//            band_row_step, surface_window}  # hal::DepthToScanOptions
 //   odometry: {use_gyro, gyro_source: auto | rate | angle, gyro_scale, gyro_bias, gyro_max_gap}
 //   slam:     {profile: depth-camera, particles: 30, ...}  # a named profile
 //             (slam/rbpf_profiles.hpp) and any slam::RbpfOptions key on top (hal/options_text.hpp)

@@ -91,7 +91,7 @@ TEST(RobotConfig, OverridesApplyOnTopOfTheFile) {
   EXPECT_EQ(error.rfind("--set scan.beamz: unknown key", 0), 0u) << error;
   // A known section's unknown key lists that section's keys, not the sections.
   EXPECT_NE(error.find("(keys of 'scan': band_max_z, band_min_z, band_row_step, beams, mode, "
-                       "range_max, range_min, scan_height)"),
+                       "range_max, range_min, scan_height, surface_window)"),
             std::string::npos)
       << error;
   EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"particles=5", "slam.particles=6"}));

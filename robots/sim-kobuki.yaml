@@ -19,6 +19,7 @@ scan:
   beams: 160
   range_min: 0.45
   range_max: 4.0
+  surface_window: 0.010  # 1/m: a beam is the mean of its nearest surface's pixels (hal/depth_to_scan.hpp)
 odometry:
   use_gyro: true
 slam:

@@ -21,6 +21,7 @@ scan:
   range_max: 4.0      # m (the simulated Xtion returns up to 3.5 m; beyond is no return)
   band_min_z: 0.05    # m
   band_max_z: 1.2     # m
+  surface_window: 0.010  # 1/m: a beam is the mean of its nearest surface's pixels (hal/depth_to_scan.hpp)
 odometry:
   use_gyro: true      # delta_theta from the gyro (slip-free heading), eq. (3) replaced
   gyro_source: auto   # the simulated gyro integrates its angle, as a Kobuki's does

@@ -25,6 +25,7 @@ scan:
   range_max: 4.0
   band_min_z: 0.05
   band_max_z: 1.2
+  surface_window: 0.010  # 1/m: a beam is the mean of its nearest surface's pixels (hal/depth_to_scan.hpp)
 odometry:
   use_gyro: true
   gyro_source: auto  # the Kobuki reports its integrated angle

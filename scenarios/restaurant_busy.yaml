@@ -40,12 +40,12 @@ faults:
     to_s: 33
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-12 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.134 m, final error <= 0.136 m,
-# map precision >= 0.714 and recall >= 0.831 (within 2 cells); the limits leave 50 % on the errors
+# 1-12 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.122 m, final error <= 0.329 m,
+# map precision >= 0.801 and recall >= 0.827 (within 2 cells); the limits leave 50 % on the errors
 # and 0.1 on the map fractions.
 expect:
-  ate_rmse_max_m: 0.21
-  final_error_max_m: 0.21
-  map_precision_min: 0.61
-  map_recall_min: 0.73
+  ate_rmse_max_m: 0.19
+  final_error_max_m: 0.50
+  map_precision_min: 0.70
+  map_recall_min: 0.72
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -17,12 +17,12 @@ route:
     - [0.0, -1.65]
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-12 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.100 m, final error <= 0.111 m,
-# map precision >= 0.816 and recall >= 0.875 (within 2 cells); the limits leave 50 % on the errors
+# 1-12 with robots/sim-restaurant.yaml (realistic errors) gave ATE <= 0.078 m, final error <= 0.070 m,
+# map precision >= 0.962 and recall >= 0.897 (within 2 cells); the limits leave 50 % on the errors
 # and 0.1 on the map fractions.
 expect:
-  ate_rmse_max_m: 0.15
-  final_error_max_m: 0.17
-  map_precision_min: 0.71
-  map_recall_min: 0.77
+  ate_rmse_max_m: 0.12
+  final_error_max_m: 0.11
+  map_precision_min: 0.86
+  map_recall_min: 0.79
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

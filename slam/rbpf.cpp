@@ -16,6 +16,7 @@
 #include "slam/proposal.hpp"
 #include "slam/random.hpp"
 #include "slam/rbpf_impl.hpp"
+#include "slam/reachable_returns.hpp"
 #include "slam/resampling.hpp"
 #include "slam/scan_matcher.hpp"
 #include "slam/thread_pool.hpp"
@@ -96,6 +97,7 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   n_eff = n;
   if (options.loop_closure) kept_scans.push_back(scan);
   update_odom = first_odom = odom.pose;
+  mapped_reach = FarthestReturn(scan, options.max_usable_range);
   initialised = true;
   processed = 1;
 }
@@ -174,12 +176,14 @@ bool RbpfSlam::Impl::ResampleIfNeeded(std::uint64_t slot) {
 
 void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   PreparedScan prepared = PrepareScan(scan, prepare);
-  if (options.match_within_reach) KeepReachable(scan, u, &prepared);
   report = UpdateReport{};
   const int n = static_cast<int>(particles.size());
   const double sweep = HeadingSweep(u);
   Pose2 correction;
-  const bool searched = SearchCorrection(prepared, u, &correction);
+  const bool searched = options.match_within_reach
+                            ? SearchAndKeepReachable(u, &prepared, &correction)
+                            : SearchCorrection(prepared, u, &correction);
+  mapped_reach = std::max(FarthestReturn(scan, options.max_usable_range), mapped_reach - u.trans);
   pool.ParallelFor(n, [&](int i) {
     UpdateParticle(i, prepared, u, sweep, searched ? &correction : nullptr, scan.stamp_ns);
   });

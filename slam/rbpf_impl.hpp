@@ -37,7 +37,9 @@ struct RbpfSlam::Impl {
   void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
                       const Pose2* correction, std::int64_t stamp);
   bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction);
-  void KeepReachable(const LaserScan& scan, const OdometryDelta& u, PreparedScan* prepared) const;
+  // RbpfOptions::match_within_reach: the search on the returns within reach, then the returns
+  // kept (reachable, or on the map at the search's pose); returns whether the search ran.
+  bool SearchAndKeepReachable(const OdometryDelta& u, PreparedScan* prepared, Pose2* correction);
   double HeadingSweep(const OdometryDelta& u) const;
   void NormaliseAndResample();
   void Normalise();                           // eq. (18)-(19), the best particle
@@ -77,7 +79,11 @@ struct RbpfSlam::Impl {
   UpdateReport report;          // of the last update; SearchCorrection fills its search figures
   double search_average = 0.0;  // moving average of the search's score per return
   bool initialised = false;
-  Pose2 update_odom;               // odometry of the last processed scan
+  Pose2 update_odom;  // odometry of the last processed scan
+  // Metres: how far ahead of the robot the scans so far can have mapped walls: the last processed
+  // scan's FarthestReturn, or the value before less the distance travelled since, if larger (a
+  // scan that sees little does not forget what the ones before it mapped).
+  double mapped_reach = 0.0;
   Pose2 first_odom;                // odometry of the first scan: the centre of the allowed extent
   std::uint64_t update_index = 0;  // derives the random streams of each update
   int processed = 0;

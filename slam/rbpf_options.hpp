@@ -70,14 +70,16 @@ struct RbpfOptions {
   double match_sweep_below_trans = 0.1;   ///< metres: below, sweep headings as if rot1 were +-pi
   double match_sweep_max = 0.6;           ///< radians: widest heading sweep before the climb
   double match_sweep_prior_weight = 0.0;  ///< weight of log p(x | x_(k-1), u) in the sweep only
-  /// Match and weigh with only the returns the previous update's scan could have mapped (within
-  /// min(max_usable_range, the scan's range_max) less the distance travelled since) or that land
-  /// on a wall the best particle's map already holds (slam/reachable_returns.hpp). A return beyond
+  /// Match and weigh with only the returns the scans before could have mapped (within the previous
+  /// scan's farthest return, or an earlier one's, less the distance travelled since) or that land
+  /// on a wall the best particle's map already holds at the pose the correlative search finds on
+  /// the first kind alone (slam/reachable_returns.hpp). A return beyond
   /// lands where the map has no wall yet, and a pose that pulls it back onto the known part of the
   /// wall scores higher, so every update pulls the path short: with the 4 m virtual scan along the
   /// simulated corridor, 3.6 % of the distance with perfect odometry and depth. On in the
-  /// depth-camera profile; off here (on the CARMEN lidar logs it changes little either way,
-  /// docs/METHOD.md). The map still gets every return.
+  /// depth-camera profile; off here (in its first form, with the scan's declared range as the
+  /// reach, it changed little either way on the CARMEN lidar logs, docs/METHOD.md). The map still
+  /// gets every return.
   bool match_within_reach = false;
   // --- wide-basin search before the climb (slam/correlative_search.hpp), once per update on the
   //     best particle's map; each particle then climbs from the better of its motion-model sample

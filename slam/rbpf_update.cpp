@@ -43,17 +43,23 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
   return true;
 }
 
-// RbpfOptions::match_within_reach: the previous update's scan mapped returns up to the sensor's
-// usable range; since then the robot moved u.trans (a cell more for rounding). The map is the best
-// particle's, at its odometry-predicted pose: one set for every particle, chosen before any of
-// them is scored.
-void RbpfSlam::Impl::KeepReachable(const LaserScan& scan, const OdometryDelta& u,
-                                   PreparedScan* prepared) const {
+// RbpfOptions::match_within_reach: the previous update's scan mapped walls up to its farthest
+// return (mapped_reach); since then the robot moved u.trans (a cell more for rounding). The search
+// runs on the returns within that reach, none of which lies past what the map holds, and the
+// farther returns are judged on the best particle's map at the pose it found: at the odometry's
+// pose, a heading error would move the far returns off the walls they see and drop exactly the
+// returns that would correct it. One set for every particle, chosen before any of them is scored.
+bool RbpfSlam::Impl::SearchAndKeepReachable(const OdometryDelta& u, PreparedScan* prepared,
+                                            Pose2* correction) {
+  const double reach = mapped_reach - u.trans - options.resolution;
+  PreparedScan near = *prepared;
+  KeepReturnsWithin(reach, &near);
+  const bool searched = SearchCorrection(near, u, correction);
   const Particle& ref = particles[static_cast<std::size_t>(best)];
-  const double range = scan.range_max > 0.0 ? std::min(options.max_usable_range, scan.range_max)
-                                            : options.max_usable_range;
-  KeepReachableReturns(ref.map, static_cast<float>(options.occupied_log_odds),
-                       ApplyMotion(ref.pose, u), range - u.trans - options.resolution, prepared);
+  const Pose2 reference = searched ? Compose(ref.pose, *correction) : ApplyMotion(ref.pose, u);
+  KeepReachableReturns(ref.map, static_cast<float>(options.occupied_log_odds), reference, reach,
+                       prepared);
+  return searched;
 }
 
 void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u,

@@ -1,5 +1,6 @@
 #include "slam/reachable_returns.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 #include <vector>
@@ -25,6 +26,26 @@ void KeepReturns(Keep&& keep, PreparedScan* scan) {
 }
 
 }  // namespace
+
+double FarthestReturn(const LaserScan& scan, double usable) {
+  const double limit = scan.range_max > 0.0 ? std::min(usable, scan.range_max) : usable;
+  double farthest = 0.0;
+  for (float r : scan.ranges) {
+    if (std::isfinite(r) && r >= scan.range_min && r <= limit)
+      farthest = std::max(farthest, double{r});
+  }
+  return farthest;
+}
+
+void KeepReturnsWithin(double reach, PreparedScan* scan) {
+  const BasePoint sensor = scan->sensor;
+  KeepReturns(
+      [&](const MatchPoint& p) {
+        const double dx = p.x - sensor.x, dy = p.y - sensor.y;
+        return dx * dx + dy * dy <= reach * reach;
+      },
+      scan);
+}
 
 void KeepReachableReturns(const TiledGrid& map, float threshold, const Pose2& reference,
                           double reach, PreparedScan* scan) {

@@ -82,5 +82,17 @@ TEST(KeepReachableReturns, JudgesAtTheReferencePose) {
   EXPECT_TRUE(scan.match_points.empty());
 }
 
+// The farthest finite return within the usable range and range_max: a no-return (NaN), a
+// beyond-range (+inf) and a return under range_min do not count; none left gives 0.
+TEST(FarthestReturn, IsTheFarthestFiniteReturnWithinBothLimits) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_DOUBLE_EQ(FarthestReturn(Fan({1.0f, 3.5f, kInf, nan, 2.0f}), 30.0), 3.5);
+  EXPECT_DOUBLE_EQ(FarthestReturn(Fan({1.0f, 3.5f, 2.0f}), 3.0), 2.0);
+  LaserScan declared = Fan({1.0f, 9.0f, 2.0f});
+  declared.range_max = 4.0;  // 9 m lies beyond what the sensor declares
+  EXPECT_DOUBLE_EQ(FarthestReturn(declared, 30.0), 2.0);
+  EXPECT_DOUBLE_EQ(FarthestReturn(Fan({0.05f, kInf, nan}), 30.0), 0.0);
+}
+
 }  // namespace
 }  // namespace testbed::slam
