@@ -32,7 +32,7 @@ slam:
   # reaches (slam/reachable_returns.hpp), loop closure from the color images (docs/LOOP_CLOSURE.md;
   # `--set slam.loop_closure=false` to compare). One place for the four Xtion + Kobuki robot
   # files; keys given here go on top of it. On the simulated restaurant with the realistic sensor
-  # errors it scores ATE 0.057-0.086 m against 0.16-0.27 m for odometry alone (`testbed run`,
+  # errors it scores ATE 0.044-0.078 m against 0.16-0.27 m for odometry alone (`testbed run`,
   # seeds 1-5).
   # Re-measure the motion noise on a recording of your own base.
   profile: depth-camera

@@ -24,8 +24,8 @@ RbpfOptions DepthCamera() {
   // and does not sweep headings.
   o.match_prior_weight = 1.0;
   o.match_sweep_max = 0.0;  // rad
-  // A 4 m scan reaches little beyond what the last update mapped: match only what it could have
-  // mapped, or what the map holds (slam/reachable_returns.hpp; issue 15's closing note).
+  // A 4 m scan reaches little beyond what the updates before mapped: match only what they could
+  // have mapped, or what the map holds (slam/reachable_returns.hpp; issue 15's closing note).
   o.match_within_reach = true;
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
   o.loop_closure = true;

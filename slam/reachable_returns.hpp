@@ -4,7 +4,7 @@
 // A return that lands where the map holds no wall yet pulls the pose: a pose that moves it back
 // onto the mapped part of the wall scores higher. A short scan has many such returns after every
 // step (a 4 m scan 0.25 m further on), and the pull adds up: along a corridor the path comes out
-// short. Scoring only the returns the previous update's scan could have mapped, plus those that
+// short. Scoring only the returns the scans before could have mapped, plus those that
 // land on walls the map already holds (a place seen before), removes the pull and keeps what a
 // revisit sees.
 #pragma once
