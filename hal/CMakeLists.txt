@@ -15,6 +15,7 @@ target_sources(testbed_hal PRIVATE
   mapping_loop.cpp
   run_mapping.cpp
   recording.cpp
+  recording_writer.cpp
   recording_codec.cpp
   pose_interpolation.cpp
   replay_devices.cpp

@@ -9,6 +9,9 @@
 
 namespace testbed::hal::codec {
 
+// A depth record's encoding byte (docs/RECORDING.md): 16-bit millimetres raw, or delta coded.
+constexpr std::uint8_t kDepthRaw = 0, kDepthDelta = 1;
+
 // Little-endian serialisation (docs/RECORDING.md): integers LSB first, doubles as IEEE 754
 // binary64.
 inline void PutU(std::string* out, std::uint64_t v, int bytes) {
