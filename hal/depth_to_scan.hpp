@@ -66,16 +66,17 @@ struct DepthToScanOptions {
   double band_min_z = 0.05;  ///< m, kBand: lowest point height kept (above the floor)
   double band_max_z = 1.2;   ///< m, kBand: highest point height kept
   int band_row_step = 1;     ///< kBand: use every n-th image row (1 = every row)
-  /// 1/m, kBand: a beam's range is the mean of its pixels' planar ranges that lie within
-  /// surface_window * r^2 beyond its nearest pixel's range r: the samples of the nearest surface.
-  /// A structured-light camera's depth noise grows as z^2, and the nearest of the hundred-odd noisy
-  /// pixels a beam collects lies about 2.5 sigma short, so a nearest-pixel scan is shrunk more the
-  /// farther it sees, and a scan matcher then finds the robot moved less than it did. For the
-  /// Xtion (sigma_z = 1.4e-3 z^2, Khoshelham & Elberink 2012, and 1/8-pixel disparity steps of
-  /// z^2 / 342 m), 0.010: the narrowest window whose estimate is as good as the whole surface's
-  /// mean (docs/METHOD.md: bias under 0.2 mm and spread within 5 % of a wider window's at 1.5-3.5
-  /// m; 0.007 leaves 2.4 mm of spread at 3.5 m against 1.4 mm). A narrower window mixes less of a
-  /// surface just behind the nearest. 0 = the nearest pixel (depthimage_to_laserscan's rule).
+  /// 1/m, kBand: a beam's range is the root mean square of its pixels' planar ranges that lie
+  /// within surface_window * r^2 beyond its nearest pixel's range r: the samples of the nearest
+  /// surface. A structured-light camera's depth noise grows as z^2, and the nearest of the
+  /// hundred-odd noisy pixels a beam collects lies about 2.5 sigma short, so a nearest-pixel scan
+  /// is shrunk more the farther it sees, and a scan matcher then finds the robot moved less than it
+  /// did. For the Xtion (sigma_z = 1.4e-3 z^2, Khoshelham & Elberink 2012, and 1/8-pixel disparity
+  /// steps of z^2 / 342 m), 0.010: the narrowest window whose estimate is as good as the whole
+  /// surface's mean (docs/METHOD.md: bias under 0.2 mm and spread within 5 % of a wider window's
+  /// at 1.5-3.5 m; 0.007 leaves 2.4 mm of spread at 3.5 m against 1.4 mm). A narrower window mixes
+  /// less of a surface just behind the nearest. 0 = the nearest pixel (depthimage_to_laserscan's
+  /// rule).
   double surface_window = 0.0;
 };
 

@@ -97,7 +97,7 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   n_eff = n;
   if (options.loop_closure) kept_scans.push_back(scan);
   update_odom = first_odom = odom.pose;
-  mapped_reach = FarthestReturn(scan, options.max_usable_range);
+  if (options.match_within_reach) mapped_reach = FarthestReturn(scan, options.max_usable_range);
   initialised = true;
   processed = 1;
 }
@@ -183,7 +183,9 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   const bool searched = options.match_within_reach
                             ? SearchAndKeepReachable(u, &prepared, &correction)
                             : SearchCorrection(prepared, u, &correction);
-  mapped_reach = std::max(FarthestReturn(scan, options.max_usable_range), mapped_reach - u.trans);
+  if (options.match_within_reach) {
+    mapped_reach = std::max(FarthestReturn(scan, options.max_usable_range), mapped_reach - u.trans);
+  }
   pool.ParallelFor(n, [&](int i) {
     UpdateParticle(i, prepared, u, sweep, searched ? &correction : nullptr, scan.stamp_ns);
   });

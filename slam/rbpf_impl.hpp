@@ -82,7 +82,8 @@ struct RbpfSlam::Impl {
   Pose2 update_odom;  // odometry of the last processed scan
   // Metres: how far ahead of the robot the scans so far can have mapped walls: the last processed
   // scan's FarthestReturn, or the value before less the distance travelled since, if larger (a
-  // scan that sees little does not forget what the ones before it mapped).
+  // scan that sees little does not forget what the ones before it mapped). Only with
+  // RbpfOptions::match_within_reach.
   double mapped_reach = 0.0;
   Pose2 first_odom;                // odometry of the first scan: the centre of the allowed extent
   std::uint64_t update_index = 0;  // derives the random streams of each update

@@ -25,6 +25,16 @@ void KeepReturns(Keep&& keep, PreparedScan* scan) {
   filter(&scan->likelihood_points);
 }
 
+// Whether a return lies within `reach` metres of the scan's sensor (base frame).
+struct WithinReach {
+  BasePoint sensor;
+  double reach;
+  bool operator()(const MatchPoint& p) const {
+    const double dx = p.x - sensor.x, dy = p.y - sensor.y;
+    return dx * dx + dy * dy <= reach * reach;
+  }
+};
+
 }  // namespace
 
 double FarthestReturn(const LaserScan& scan, double usable) {
@@ -38,23 +48,16 @@ double FarthestReturn(const LaserScan& scan, double usable) {
 }
 
 void KeepReturnsWithin(double reach, PreparedScan* scan) {
-  const BasePoint sensor = scan->sensor;
-  KeepReturns(
-      [&](const MatchPoint& p) {
-        const double dx = p.x - sensor.x, dy = p.y - sensor.y;
-        return dx * dx + dy * dy <= reach * reach;
-      },
-      scan);
+  KeepReturns(WithinReach{scan->sensor, reach}, scan);
 }
 
 void KeepReachableReturns(const TiledGrid& map, float threshold, const Pose2& reference,
                           double reach, PreparedScan* scan) {
   const double c = std::cos(reference.theta), s = std::sin(reference.theta);
-  const BasePoint sensor = scan->sensor;
+  const WithinReach within{scan->sensor, reach};
   KeepReturns(
       [&](const MatchPoint& p) {
-        const double dx = p.x - sensor.x, dy = p.y - sensor.y;
-        if (dx * dx + dy * dy <= reach * reach) return true;
+        if (within(p)) return true;
         const double x = reference.x + c * p.x - s * p.y, y = reference.y + s * p.x + c * p.y;
         return NearestObstacleDistance2(map, x, y, threshold) <= 1.0f;  // cells^2
       },

@@ -16,10 +16,6 @@
 
 namespace testbed::slam {
 
-/// Keeps the match and likelihood points of `scan` that lie within `reach` metres of its sensor,
-/// or that land, with the base at `reference` (map frame), within one cell of the mean hit
-/// position of an obstacle cell of `map` (IsObstacle with `threshold`, log-odds). The map beams
-/// stay. The same set is then scored at every candidate pose of every particle.
 /// Metres: the farthest finite return of `scan` no farther than `usable` (and its range_max), or 0
 /// when it has none: how far from its sensor that scan mapped walls. A depth camera's virtual scan
 /// may declare 4 m and return only to 3.5 m, so the declared range would overstate the reach.
@@ -28,6 +24,10 @@ double FarthestReturn(const LaserScan& scan, double usable);
 /// Keeps the match and likelihood points of `scan` within `reach` metres of its sensor.
 void KeepReturnsWithin(double reach, PreparedScan* scan);
 
+/// Keeps the match and likelihood points of `scan` that lie within `reach` metres of its sensor,
+/// or that land, with the base at `reference` (map frame), within one cell of the mean hit
+/// position of an obstacle cell of `map` (IsObstacle with `threshold`, log-odds). The map beams
+/// stay. The same set is then scored at every candidate pose of every particle.
 void KeepReachableReturns(const TiledGrid& map, float threshold, const Pose2& reference,
                           double reach, PreparedScan* scan);
 
