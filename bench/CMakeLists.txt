@@ -1,6 +1,6 @@
 # Google Benchmark programs: speed and memory targets live here, not in timed tests.
 
-# hal-core: depth image -> virtual scan.
+# depth image -> virtual scan.
 add_executable(depth_to_scan_bench depth_to_scan_bench.cpp)
 target_link_libraries(depth_to_scan_bench PRIVATE testbed::hal benchmark::benchmark testbed::flags)
 
@@ -8,14 +8,14 @@ target_link_libraries(depth_to_scan_bench PRIVATE testbed::hal benchmark::benchm
 add_executable(rbpf_bench rbpf_bench.cpp)
 target_link_libraries(rbpf_bench PRIVATE testbed::slam testbed_slam_synthetic benchmark::benchmark testbed::flags)
 
-# sim-render: off-screen depth/color rendering of the restaurant scene, bands of rows, depth noise.
+# off-screen depth/color rendering of the restaurant scene, bands of rows, depth noise.
 if(TESTBED_BUILD_SIM)
   add_executable(render_bench render_bench.cpp)
   target_link_libraries(render_bench PRIVATE testbed::sim benchmark::benchmark testbed::flags)
   target_compile_definitions(render_bench PRIVATE TESTBED_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
-# sim-core: physics steps per second of the scenes, and a scenario second without rendering.
+# physics steps per second of the scenes, and a scenario second without rendering.
 if(TESTBED_BUILD_SIM)
   add_executable(sim_physics_bench sim_physics_bench.cpp)
   target_link_libraries(sim_physics_bench PRIVATE testbed::sim benchmark::benchmark testbed::flags)

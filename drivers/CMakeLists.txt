@@ -3,7 +3,7 @@
 # Device timestamps mapped to the robot clock, shared by the drivers (internal).
 add_library(testbed_driver_common STATIC common/device_clock.cpp)
 target_include_directories(testbed_driver_common PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(testbed_driver_common PUBLIC testbed::hal PRIVATE testbed::flags)
+target_link_libraries(testbed_driver_common PUBLIC testbed::hal_device PRIVATE testbed::flags)
 
 # testbed::kobuki — the Kobuki serial protocol, the serial-port driver (hal::Base + hal::Gyro) and the
 # protocol emulator on a pseudo-terminal (fed through an interface, so no simulation dependency).
@@ -18,7 +18,7 @@ add_library(testbed_kobuki
 )
 add_library(testbed::kobuki ALIAS testbed_kobuki)
 target_include_directories(testbed_kobuki PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(testbed_kobuki PUBLIC testbed::hal testbed_driver_common Threads::Threads
+target_link_libraries(testbed_kobuki PUBLIC testbed::hal_device testbed_driver_common Threads::Threads
                       PRIVATE testbed::flags)
 
 testbed_add_test(kobuki_tests
@@ -36,7 +36,7 @@ if(TESTBED_HAVE_OPENNI2)
   add_library(testbed::openni2 ALIAS testbed_openni2)
   target_include_directories(testbed_openni2 PUBLIC ${PROJECT_SOURCE_DIR})
   target_include_directories(testbed_openni2 SYSTEM PRIVATE ${OPENNI2_INCLUDE_DIR})
-  target_link_libraries(testbed_openni2 PUBLIC testbed::hal testbed_driver_common
+  target_link_libraries(testbed_openni2 PUBLIC testbed::hal_device testbed_driver_common
                         PRIVATE ${OPENNI2_LIBRARY} testbed::flags)
 
   testbed_add_test(openni2_tests

@@ -297,22 +297,6 @@ bool ApplyEntries(const std::vector<ConfigEntry>& entries, RobotConfig* config,
 
 }  // namespace
 
-const char* BackendName(Backend backend) {
-  switch (backend) {
-    case Backend::kNone:
-      return "none";
-    case Backend::kSim:
-      return "sim";
-    case Backend::kOpenNi2:
-      return "openni2";
-    case Backend::kKobuki:
-      return "kobuki";
-    case Backend::kReplay:
-      return "replay";
-  }
-  return "?";
-}
-
 bool ParseRobotConfig(const std::string& text, const std::string& path,
                       const std::vector<std::string>& overrides, RobotConfig* config,
                       std::string* error) {

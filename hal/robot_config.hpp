@@ -36,6 +36,7 @@
 #include "hal/carmen_stream.hpp"
 #include "hal/config_entry.hpp"
 #include "hal/depth_to_scan.hpp"
+#include "hal/device_config.hpp"
 #include "hal/odometry.hpp"
 #include "hal/robot_geometry.hpp"
 #include "slam/rbpf_options.hpp"
@@ -43,16 +44,6 @@
 namespace testbed::hal {
 
 struct SimSection;  // hal/sim_section.hpp
-
-enum class Backend { kNone, kSim, kOpenNi2, kKobuki, kReplay };
-const char* BackendName(Backend backend);
-
-/// A device's backend and the keys only that backend understands.
-struct DeviceConfig {
-  Backend backend = Backend::kNone;
-  ConfigEntry backend_entry;         ///< where the backend was named
-  std::vector<ConfigEntry> entries;  ///< the section's other keys, in file order
-};
 
 enum class ReplayFormat { kAuto, kRecording, kCarmen };
 

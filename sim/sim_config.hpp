@@ -1,5 +1,5 @@
 // Reading SimRobotOptions from YAML: the simulation section of a robot file (robots/*.yaml), so the
-// robot-file factory (hal-core) delegates it here and unknown keys are caught where they are known.
+// robot-file factory (tools/testbed) delegates it here and unknown keys are caught where they are known.
 #pragma once
 
 #include <yaml-cpp/yaml.h>

@@ -1,4 +1,4 @@
-# Simulation world: physics, robot, encoders, gyro, scenarios, HAL devices. (sim-core)
+# Simulation world: physics, robot, encoders, gyro, scenarios, HAL devices.
 target_sources(testbed_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/yaml_fields.cpp
   ${CMAKE_CURRENT_LIST_DIR}/robot_profile.cpp

@@ -50,12 +50,12 @@ testbed_add_test(slam_tests
           tiled_grid_test.cpp
   LIBS testbed::slam testbed_slam_synthetic)
 
-# slam-tools: trajectory evaluation (association, SE(2) alignment, ATE, relative errors).
+# trajectory evaluation (association, SE(2) alignment, ATE, relative errors).
 target_sources(testbed_slam PRIVATE trajectory_eval.cpp)
 testbed_add_test(trajectory_eval_tests
   SOURCES trajectory_eval_test.cpp
   LIBS testbed::slam)
-# slam-tools: map accuracy against a ground-truth grid (precision, recall, free agreement).
+# map accuracy against a ground-truth grid (precision, recall, free agreement).
 target_sources(testbed_slam PRIVATE map_accuracy.cpp)
 testbed_add_test(map_accuracy_tests SOURCES map_accuracy_test.cpp LIBS testbed::slam)
 

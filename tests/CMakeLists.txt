@@ -1,6 +1,6 @@
 # Integration tests that cross layers (unit tests live beside the code they test).
 
-# slam-tools: the RBPF on a committed CARMEN slice (tests/data), and the CLI's error paths.
+# the RBPF on a committed CARMEN slice (tests/data), and the CLI's error paths.
 testbed_add_test(replay_tests
   SOURCES replay_test.cpp
   LIBS testbed::hal testbed::slam)
@@ -11,14 +11,14 @@ add_dependencies(cli_tests testbed)
 target_compile_definitions(cli_tests PRIVATE TESTBED_CLI="$<TARGET_FILE:testbed>"
                                              TESTBED_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 
-# hal-core: the HAL over the simulation (gyro fusion on a slipping run, record/replay of a simulated run).
+# the HAL over the simulation (gyro fusion on a slipping run, record/replay of a simulated run).
 if(TESTBED_BUILD_SIM)
   testbed_add_test(hal_sim_tests
     SOURCES hal_sim_test.cpp
     LIBS testbed::hal testbed::sim)
   target_compile_definitions(hal_sim_tests PRIVATE TESTBED_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 endif()
-# hal-core: `testbed map` / `testbed record` end to end (CARMEN replay, robot-file errors, record -> map).
+# `testbed map` / `testbed record` end to end (CARMEN replay, robot-file errors, record -> map).
 testbed_add_test(map_cli_tests
   SOURCES map_cli_test.cpp)
 add_dependencies(map_cli_tests testbed)

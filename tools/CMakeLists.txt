@@ -35,10 +35,10 @@ endif()
 
 if(TESTBED_BUILD_SIM)
   target_sources(testbed PRIVATE testbed/cmd_render.cpp testbed/cmd_simulate.cpp testbed/cmd_run.cpp)
-  target_sources(testbed PRIVATE testbed/sim_kobuki_loop.cpp)  # hal-core: robots/sim-kobuki.yaml
+  target_sources(testbed PRIVATE testbed/sim_kobuki_loop.cpp)  # robots/sim-kobuki.yaml
   target_compile_definitions(testbed PRIVATE TESTBED_HAVE_SIM)
   target_link_libraries(testbed PRIVATE testbed::sim)
-  # slam-tools: report.png (OpenCV, which only the simulation requires).
+  # report.png (OpenCV, which only the simulation requires).
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
   target_sources(testbed PRIVATE testbed/report_image.cpp)
   target_link_libraries(testbed PRIVATE ${OpenCV_LIBS})
@@ -66,7 +66,7 @@ if(TESTBED_BUILD_SIM)
     LIBS testbed_sweep)
 endif()
 
-# slam-tools: the benchmark-case builder behind `testbed corrupt`.
+# the benchmark-case builder behind `testbed corrupt`.
 testbed_add_test(corrupt_log_tests
   SOURCES testbed/corrupt_log_test.cpp testbed/corrupt_log.cpp
   LIBS testbed::slam)

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "drivers/kobuki/kobuki_base.hpp"
-#include "hal/robot_config.hpp"
+#include "hal/device_config.hpp"
 
 namespace testbed::drivers {
 

@@ -5,7 +5,7 @@
 #include <string>
 
 #include "drivers/openni2/openni2_camera.hpp"
-#include "hal/robot_config.hpp"
+#include "hal/device_config.hpp"
 
 namespace testbed::drivers {
 

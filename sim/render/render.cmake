@@ -1,4 +1,4 @@
-# Off-screen rendering: OSMesa context, depth/color, Xtion noise, ground-truth grid. (sim-render)
+# Off-screen rendering: OSMesa context, depth/color, Xtion noise, ground-truth grid.
 target_sources(testbed_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/offscreen_renderer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/frustum_cull.cpp

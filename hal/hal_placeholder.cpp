@@ -1,1 +1,0 @@
-#include "hal/devices.hpp"
