@@ -26,7 +26,7 @@ constexpr std::size_t kWarmup = 50;
 std::unique_ptr<RbpfSlam> WarmFilter(int particles, int threads) {
   RbpfOptions o;
   o.particles = particles;
-  o.update_every_scan = true;
+  o.update.every_scan = true;
   auto slam = std::make_unique<RbpfSlam>(o, 42, threads);
   for (std::size_t k = 0; k < kWarmup; ++k) slam->AddScan(Run().scans[k], Run().odometry[k]);
   return slam;

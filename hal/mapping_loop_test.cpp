@@ -58,7 +58,7 @@ class ScriptedSource : public ScanSource {
 slam::RbpfOptions Options() {
   slam::RbpfOptions o;
   o.particles = 4;
-  o.update_every_scan = true;
+  o.update.every_scan = true;
   return o;
 }
 
@@ -402,8 +402,8 @@ GatedRun MapWall(bool reports_stamps, const slam::RbpfOptions& slam_options) {
 slam::RbpfOptions DistanceOptions() {
   slam::RbpfOptions o;
   o.particles = 4;
-  o.linear_update = 0.3;
-  o.angular_update = 0.4;
+  o.update.linear = 0.3;
+  o.update.angular = 0.4;
   return o;
 }
 
@@ -438,7 +438,7 @@ TEST(MappingLoop, ReadsTheImagesOfOnlyTheFramesTheFilterUses) {
 
 TEST(MappingLoop, EveryImageIsReadWhenTheFilterUsesEveryScan) {
   slam::RbpfOptions o = DistanceOptions();
-  o.update_every_scan = true;
+  o.update.every_scan = true;
   const GatedRun run = MapWall(true, o);
   EXPECT_EQ(run.images, 240);
   EXPECT_EQ(run.result.images_skipped, 0);

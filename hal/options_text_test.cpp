@@ -15,12 +15,12 @@ TEST(OptionsText, SetsEachTypeAndAliases) {
       "--set", &o, &error))
       << error;
   EXPECT_EQ(o.particles, 7);
-  EXPECT_EQ(o.resolution, 0.1);
-  EXPECT_TRUE(o.update_every_scan);
-  EXPECT_EQ(o.alpha_trans_from_trans, 0.25);  // srr: translation from translation
-  EXPECT_EQ(o.min_score, 50.0);
+  EXPECT_EQ(o.map.resolution, 0.1);
+  EXPECT_TRUE(o.update.every_scan);
+  EXPECT_EQ(o.motion.trans_from_trans, 0.25);  // srr: translation from translation
+  EXPECT_EQ(o.match.min_score, 50.0);
   ASSERT_TRUE(SetRbpfOption("update_every_scan", "0", &o, &error));
-  EXPECT_FALSE(o.update_every_scan);
+  EXPECT_FALSE(o.update.every_scan);
   EXPECT_EQ(CanonicalRbpfOptionName("srr"), "alpha_trans_from_trans");
   EXPECT_EQ(CanonicalRbpfOptionName("particles"), "particles");
   EXPECT_EQ(CanonicalRbpfOptionName("nope"), "");
@@ -48,7 +48,7 @@ TEST(OptionsText, UnknownKeyAndBadValuesNameTheKey) {
   EXPECT_FALSE(ApplyRbpfOptionAssignments({"particles"}, "--set", &o, &error));
   EXPECT_NE(error.find("key=value"), std::string::npos) << error;
   EXPECT_EQ(o.particles, before.particles);
-  EXPECT_EQ(o.resolution, before.resolution);
+  EXPECT_EQ(o.map.resolution, before.map.resolution);
 }
 
 TEST(OptionsText, ValidationNamesTheKey) {
@@ -59,7 +59,7 @@ TEST(OptionsText, ValidationNamesTheKey) {
   EXPECT_FALSE(ValidateRbpfOptions(o, &error));
   EXPECT_NE(error.find("particles"), std::string::npos);
   o = {};
-  o.resolution = -0.05;
+  o.map.resolution = -0.05;
   EXPECT_FALSE(ValidateRbpfOptions(o, &error));
   EXPECT_NE(error.find("resolution"), std::string::npos);
 }

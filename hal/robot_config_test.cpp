@@ -73,7 +73,7 @@ TEST(RobotConfig, ParsesACompleteFile) {
   EXPECT_EQ(c.scan.range_max, 4.0);
   EXPECT_FALSE(c.odometry.use_gyro);
   EXPECT_EQ(c.slam.particles, 12);
-  EXPECT_EQ(c.slam.alpha_trans_from_trans, 0.05);
+  EXPECT_EQ(c.slam.motion.trans_from_trans, 0.05);
 }
 
 TEST(RobotConfig, OverridesApplyOnTopOfTheFile) {
@@ -86,7 +86,7 @@ TEST(RobotConfig, OverridesApplyOnTopOfTheFile) {
   EXPECT_EQ(c.sim->node["camera"]["pitch_deg"].as<std::string>(), "5");
   EXPECT_EQ(c.sim->node["scene"].as<std::string>(), "../scenes/restaurant.xml");
   EXPECT_EQ(c.slam.particles, 7);
-  EXPECT_EQ(c.slam.alpha_trans_from_trans, 0.2);
+  EXPECT_EQ(c.slam.motion.trans_from_trans, 0.2);
   EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"scan.beamz=90"}));
   EXPECT_EQ(error.rfind("--set scan.beamz: unknown key", 0), 0u) << error;
   // A known section's unknown key lists that section's keys, not the sections.
@@ -102,7 +102,7 @@ TEST(RobotConfig, OverridesApplyOnTopOfTheFile) {
   EXPECT_NE(error.find("KEY=VALUE"), std::string::npos) << error;
   // An override of an option replaces the file's value under any of its names.
   ASSERT_TRUE(Parse(kSimRobot, &c, &error, {"alpha_trans_from_trans=0.3"})) << error;
-  EXPECT_EQ(c.slam.alpha_trans_from_trans, 0.3);
+  EXPECT_EQ(c.slam.motion.trans_from_trans, 0.3);
 }
 
 // issue 14, finding 4: an option given under two names in one file (the order used to decide),
@@ -121,9 +121,10 @@ TEST(RobotConfig, AnOptionUnderTwoNamesIsAnErrorAndRangeErrorsNameTheirOwnLine) 
   std::string coarse = kSimRobot;
   coarse += "  match_sigma: 0.05\n  match_sigma_coarse: -1\n";
   EXPECT_FALSE(Parse(coarse, &c, &error));
-  EXPECT_NE(error.find(":22: key 'slam.match_sigma_coarse': SLAM option match_sigma_coarse must "
-                       "be >= 0"),
-            std::string::npos)
+  EXPECT_NE(
+      error.find(":22: key 'slam.match_sigma_coarse': SLAM option match_sigma_coarse must "
+                 "be >= 0"),
+      std::string::npos)
       << error;
 }
 
@@ -277,10 +278,10 @@ TEST(RobotConfig, XtionKobukiRobotFilesNameTheDepthCameraProfile) {
   text += "  profile: depth-camera\n";
   ASSERT_TRUE(Parse(text, &c, &error)) << error;
   EXPECT_EQ(c.slam.particles, 12);  // the file's keys on top of the profile
-  EXPECT_EQ(c.slam.alpha_trans_from_trans, 0.05);
-  EXPECT_EQ(c.slam.max_range, 4.0);  // the profile's
+  EXPECT_EQ(c.slam.motion.trans_from_trans, 0.05);
+  EXPECT_EQ(c.slam.scan.max_range, 4.0);  // the profile's
   ASSERT_TRUE(Parse(kSimRobot, &c, &error, {"slam.profile=lidar"})) << error;
-  EXPECT_EQ(c.slam.max_range, slam::RbpfOptions{}.max_range);
+  EXPECT_EQ(c.slam.scan.max_range, slam::RbpfOptions{}.scan.max_range);
   EXPECT_FALSE(Parse(kSimRobot, &c, &error, {"slam.profile=sonar"}));
   EXPECT_NE(error.find("--set slam.profile: unknown SLAM profile 'sonar' (profiles: lidar, "
                        "depth-camera)"),

@@ -55,16 +55,29 @@ CorrelativeResult CorrelativeSearch(const LikelihoodField& field,
                                     const CorrelativeWindow& window, const MotionPrior& prior,
                                     double prior_weight);
 
-/// Options of SearchMotionCorrection (RbpfOptions::search_*; see there for the defaults).
+/// The wide-basin search before the climb (RbpfOptions::search, keys search_*): once per update
+/// on the best particle's map; each particle then climbs from the better of its motion-model
+/// sample and its own previous pose moved by the correction found.
 struct SearchOptions {
-  double kernel_sigma = 0.1;    ///< metres: fine field kernel; the coarse level uses twice this
-  double window_sigmas = 3.0;   ///< window half-width in the step's motion standard deviations
-  double min_linear = 0.1;      ///< metres: bounds of the window's half-width in x and y
-  double max_linear = 1.0;      ///< metres
-  double min_angular = 0.1;     ///< radians: bounds of its half-width in heading
-  double max_angular = 1.0;     ///< radians
-  double range = 10.0;          ///< metres: the returns searched (all if fewer than 10 are)
-  double prior_weight = 1.0;    ///< weight of log p(x | x_(k-1), u) beside the field score
+  /// Metres: likelihood-field kernel of the fine level (0 = no search); the coarse level uses
+  /// twice this on cells of twice the resolution, with a lattice step of one such cell.
+  double kernel_sigma = 0.1;
+  double window_sigmas = 3.0;  ///< window half-width in the step's motion standard deviations
+  double min_linear = 0.1;     ///< metres: bounds of the window's half-width in x and y
+  double max_linear = 1.0;     ///< metres
+  double min_angular = 0.1;    ///< radians: bounds of its half-width in heading
+  double max_angular = 1.0;    ///< radians
+  double range = 10.0;         ///< metres: the returns searched (all if fewer than 10 are)
+  double prior_weight = 1.0;   ///< weight of log p(x | x_(k-1), u) beside the field score
+  /// Lost-filter recovery (the filter's, slam/rbpf_update.cpp): when the search's best pose
+  /// explains less than this fraction of what the scans of the previous updates explained (its
+  /// score per return against their moving average), the filter is taken to have lost its pose,
+  /// and the search runs again over every heading and +-recover_linear. 0 = never.
+  double recover_ratio = 0.5;
+  /// The recovery's pose replaces the first search's only when it explains at least this fraction
+  /// of the average: as much as a normal update does (a wrong jump breaks the map for good, so it
+  /// must be as certain as a good match, not only better than a bad one).
+  double recover_accept = 0.8;
   double recover_linear = 1.5;  ///< metres: half-width in x and y of the whole-circle search
 };
 

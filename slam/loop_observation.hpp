@@ -11,6 +11,24 @@
 
 namespace testbed::slam {
 
+/// Loop observations, eq. (L1)-(L8) of docs/LOOP_CLOSURE.md (RbpfOptions::loop; keys
+/// loop_closure, loop_gate_chi2, loop_correct_chi2).
+struct LoopOptions {
+  /// Use verified loops (weights, and path corrections when no particle explains them). Keeps
+  /// every processed scan for the map rebuild a correction needs (a few hundred bytes each). Off
+  /// by default: loops come from a color camera (the depth-camera profile turns it on).
+  bool enabled = false;
+  /// Eq. (L3): a loop is used when some particle explains it within this squared Mahalanobis
+  /// distance (the chi-square 99.9 % quantile for 3 degrees of freedom), and no particle's weight
+  /// falls by more than exp(-this / 2) for it (a false loop must not erase every hypothesis).
+  double gate_chi2 = 16.27;
+  /// Eq. (L6)-(L8): when the best particle, after the weights, is still this far from a loop
+  /// (squared Mahalanobis distance; chi-square 95 % for 3 degrees of freedom), its path is
+  /// corrected, once a second loop confirms (a particle set that shares one path cannot be
+  /// re-weighted into the right place).
+  double correct_chi2 = 7.81;
+};
+
 struct LoopObservation {
   std::int64_t from_stamp_ns = 0;  ///< an earlier processed scan's stamp
   std::int64_t to_stamp_ns = 0;    ///< the last processed scan's stamp
@@ -22,7 +40,7 @@ struct LoopObservation {
 struct LoopOutcome {
   enum class Status {
     kAccepted,       ///< some particle explains it: folded into the weights (eq. (L4))
-    kDisabled,       ///< options.loop_closure is false
+    kDisabled,       ///< options.loop.enabled is false
     kUnknownScan,    ///< `to` is not the last processed scan, or `from` is not on every path
     kBadCovariance,  ///< S is not finite and positive definite
     /// No particle explains it, nor could the motion model over the path it closes (eq. (L6)):

@@ -15,14 +15,18 @@ namespace testbed::slam {
 ///   sigma_trans = trans_from_trans * |trans| + trans_from_rot * (|rot1| + |rot2|),
 /// each floored at the min_* values (a robot standing still still has some uncertainty, and the
 /// likelihood needs a proper density).
-/// The defaults are RbpfOptions' (ROS slam_gmapping's stt, srt, srr, str), not any benchmark's.
+/// RbpfOptions::motion (keys alpha_*, motion_min_sigma_*). The defaults are what ROS
+/// slam_gmapping's defaults (srr 0.1, srt 0.2, str 0.1, stt 0.2) do in GMapping's motion model
+/// (gridfastslam/motionmodel.cpp: heading noise stt |dtheta| + srt |d|, translation noise srr |d|
+/// + str |dtheta|): a deliberately wide model of real wheel odometry, which also absorbs
+/// laser-odometry latency in turns; not any benchmark's generator.
 struct MotionNoise {
-  double rot_from_rot = 0.2;       ///< rad/rad
-  double rot_from_trans = 0.2;     ///< rad/m
-  double trans_from_trans = 0.1;   ///< m/m
-  double trans_from_rot = 0.1;     ///< m/rad
-  double min_sigma_rot = 0.002;    ///< rad
-  double min_sigma_trans = 0.005;  ///< m
+  double rot_from_rot = 0.2;       ///< rad/rad (GMapping's stt), >= 0
+  double rot_from_trans = 0.2;     ///< rad/m (GMapping's srt as its code uses it), >= 0
+  double trans_from_trans = 0.1;   ///< m/m (GMapping's srr), >= 0
+  double trans_from_rot = 0.1;     ///< m/rad (GMapping's str as its code uses it), >= 0
+  double min_sigma_rot = 0.002;    ///< radians: floor of each rotation sigma, > 0
+  double min_sigma_trans = 0.005;  ///< metres: floor of the translation sigma, > 0
 };
 
 /// A relative motion in the form of the odometry model: turn rot1, drive trans, turn rot2.

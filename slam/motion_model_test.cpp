@@ -115,12 +115,12 @@ TEST(MotionModel, LikelihoodOfAStraightMotionByHand) {
 TEST(MotionModel, DefaultNoiseIsTheFiltersDefault) {
   const MotionNoise n;
   const RbpfOptions o;
-  EXPECT_EQ(n.rot_from_rot, o.alpha_rot_from_rot);
-  EXPECT_EQ(n.rot_from_trans, o.alpha_rot_from_trans);
-  EXPECT_EQ(n.trans_from_trans, o.alpha_trans_from_trans);
-  EXPECT_EQ(n.trans_from_rot, o.alpha_trans_from_rot);
-  EXPECT_EQ(n.min_sigma_rot, o.motion_min_sigma_rot);
-  EXPECT_EQ(n.min_sigma_trans, o.motion_min_sigma_trans);
+  EXPECT_EQ(n.rot_from_rot, o.motion.rot_from_rot);
+  EXPECT_EQ(n.rot_from_trans, o.motion.rot_from_trans);
+  EXPECT_EQ(n.trans_from_trans, o.motion.trans_from_trans);
+  EXPECT_EQ(n.trans_from_rot, o.motion.trans_from_rot);
+  EXPECT_EQ(n.min_sigma_rot, o.motion.min_sigma_rot);
+  EXPECT_EQ(n.min_sigma_trans, o.motion.min_sigma_trans);
 }
 
 TEST(MotionModel, StandingStillStillHasAProperDensity) {

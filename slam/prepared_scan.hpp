@@ -31,12 +31,17 @@ struct MapBeam {
   bool hit = false;  ///< true: obstacle at `end`; false: free space only (no return or clipped)
 };
 
+/// Which beams of a scan the filter uses, and how far (RbpfOptions::scan).
 struct PrepareOptions {
-  double max_range = 80.0;         ///< metres: finite returns beyond are ignored
-  double max_usable_range = 30.0;  ///< metres: longer returns and no-returns are free up to here
-  double no_return_range = 0.0;    ///< metres: no-returns clear only to this (0 = max_usable_range)
-  int match_beams = 90;            ///< at most this many returns for scan matching (0 = all)
-  int likelihood_beams = 180;      ///< at most this many returns for the likelihood (0 = all)
+  double max_range = 80.0;  ///< metres: finite returns beyond are ignored
+  /// Metres: longer beams and no-returns clear free space to here; >= max_range is an error.
+  double max_usable_range = 30.0;
+  /// Metres: no-returns clear free space only this far (0 = max_usable_range). Indoors a
+  /// no-return is as often glass, a dark surface or a specular reflection as open space, and
+  /// clearing 30 m along it erases walls; 5 m is Cartographer's missing_data_ray_length.
+  double no_return_range = 5.0;
+  int match_beams = 180;       ///< returns used for matching, evenly spread (0 = all)
+  int likelihood_beams = 180;  ///< returns used for the likelihood, evenly spread (0 = all)
 };
 
 struct PreparedScan {

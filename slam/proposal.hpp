@@ -15,6 +15,15 @@ namespace testbed::slam {
 /// The largest K: the 3 x 3 x 3 lattice of offsets (x, y, theta) around the matched pose.
 constexpr int kMaxProposalSamples = 27;
 
+/// The improved proposal's lattice and floor (RbpfOptions::proposal, keys proposal_*).
+struct ProposalOptions {
+  int samples = 7;                   ///< K poses around the matched pose: odd, in [1, 27]
+  double step_linear = 0.02;         ///< metres: offset of the K poses in x and y
+  double step_angular = 0.01;        ///< radians: offset of the K poses in theta
+  double min_sigma_linear = 0.005;   ///< metres: added to the fitted Gaussian's x, y sigma
+  double min_sigma_angular = 0.002;  ///< radians: added to the fitted Gaussian's theta sigma
+};
+
 /// The K poses of eq. (13)-(15) around `center`: the centre, then the lattice's offsets ordered
 /// faces (6), edges (12), corners (8), in opposite pairs, so any odd K is point-symmetric about the
 /// centre. Offsets are `step_linear` metres in x and y and `step_angular` radians (map frame).

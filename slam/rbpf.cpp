@@ -27,34 +27,6 @@ namespace testbed::slam {
 
 namespace {
 
-MotionNoise NoiseFrom(const RbpfOptions& o) {
-  MotionNoise n;
-  n.rot_from_rot = o.alpha_rot_from_rot;
-  n.rot_from_trans = o.alpha_rot_from_trans;
-  n.trans_from_trans = o.alpha_trans_from_trans;
-  n.trans_from_rot = o.alpha_trans_from_rot;
-  n.min_sigma_rot = o.motion_min_sigma_rot;
-  n.min_sigma_trans = o.motion_min_sigma_trans;
-  return n;
-}
-
-MatcherOptions MatcherFrom(const RbpfOptions& o) {
-  MatcherOptions m;
-  m.resolution = o.resolution;
-  m.occupied_log_odds = o.occupied_log_odds;
-  m.score_sigma = o.match_sigma;
-  m.likelihood_sigma = o.likelihood_sigma;
-  m.step_linear = o.match_step_linear;
-  m.step_angular = o.match_step_angular;
-  m.refinements = o.match_refinements;
-  m.prior_weight = o.match_prior_weight;
-  m.sweep_prior_weight = o.match_sweep_prior_weight;
-  m.coarse_score_sigma = o.match_sigma_coarse;
-  m.coarse_levels = o.match_coarse_levels;
-  m.front_check = o.match_front_check;
-  return m;
-}
-
 const RbpfOptions& Validated(const RbpfOptions& o) {
   const std::string error = RbpfOptionsError(o);
   if (!error.empty()) throw std::invalid_argument("RbpfSlam: " + error);
@@ -68,26 +40,20 @@ RbpfSlam::Impl::Impl(const RbpfOptions& o, std::uint64_t s, int threads)
       seed(s),
       pool(threads),
       gate(GateFor(o)),
-      motion(NoiseFrom(o)),
-      matcher(MatcherFrom(o)),
-      prepare{o.max_range, o.max_usable_range, o.no_return_range, o.match_beams,
-              o.likelihood_beams},
-      log_odds{o.log_odds_occupied, o.log_odds_free, o.log_odds_clamp},
+      motion(o.motion),
+      matcher(o.match, o.map, o.likelihood),
       // eq. (15) approximates an integral over poses by a sum over the lattice: its cell volume.
       log_lattice_volume(
-          std::log(o.proposal_step_linear * o.proposal_step_linear * o.proposal_step_angular)),
-      threshold_q(QuantiseLogOdds(o.occupied_log_odds)),
-      search{o.search_sigma,      o.search_window_sigmas, o.search_min_linear,
-             o.search_max_linear, o.search_min_angular,   o.search_max_angular,
-             o.search_range,      o.search_prior_weight,  o.search_recover_linear} {}
+          std::log(o.proposal.step_linear * o.proposal.step_linear * o.proposal.step_angular)),
+      threshold_q(QuantiseLogOdds(o.map.occupied_log_odds)) {}
 
 void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& odom) {
   // Step 1: N particles, equal weights, at the first odometry pose (the map frame is the odometry
   // frame at the first scan); the first scan builds one map that all particles share.
   const int n = options.particles;
-  Particle first(options.resolution);
+  Particle first(options.map.resolution);
   first.pose = odom.pose;
-  IntegrateScan(first.map, first.pose, PrepareScan(scan, prepare), log_odds);
+  IntegrateScan(first.map, first.pose, PrepareScan(scan, options.scan), options.map.log_odds);
   first.path = std::make_shared<PathNode>(StampedPose{scan.stamp_ns, first.pose}, nullptr);
   particles.assign(static_cast<std::size_t>(n), first);
   weights.assign(static_cast<std::size_t>(n), 1.0 / n);
@@ -95,9 +61,10 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   disagreement.assign(static_cast<std::size_t>(n), 0.0);
   score_fraction.assign(static_cast<std::size_t>(n), 0.0);
   n_eff = n;
-  if (options.loop_closure) kept_scans.push_back(scan);
+  if (options.loop.enabled) kept_scans.push_back(scan);
   update_odom = first_odom = odom.pose;
-  if (options.match_within_reach) mapped_reach = FarthestReturn(scan, options.max_usable_range);
+  if (options.match.within_reach)
+    mapped_reach = FarthestReturn(scan, options.scan.max_usable_range);
   initialised = true;
   processed = 1;
 }
@@ -175,16 +142,17 @@ bool RbpfSlam::Impl::ResampleIfNeeded(std::uint64_t slot) {
 }
 
 void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
-  PreparedScan prepared = PrepareScan(scan, prepare);
+  PreparedScan prepared = PrepareScan(scan, options.scan);
   report = UpdateReport{};
   const int n = static_cast<int>(particles.size());
   const double sweep = HeadingSweep(u);
   Pose2 correction;
-  const bool searched = options.match_within_reach
+  const bool searched = options.match.within_reach
                             ? SearchAndKeepReachable(u, &prepared, &correction)
                             : SearchCorrection(prepared, u, &correction);
-  if (options.match_within_reach) {
-    mapped_reach = std::max(FarthestReturn(scan, options.max_usable_range), mapped_reach - u.trans);
+  if (options.match.within_reach) {
+    mapped_reach =
+        std::max(FarthestReturn(scan, options.scan.max_usable_range), mapped_reach - u.trans);
   }
   pool.ParallelFor(n, [&](int i) {
     UpdateParticle(i, prepared, u, sweep, searched ? &correction : nullptr, scan.stamp_ns);
@@ -228,7 +196,7 @@ bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
   const OdometryDelta u = DecomposeMotion(m.update_odom, odom.pose);
   m.update_odom = odom.pose;
   m.Update(scan, u);
-  if (m.options.loop_closure) m.kept_scans.push_back(scan);  // for a loop's map rebuild
+  if (m.options.loop.enabled) m.kept_scans.push_back(scan);  // for a loop's map rebuild
   return true;
 }
 
@@ -237,7 +205,7 @@ bool RbpfSlam::WouldUpdate(const Pose2& odometry) const {
 }
 
 UpdateGate RbpfSlam::GateFor(const RbpfOptions& o) {
-  return UpdateGate(o.linear_update, o.angular_update, o.update_every_scan);
+  return UpdateGate(o.update);
 }
 
 Pose2 RbpfSlam::Impl::WeightedMean() const {
@@ -265,7 +233,7 @@ std::vector<StampedPose> RbpfSlam::BestTrajectory() const {
 ProbabilityGrid RbpfSlam::BestMap() const {
   const Impl& m = *impl_;
   ProbabilityGrid out;
-  out.resolution = m.options.resolution;
+  out.resolution = m.options.map.resolution;
   if (m.particles.empty()) return out;
   return RenderProbabilityGrid(m.particles[static_cast<std::size_t>(m.best)].map);
 }

@@ -71,7 +71,7 @@ class RbpfSlam {
   /// Processes one scan with the odometry at the scan's time. The first call initialises the
   /// filter. Returns true if the filter was updated, false if the scan was skipped because the
   /// robot has not moved linear_update / angular_update since the last update (unless
-  /// options.update_every_scan). Throws std::out_of_range when the odometry pose is not finite or
+  /// options.update.every_scan). Throws std::out_of_range when the odometry pose is not finite or
   /// lies beyond max_map_extent / 2 of the first scan's in x or y (nothing is changed then).
   bool AddScan(const LaserScan& scan, const OdometryReading& odom);
   /// Whether AddScan would process a scan with odometry pose `odometry` now (slam::UpdateGate):
@@ -84,7 +84,7 @@ class RbpfSlam {
   /// A verified loop (docs/LOOP_CLOSURE.md): weighs every particle by how well its own path
   /// explains `observation` (eq. (L1)-(L4)), then resamples when N_eff drops below the threshold.
   /// `to_stamp_ns` must be the last processed scan's stamp and `from_stamp_ns` an earlier one's;
-  /// otherwise, or when no particle explains it within options.loop_gate_chi2, nothing changes.
+  /// otherwise, or when no particle explains it within options.loop.gate_chi2, nothing changes.
   LoopOutcome AddLoopObservation(const LoopObservation& observation);
 
   /// Eq. (20): the weighted mean of the particles' current poses (map frame).

@@ -37,7 +37,7 @@ struct RbpfSlam::Impl {
   void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
                       const Pose2* correction, std::int64_t stamp);
   bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction);
-  // RbpfOptions::match_within_reach: the search on the returns within reach, then the returns
+  // RbpfOptions::match.within_reach: the search on the returns within reach, then the returns
   // kept (reachable, or on the map at the search's pose); returns whether the search ran.
   bool SearchAndKeepReachable(const OdometryDelta& u, PreparedScan* prepared, Pose2* correction);
   double HeadingSweep(const OdometryDelta& u) const;
@@ -57,14 +57,11 @@ struct RbpfSlam::Impl {
   UpdateGate gate;  // which scans are processed
   const MotionModel motion;
   const ScanMatcher matcher;
-  const PrepareOptions prepare;
-  const LogOddsUpdate log_odds;
   const double log_lattice_volume;
   const int threshold_q;  // occupied_log_odds in fixed point, for the search's field
-  const SearchOptions search;
 
   std::vector<Particle> particles;
-  std::vector<LaserScan> kept_scans;  // every processed scan, when options.loop_closure
+  std::vector<LaserScan> kept_scans;  // every processed scan, when options.loop.enabled
   // A loop no particle explained, waiting for a second one to confirm its correction.
   struct PendingLoop {
     int processed = -1;  // processed scans when it came; -1: none
@@ -83,7 +80,7 @@ struct RbpfSlam::Impl {
   // Metres: how far ahead of the robot the scans so far can have mapped walls: the last processed
   // scan's FarthestReturn, or the value before less the distance travelled since, if larger (a
   // scan that sees little does not forget what the ones before it mapped). Only with
-  // RbpfOptions::match_within_reach.
+  // RbpfOptions::match.within_reach.
   double mapped_reach = 0.0;
   Pose2 first_odom;                // odometry of the first scan: the centre of the allowed extent
   std::uint64_t update_index = 0;  // derives the random streams of each update

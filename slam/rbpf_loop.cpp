@@ -44,7 +44,7 @@ double MahalanobisSq(const Pose2& a, const Pose2& b, const Eigen::Matrix3d& cova
 LoopOutcome RbpfSlam::Impl::ApplyLoop(const LoopObservation& z) {
   LoopOutcome out;
   out.n_eff_before = out.n_eff_after = n_eff;
-  if (!options.loop_closure) return out;  // kDisabled
+  if (!options.loop.enabled) return out;  // kDisabled
   const Eigen::LLT<Eigen::Matrix3d> llt(z.covariance);
   if (!z.covariance.allFinite() || llt.info() != Eigen::Success ||
       !(std::isfinite(z.relative.x) && std::isfinite(z.relative.y) &&
@@ -63,13 +63,13 @@ LoopOutcome RbpfSlam::Impl::ApplyLoop(const LoopObservation& z) {
     if (!PoseAt(particles[i].path.get(), z.from_stamp_ns, &from)) return out;
     d2[i] = LoopMahalanobisSq(from, particles[i].pose, z.relative, information);
   }
-  const double gate = options.loop_gate_chi2;
+  const double gate = options.loop.gate_chi2;
   out.min_mahalanobis_sq = *std::min_element(d2.begin(), d2.end());
   out.consistent_particles =
       static_cast<int>(std::count_if(d2.begin(), d2.end(), [gate](double v) { return v <= gate; }));
   // No particle explains it, or the best one (after the weights) still lies far from it: its
   // path, not only its weight, is wrong there; correct it once a second loop confirms.
-  if (out.min_mahalanobis_sq > gate || WeighByLoop(d2, &out) > options.loop_correct_chi2)
+  if (out.min_mahalanobis_sq > gate || WeighByLoop(d2, &out) > options.loop.correct_chi2)
     CorrectByLoop(z, &out);
   return out;
 }
@@ -78,7 +78,7 @@ double RbpfSlam::Impl::WeighByLoop(const std::vector<double>& d2, LoopOutcome* o
   // Eq. (L4): w_i <- w_i exp(-min(d2_i, gate) / 2), normalised (eq. (18)); beyond the gate every
   // particle gets the same factor, so a false loop that one particle happens to explain cannot
   // erase all others by more than exp(-gate / 2).
-  const double gate = options.loop_gate_chi2;
+  const double gate = options.loop.gate_chi2;
   for (std::size_t i = 0; i < particles.size(); ++i)
     particles[i].log_weight += -0.5 * std::min(d2[i], gate);
   Normalise();
@@ -106,7 +106,7 @@ void RbpfSlam::Impl::CorrectByLoop(const LoopObservation& z, LoopOutcome* out) {
   const Pose2 predicted = Between(path[static_cast<std::size_t>(from)].pose, now);
   out->path_mahalanobis_sq = MahalanobisSq(z.relative, predicted, both);
   const bool weighed = out->status == LoopOutcome::Status::kAccepted;
-  if (out->path_mahalanobis_sq > options.loop_gate_chi2) {
+  if (out->path_mahalanobis_sq > options.loop.gate_chi2) {
     if (!weighed) out->status = LoopOutcome::Status::kImplausible;
     return;
   }
@@ -117,7 +117,7 @@ void RbpfSlam::Impl::CorrectByLoop(const LoopObservation& z, LoopOutcome* out) {
   const PendingLoop& p = pending_loop;
   const bool confirmed = p.processed >= 0 && processed - p.processed <= kPendingLoopScans &&
                          MahalanobisSq(Compose(p.target, Between(p.pose, now)), target,
-                                       p.covariance + s) <= options.loop_gate_chi2;
+                                       p.covariance + s) <= options.loop.gate_chi2;
   if (!confirmed) {
     pending_loop = {processed, now, target, s};
     if (!weighed) out->status = LoopOutcome::Status::kPending;
@@ -135,9 +135,10 @@ void RbpfSlam::Impl::RestartFromPath(const std::vector<StampedPose>& path) {
   // Eq. (L8)'s path with the map rebuilt from the kept scans (eq. (21)-(26) at the new poses); the
   // path holds one pose per processed scan, as kept_scans does.
   assert(path.size() == kept_scans.size());
-  Particle p(options.resolution);
+  Particle p(options.map.resolution);
   for (std::size_t j = 0; j < path.size(); ++j) {
-    IntegrateScan(p.map, path[j].pose, PrepareScan(kept_scans[j], prepare), log_odds);
+    IntegrateScan(p.map, path[j].pose, PrepareScan(kept_scans[j], options.scan),
+                  options.map.log_odds);
     p.path = std::make_shared<PathNode>(path[j], std::move(p.path));
   }
   p.pose = path.back().pose;

@@ -26,9 +26,9 @@ TEST(LoopMahalanobisSq, HandChecked) {
 struct Ran {
   explicit Ran(bool loop_closure = true) {
     RbpfOptions o;
-    o.loop_closure = loop_closure;
+    o.loop.enabled = loop_closure;
     o.particles = 20;
-    o.update_every_scan = true;
+    o.update.every_scan = true;
     slam = std::make_unique<RbpfSlam>(o, 5, 1);
     const SyntheticRun run = MakeSyntheticRun(30, 9);
     for (std::size_t k = 0; k < run.scans.size(); ++k) slam->AddScan(run.scans[k], run.odometry[k]);
@@ -86,9 +86,9 @@ TEST(AddLoopObservation, TwoAgreeingLoopsNoParticleExplainsCorrectThePath) {
   // from it.
   const SyntheticRun run = MakeSyntheticRun(31, 9);
   RbpfOptions o;
-  o.loop_closure = true;
+  o.loop.enabled = true;
   o.particles = 20;
-  o.update_every_scan = true;
+  o.update.every_scan = true;
   RbpfSlam slam(o, 5, 1);
   for (std::size_t k = 0; k + 1 < run.scans.size(); ++k)
     slam.AddScan(run.scans[k], run.odometry[k]);
@@ -152,7 +152,7 @@ TEST(AddLoopObservation, OffIgnoresEveryLoop) {
 
 TEST(AddLoopObservation, BeforeTheFirstScanNothingIsKnown) {
   RbpfOptions o;
-  o.loop_closure = true;
+  o.loop.enabled = true;
   RbpfSlam slam(o, 1, 1);
   LoopObservation z;
   EXPECT_EQ(slam.AddLoopObservation(z).status, LoopOutcome::Status::kUnknownScan);

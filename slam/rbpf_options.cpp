@@ -22,16 +22,16 @@ bool FiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 // Bounds that keep a typo from allocating without end (issue 13): each particle holds a map.
 std::string BoundsError(const RbpfOptions& o) {
   if (o.particles < 1 || o.particles > 10000) return Bad("particles", "in [1, 10000]", o.particles);
-  if (!(o.resolution >= 0.001 && o.resolution <= 10.0))
-    return Bad("resolution", "in [0.001, 10] metres", o.resolution);
+  if (!(o.map.resolution >= 0.001 && o.map.resolution <= 10.0))
+    return Bad("resolution", "in [0.001, 10] metres", o.map.resolution);
   if (!(o.resample_threshold >= 0.0 && o.resample_threshold <= 1.0))
     return Bad("resample_threshold", "in [0, 1]", o.resample_threshold);
-  if (!FiniteNonNegative(o.linear_update)) return Bad("linear_update", ">= 0", o.linear_update);
-  if (!(o.loop_gate_chi2 > 0.0 && o.loop_gate_chi2 <= 1e6))
-    return Bad("loop_gate_chi2", "in (0, 1e6]", o.loop_gate_chi2);
-  if (!(o.loop_correct_chi2 > 0.0 && o.loop_correct_chi2 <= 1e6))
-    return Bad("loop_correct_chi2", "in (0, 1e6]", o.loop_correct_chi2);
-  if (!FiniteNonNegative(o.angular_update)) return Bad("angular_update", ">= 0", o.angular_update);
+  if (!FiniteNonNegative(o.update.linear)) return Bad("linear_update", ">= 0", o.update.linear);
+  if (!(o.loop.gate_chi2 > 0.0 && o.loop.gate_chi2 <= 1e6))
+    return Bad("loop_gate_chi2", "in (0, 1e6]", o.loop.gate_chi2);
+  if (!(o.loop.correct_chi2 > 0.0 && o.loop.correct_chi2 <= 1e6))
+    return Bad("loop_correct_chi2", "in (0, 1e6]", o.loop.correct_chi2);
+  if (!FiniteNonNegative(o.update.angular)) return Bad("angular_update", ">= 0", o.update.angular);
   return {};
 }
 
@@ -40,50 +40,50 @@ std::string SignsError(const RbpfOptions& o) {
   const struct {
     const char* name;
     double value;
-  } non_negative[] = {{"alpha_rot_from_rot", o.alpha_rot_from_rot},
-                      {"alpha_rot_from_trans", o.alpha_rot_from_trans},
-                      {"alpha_trans_from_trans", o.alpha_trans_from_trans},
-                      {"alpha_trans_from_rot", o.alpha_trans_from_rot},
-                      {"min_score", o.min_score},
-                      {"no_return_range", o.no_return_range},
-                      {"match_sigma_coarse", o.match_sigma_coarse},
-                      {"match_prior_weight", o.match_prior_weight},
-                      {"match_sweep_below_trans", o.match_sweep_below_trans},
-                      {"match_sweep_max", o.match_sweep_max},
-                      {"match_sweep_prior_weight", o.match_sweep_prior_weight},
-                      {"search_sigma", o.search_sigma},
-                      {"search_window_sigmas", o.search_window_sigmas},
-                      {"search_min_linear", o.search_min_linear},
-                      {"search_min_angular", o.search_min_angular},
-                      {"search_prior_weight", o.search_prior_weight},
-                      {"search_recover_ratio", o.search_recover_ratio},
-                      {"search_recover_linear", o.search_recover_linear},
-                      {"search_recover_accept", o.search_recover_accept},
-                      {"proposal_min_sigma_linear", o.proposal_min_sigma_linear},
-                      {"proposal_min_sigma_angular", o.proposal_min_sigma_angular}};
+  } non_negative[] = {{"alpha_rot_from_rot", o.motion.rot_from_rot},
+                      {"alpha_rot_from_trans", o.motion.rot_from_trans},
+                      {"alpha_trans_from_trans", o.motion.trans_from_trans},
+                      {"alpha_trans_from_rot", o.motion.trans_from_rot},
+                      {"min_score", o.match.min_score},
+                      {"no_return_range", o.scan.no_return_range},
+                      {"match_sigma_coarse", o.match.coarse_score_sigma},
+                      {"match_prior_weight", o.match.prior_weight},
+                      {"match_sweep_below_trans", o.match.sweep_below_trans},
+                      {"match_sweep_max", o.match.sweep_max},
+                      {"match_sweep_prior_weight", o.match.sweep_prior_weight},
+                      {"search_sigma", o.search.kernel_sigma},
+                      {"search_window_sigmas", o.search.window_sigmas},
+                      {"search_min_linear", o.search.min_linear},
+                      {"search_min_angular", o.search.min_angular},
+                      {"search_prior_weight", o.search.prior_weight},
+                      {"search_recover_ratio", o.search.recover_ratio},
+                      {"search_recover_linear", o.search.recover_linear},
+                      {"search_recover_accept", o.search.recover_accept},
+                      {"proposal_min_sigma_linear", o.proposal.min_sigma_linear},
+                      {"proposal_min_sigma_angular", o.proposal.min_sigma_angular}};
   for (const auto& f : non_negative) {
     if (!FiniteNonNegative(f.value)) return Bad(f.name, ">= 0", f.value);
   }
   const struct {
     const char* name;
     double value;
-  } positive[] = {{"motion_min_sigma_rot", o.motion_min_sigma_rot},
-                  {"motion_min_sigma_trans", o.motion_min_sigma_trans},
-                  {"resolution", o.resolution},
+  } positive[] = {{"motion_min_sigma_rot", o.motion.min_sigma_rot},
+                  {"motion_min_sigma_trans", o.motion.min_sigma_trans},
+                  {"resolution", o.map.resolution},
                   {"max_map_extent", o.max_map_extent},
-                  {"max_range", o.max_range},
-                  {"max_usable_range", o.max_usable_range},
-                  {"log_odds_occupied", o.log_odds_occupied},
-                  {"log_odds_clamp", o.log_odds_clamp},
-                  {"match_sigma", o.match_sigma},
-                  {"match_step_linear", o.match_step_linear},
-                  {"match_step_angular", o.match_step_angular},
-                  {"likelihood_sigma", o.likelihood_sigma},
-                  {"search_max_linear", o.search_max_linear},
-                  {"search_max_angular", o.search_max_angular},
-                  {"search_range", o.search_range},
-                  {"proposal_step_linear", o.proposal_step_linear},
-                  {"proposal_step_angular", o.proposal_step_angular}};
+                  {"max_range", o.scan.max_range},
+                  {"max_usable_range", o.scan.max_usable_range},
+                  {"log_odds_occupied", o.map.log_odds.occupied},
+                  {"log_odds_clamp", o.map.log_odds.clamp},
+                  {"match_sigma", o.match.score_sigma},
+                  {"match_step_linear", o.match.step_linear},
+                  {"match_step_angular", o.match.step_angular},
+                  {"likelihood_sigma", o.likelihood.sigma},
+                  {"search_max_linear", o.search.max_linear},
+                  {"search_max_angular", o.search.max_angular},
+                  {"search_range", o.search.range},
+                  {"proposal_step_linear", o.proposal.step_linear},
+                  {"proposal_step_angular", o.proposal.step_angular}};
   for (const auto& f : positive) {
     if (!(std::isfinite(f.value) && f.value > 0.0)) return Bad(f.name, "> 0", f.value);
   }
@@ -92,26 +92,27 @@ std::string SignsError(const RbpfOptions& o) {
 
 // Ranges between fields, the grid's fixed point, and the counts.
 std::string ConsistencyError(const RbpfOptions& o) {
-  if (o.max_usable_range > o.max_range) {
-    return "max_usable_range must be <= max_range (" + std::to_string(o.max_range) + "), got " +
-           std::to_string(o.max_usable_range);
+  if (o.scan.max_usable_range > o.scan.max_range) {
+    return "max_usable_range must be <= max_range (" + std::to_string(o.scan.max_range) +
+           "), got " + std::to_string(o.scan.max_usable_range);
   }
   // The grid stores log-odds in fixed point up to kMaxLogOddsQ (slam/tiled_grid.hpp).
   constexpr double kMaxLogOdds = kMaxLogOddsQ / kLogOddsScale;
   static_assert(kMaxLogOdds == 15.0, "the messages below say 15");
-  if (o.log_odds_clamp > kMaxLogOdds) return Bad("log_odds_clamp", "<= 15", o.log_odds_clamp);
-  if (!(std::isfinite(o.log_odds_free) && o.log_odds_free < 0.0))
-    return Bad("log_odds_free", "< 0", o.log_odds_free);
-  if (!(std::abs(o.occupied_log_odds) < kMaxLogOdds))
-    return Bad("occupied_log_odds", "in (-15, 15)", o.occupied_log_odds);
-  if (!(std::isfinite(o.likelihood_temperature) && o.likelihood_temperature >= 1.0))
-    return Bad("likelihood_temperature", ">= 1", o.likelihood_temperature);
-  if (o.match_beams < 0) return Bad("match_beams", ">= 0", o.match_beams);
-  if (o.likelihood_beams < 0) return Bad("likelihood_beams", ">= 0", o.likelihood_beams);
-  if (o.match_refinements < 0) return Bad("match_refinements", ">= 0", o.match_refinements);
-  if (o.match_coarse_levels < 0) return Bad("match_coarse_levels", ">= 0", o.match_coarse_levels);
-  if (o.proposal_samples < 1 || o.proposal_samples > 27 || o.proposal_samples % 2 == 0)
-    return Bad("proposal_samples", "odd and in [1, 27]", o.proposal_samples);
+  if (o.map.log_odds.clamp > kMaxLogOdds)
+    return Bad("log_odds_clamp", "<= 15", o.map.log_odds.clamp);
+  if (!(std::isfinite(o.map.log_odds.free) && o.map.log_odds.free < 0.0))
+    return Bad("log_odds_free", "< 0", o.map.log_odds.free);
+  if (!(std::abs(o.map.occupied_log_odds) < kMaxLogOdds))
+    return Bad("occupied_log_odds", "in (-15, 15)", o.map.occupied_log_odds);
+  if (!(std::isfinite(o.likelihood.temperature) && o.likelihood.temperature >= 1.0))
+    return Bad("likelihood_temperature", ">= 1", o.likelihood.temperature);
+  if (o.scan.match_beams < 0) return Bad("match_beams", ">= 0", o.scan.match_beams);
+  if (o.scan.likelihood_beams < 0) return Bad("likelihood_beams", ">= 0", o.scan.likelihood_beams);
+  if (o.match.refinements < 0) return Bad("match_refinements", ">= 0", o.match.refinements);
+  if (o.match.coarse_levels < 0) return Bad("match_coarse_levels", ">= 0", o.match.coarse_levels);
+  if (o.proposal.samples < 1 || o.proposal.samples > 27 || o.proposal.samples % 2 == 0)
+    return Bad("proposal_samples", "odd and in [1, 27]", o.proposal.samples);
   return {};
 }
 

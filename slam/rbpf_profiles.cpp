@@ -10,25 +10,25 @@ namespace {
 RbpfOptions DepthCamera() {
   RbpfOptions o;
   o.particles = 30;
-  o.linear_update = 0.25;    // m: a 58-degree, 4 m scan overlaps little after GMapping's 1 m
-  o.angular_update = 0.2;    // rad
-  o.max_range = 4.0;         // m: the depth camera's useful range
-  o.max_usable_range = 3.5;  // m
+  o.update.linear = 0.25;         // m: a 58-degree, 4 m scan overlaps little after GMapping's 1 m
+  o.update.angular = 0.2;         // rad
+  o.scan.max_range = 4.0;         // m: the depth camera's useful range
+  o.scan.max_usable_range = 3.5;  // m
   // The motion noise models the realistic preset's odometry (sim/error_presets.hpp) with room to
   // spare, about 3x its errors: the gyro's heading drifts about 3 deg/min (0.05 deg/s bias) and
   // the wheels read 1 % short, with slip on turns.
-  o.alpha_rot_from_rot = 0.03;      // rad/rad
-  o.alpha_rot_from_trans = 0.015;   // rad/m
-  o.alpha_trans_from_trans = 0.05;  // m/m
+  o.motion.rot_from_rot = 0.03;      // rad/rad
+  o.motion.rot_from_trans = 0.015;   // rad/m
+  o.motion.trans_from_trans = 0.05;  // m/m
   // The narrow scan is trusted less than a lidar's: matching keeps the odometry prior (weight 1)
   // and does not sweep headings.
-  o.match_prior_weight = 1.0;
-  o.match_sweep_max = 0.0;  // rad
+  o.match.prior_weight = 1.0;
+  o.match.sweep_max = 0.0;  // rad
   // A 4 m scan reaches little beyond what the updates before mapped: match only what they could
   // have mapped, or what the map holds (slam/reachable_returns.hpp; issue 15's closing note).
-  o.match_within_reach = true;
+  o.match.within_reach = true;
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
-  o.loop_closure = true;
+  o.loop.enabled = true;
   return o;
 }
 

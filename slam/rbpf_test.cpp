@@ -13,7 +13,7 @@ namespace {
 RbpfOptions EveryScan(int particles) {
   RbpfOptions o;
   o.particles = particles;
-  o.update_every_scan = true;
+  o.update.every_scan = true;
   return o;
 }
 
@@ -85,8 +85,8 @@ TEST(RbpfSlam, SkipsScansUntilTheRobotHasMovedEnough) {
   const SyntheticRun run = MakeSyntheticRun(50, 2);  // 5 m in 0.1 m steps
   RbpfOptions o;
   o.particles = 4;
-  o.linear_update = 1.0;
-  o.angular_update = 10.0;
+  o.update.linear = 1.0;
+  o.update.angular = 10.0;
   RbpfSlam slam(o, 1, 1);
   int updated = 0;
   for (std::size_t k = 0; k < run.scans.size(); ++k)
@@ -119,7 +119,7 @@ TEST(RbpfSlam, RefusesOdometryBeyondTheMapExtent) {
   EXPECT_TRUE(slam.AddScan(run.scans[1], run.odometry[1]));
   EXPECT_EQ(slam.ProcessedScans(), 2);
   RbpfOptions bad = EveryScan(4);
-  bad.max_usable_range = bad.max_range + 1.0;  // issue 13 finding 5: was accepted
+  bad.scan.max_usable_range = bad.scan.max_range + 1.0;  // issue 13 finding 5: was accepted
   EXPECT_NE(RbpfOptionsError(bad).find("max_usable_range must be <= max_range"), std::string::npos);
   bad = EveryScan(4);
   bad.max_map_extent = 0.0;
@@ -127,7 +127,7 @@ TEST(RbpfSlam, RefusesOdometryBeyondTheMapExtent) {
   bad = EveryScan(1000000);  // 7.7 GB before failing, as issue 13 measured
   EXPECT_NE(RbpfOptionsError(bad).find("particles must be in [1, 10000]"), std::string::npos);
   bad = EveryScan(4);
-  bad.resolution = 1e-300;  // TiledGrid::Grow spun forever
+  bad.map.resolution = 1e-300;  // TiledGrid::Grow spun forever
   EXPECT_NE(RbpfOptionsError(bad).find("resolution must be in [0.001, 10]"), std::string::npos);
   bad = EveryScan(4);
   bad.max_map_extent = 0.0;
@@ -139,7 +139,7 @@ TEST(RbpfSlam, RejectsImpossibleOptions) {
   o.particles = 0;
   EXPECT_THROW(RbpfSlam(o, 1, 1), std::invalid_argument);
   o = RbpfOptions{};
-  o.proposal_samples = 8;
+  o.proposal.samples = 8;
   EXPECT_THROW(RbpfSlam(o, 1, 1), std::invalid_argument);
   EXPECT_EQ(RbpfOptionsError(RbpfOptions{}), "");
   EXPECT_THROW(RbpfSlam(RbpfOptions{}, 1, 0), std::invalid_argument);

@@ -12,24 +12,24 @@ namespace testbed::slam {
 
 bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDelta& u,
                                       Pose2* correction) {
-  if (search.kernel_sigma <= 0.0 || scan.match_points.empty()) return false;
+  if (options.search.kernel_sigma <= 0.0 || scan.match_points.empty()) return false;
   const Particle& ref = particles[static_cast<std::size_t>(best)];
   const MotionPrior prior = motion.Prior(ref.pose, u);
   const Eigen::Matrix3d cov = motion.RelativeCovariance(u);
   SearchResult r =
-      SearchMotionCorrection(ref.map, threshold_q, prior, cov, scan.match_points, search);
+      SearchMotionCorrection(ref.map, threshold_q, prior, cov, scan.match_points, options.search);
   report.search_score_fraction = r.score_fraction;
   // Lost: the map explains far less of this scan at the best pose of the step's window than it
   // explained of the scans before. Search every heading and a wider area; take that pose only
   // where it explains as much of the scan as a normal update does.
   report.search_score_average = search_average;
-  const double floor = options.search_recover_ratio * search_average;
+  const double floor = options.search.recover_ratio * search_average;
   if (floor > 0.0 && r.score_fraction < floor) {
     report.recovery_searched = true;
-    const SearchResult wide =
-        SearchMotionCorrection(ref.map, threshold_q, prior, cov, scan.match_points, search, true);
+    const SearchResult wide = SearchMotionCorrection(ref.map, threshold_q, prior, cov,
+                                                     scan.match_points, options.search, true);
     report.recovery_score_fraction = wide.score_fraction;
-    if (wide.score_fraction >= options.search_recover_accept * search_average &&
+    if (wide.score_fraction >= options.search.recover_accept * search_average &&
         wide.score_fraction > r.score_fraction) {
       r = wide;
       report.recovered = true;
@@ -43,7 +43,7 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
   return true;
 }
 
-// RbpfOptions::match_within_reach: the previous update's scan mapped walls up to its farthest
+// RbpfOptions::match.within_reach: the previous update's scan mapped walls up to its farthest
 // return (mapped_reach); since then the robot moved u.trans (a cell more for rounding). The search
 // runs on the returns within that reach, none of which lies past what the map holds, and the
 // farther returns are judged on the best particle's map at the pose it found: at the odometry's
@@ -51,13 +51,13 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
 // returns that would correct it. One set for every particle, chosen before any of them is scored.
 bool RbpfSlam::Impl::SearchAndKeepReachable(const OdometryDelta& u, PreparedScan* prepared,
                                             Pose2* correction) {
-  const double reach = mapped_reach - u.trans - options.resolution;
+  const double reach = mapped_reach - u.trans - options.map.resolution;
   PreparedScan near = *prepared;
   KeepReturnsWithin(reach, &near);
   const bool searched = SearchCorrection(near, u, correction);
   const Particle& ref = particles[static_cast<std::size_t>(best)];
   const Pose2 reference = searched ? Compose(ref.pose, *correction) : ApplyMotion(ref.pose, u);
-  KeepReachableReturns(ref.map, static_cast<float>(options.occupied_log_odds), reference, reach,
+  KeepReachableReturns(ref.map, static_cast<float>(options.map.occupied_log_odds), reference, reach,
                        prepared);
   return searched;
 }
@@ -80,28 +80,28 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
     const Pose2 corrected = Compose(previous, *correction);
     auto objective = [&](const Pose2& x) {
       return matcher.Score(p.map, x, scan.match_points) +
-             search.prior_weight * prior.LogLikelihood(x);
+             options.search.prior_weight * prior.LogLikelihood(x);
     };
     if (objective(corrected) > objective(predicted)) start = corrected;
   }
   const MatchResult match =
       matcher.Match(p.map, start, scan.match_points, &prior, heading_sweep);  // eq. (11)
-  if (scan.match_points.empty() || match.score < options.min_score) {
+  if (scan.match_points.empty() || match.score < options.match.min_score) {
     // Poor match: the motion model is the proposal, and the weight is the likelihood at the sample.
     log_eta = matcher.LogLikelihood(p.map, predicted, scan.likelihood_points);
     fell_back[static_cast<std::size_t>(i)] = 1;
   } else {
     // Eq. (13)-(15) over K poses around the matched pose, then eq. (16).
     const std::vector<Pose2> points =
-        ProposalPoints(match.pose, options.proposal_samples, options.proposal_step_linear,
-                       options.proposal_step_angular);
+        ProposalPoints(match.pose, options.proposal.samples, options.proposal.step_linear,
+                       options.proposal.step_angular);
     std::vector<double> log_w(points.size());
     for (std::size_t j = 0; j < points.size(); ++j) {
       log_w[j] = matcher.LogLikelihood(p.map, points[j], scan.likelihood_points) +
                  prior.LogLikelihood(points[j]);
     }
     const GaussianProposal g = FitProposal(points, log_w);
-    x = SampleProposal(g, options.proposal_min_sigma_linear, options.proposal_min_sigma_angular,
+    x = SampleProposal(g, options.proposal.min_sigma_linear, options.proposal.min_sigma_angular,
                        rng);
     log_eta = g.log_eta + log_lattice_volume;
     fell_back[static_cast<std::size_t>(i)] = 0;
@@ -109,7 +109,7 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
   // Eq. (17) in log space. The returns of a scan are not independent (neighbouring beams see the
   // same wall, the map has errors), so the product of their densities is far too sharp for
   // weighting particles against each other: the weight uses eta^(1 / likelihood_temperature).
-  p.log_weight += log_eta / options.likelihood_temperature;
+  p.log_weight += log_eta / options.likelihood.temperature;
   p.pose = x;
   // Report: the Mahalanobis distance of the new pose from the prediction, log p = -d^2/2 + c.
   const double log_peak = prior.LogLikelihood(prior.Mean());
@@ -117,7 +117,7 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
       std::sqrt(std::max(0.0, 2.0 * (log_peak - prior.LogLikelihood(x))));
   score_fraction[static_cast<std::size_t>(i)] =
       scan.match_points.empty() ? 0.0 : match.score / static_cast<double>(scan.match_points.size());
-  IntegrateScan(p.map, x, scan, log_odds);  // eq. (21)-(26)
+  IntegrateScan(p.map, x, scan, options.map.log_odds);  // eq. (21)-(26)
   p.path = std::make_shared<PathNode>(StampedPose{stamp, x}, std::move(p.path));
 }
 
@@ -127,11 +127,11 @@ double RbpfSlam::Impl::HeadingSweep(const OdometryDelta& u) const {
   // benchmark's corruption is): sweep the heading then, and whenever 3 sigma exceeds a climb step.
   const double sigma = std::sqrt(motion.RelativeCovariance(u)(2, 2));
   double sweep = 3.0 * sigma;
-  if (std::abs(u.trans) < options.match_sweep_below_trans) {
-    sweep = std::max(sweep, 3.0 * std::sqrt(2.0) * options.alpha_rot_from_rot * M_PI);
+  if (std::abs(u.trans) < options.match.sweep_below_trans) {
+    sweep = std::max(sweep, 3.0 * std::sqrt(2.0) * options.motion.rot_from_rot * M_PI);
   }
-  sweep = std::min(sweep, options.match_sweep_max);
-  return sweep > options.match_step_angular ? sweep : 0.0;
+  sweep = std::min(sweep, options.match.sweep_max);
+  return sweep > options.match.step_angular ? sweep : 0.0;
 }
 
 }  // namespace testbed::slam

@@ -1,5 +1,6 @@
 // The returns a scan may be matched and weighed with: the frontier rule behind
-// RbpfOptions::match_within_reach (docs/METHOD.md, the note after eq. (11)).
+// RbpfOptions::match.within_reach (key match_within_reach) (docs/METHOD.md, the note after eq.
+// (11)).
 //
 // A return that lands where the map holds no wall yet pulls the pose: a pose that moves it back
 // onto the mapped part of the wall scores higher. A short scan has many such returns after every

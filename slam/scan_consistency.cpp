@@ -24,11 +24,12 @@ ScanConsistency MeasureScanConsistency(const std::vector<LaserScan>& scans,
     }
   }
   MatcherOptions mo;
-  mo.resolution = options.resolution;
   mo.score_sigma = options.sigma;
   mo.refinements = 8;         // to about 0.2 mm and 0.2 mrad: the match is the reference here
   mo.max_evaluations = 2000;  // and there is no real-time budget
-  const ScanMatcher matcher(mo);
+  MapOptions map;
+  map.resolution = options.resolution;
+  const ScanMatcher matcher(mo, map);
   const LogOddsUpdate log_odds;
 
   const std::size_t n_traj = trajectories.size();

@@ -147,22 +147,24 @@ void FillScoreTable(double resolution, double sigma, Table* table) {
 
 }  // namespace
 
-ScanMatcher::ScanMatcher(const MatcherOptions& options)
+ScanMatcher::ScanMatcher(const MatcherOptions& options, const MapOptions& map,
+                         const LikelihoodOptions& likelihood)
     : options_(options),
-      threshold_q_(QuantiseLogOdds(options.occupied_log_odds)),
-      likelihood_factor_(-0.5 / (options.likelihood_sigma * options.likelihood_sigma)) {
+      resolution_(map.resolution),
+      threshold_q_(QuantiseLogOdds(map.occupied_log_odds)),
+      likelihood_factor_(-0.5 / (likelihood.sigma * likelihood.sigma)) {
   // IsObstacle tells a never-hit cell from a hit one only above -kMaxLogOddsQ.
   assert(threshold_q_ > -kMaxLogOddsQ);
-  FillScoreTable(options.resolution, options.score_sigma, &fine_table_);
+  FillScoreTable(resolution_, options.score_sigma, &fine_table_);
   coarse_table_ = fine_table_;
   if (options.coarse_score_sigma > 0.0) {
-    FillScoreTable(options.resolution, options.coarse_score_sigma, &coarse_table_);
+    FillScoreTable(resolution_, options.coarse_score_sigma, &coarse_table_);
   }
 }
 
 double ScanMatcher::ScoreWith(const ScoreTable& table, const TiledGrid& grid, const Pose2& pose,
                               const std::vector<MatchPoint>& points, double stop_below) const {
-  assert(grid.resolution() == options_.resolution);
+  assert(grid.resolution() == resolution_);
   constexpr float kToIndex = kScoreTableSize / kNoMatch;
   // A return with no obstacle in its window adds 0 (exactly: the sum is unchanged). The table
   // falls with d2, so its first entry bounds every term.

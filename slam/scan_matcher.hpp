@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "slam/map_update.hpp"
 #include "slam/motion_model.hpp"
 #include "slam/pose2.hpp"
 #include "slam/prepared_scan.hpp"
@@ -18,15 +19,16 @@ namespace testbed::slam {
 /// What NearestObstacleDistance2 returns when no obstacle lies in the window (cells^2).
 constexpr float kNoMatch = 8.0f;  // (2 cells)^2 * 2: the farthest point of the window
 
+/// Eq. (11)'s match (RbpfOptions::match, keys match_* and min_score): the climb, its heading
+/// sweep, and which returns the filter matches.
 struct MatcherOptions {
-  double resolution = 0.05;  ///< metres per cell of the grids matched against
-  /// A cell counts as an obstacle when it was hit and its log-odds exceed this (IsObstacle).
-  double occupied_log_odds = -2.5;
-  double score_sigma = 0.075;       ///< metres: per-return score exp(-d^2 / (2 sigma^2))
-  double likelihood_sigma = 0.075;  ///< metres: per-return log-likelihood -d^2 / (2 sigma^2)
-  double step_linear = 0.05;        ///< metres: first hill-climbing step in x and y
-  double step_angular = 0.05;       ///< radians: first hill-climbing step in theta
-  int refinements = 5;              ///< times the steps are halved before the climb stops
+  /// Metres: per-return score exp(-d^2 / (2 sigma^2)). Measured (tools/bench-replay --crop full,
+  /// mean ATE in m, seeds 1-16; freiburg-079 seeds 1-3) at 0.05 / 0.075: intel 0.063 / 0.059,
+  /// aces 0.245 / 0.256, freiburg-079 0.072 / 0.070.
+  double score_sigma = 0.075;
+  double step_linear = 0.05;   ///< metres: first hill-climbing step in x and y
+  double step_angular = 0.05;  ///< radians: first hill-climbing step in theta
+  int refinements = 5;         ///< times the steps are halved before the climb stops
   /// Weight of log p(x | x_(k-1), u) added to the score during the climb (eq. (11) conditions on
   /// the prediction): keeps the match near the odometry where the scan does not constrain it (a
   /// corridor, a narrow or short scan) and stops a climb into a far, wrong alignment. 0 = off.
@@ -45,6 +47,29 @@ struct MatcherOptions {
   /// 0 = off (score_sigma throughout).
   double coarse_score_sigma = 0.0;
   int coarse_levels = 2;
+  // --- the filter's use of the match (slam/rbpf_update.cpp) ---
+  /// [GMapping's minimumScore] below this match score the update uses the motion model; the score
+  /// sums exp(-d^2 / (2 score_sigma^2)) over the matched returns.
+  double min_score = 0.0;
+  double sweep_below_trans = 0.1;  ///< metres: below, sweep headings as if rot1 were +-pi
+  double sweep_max = 0.6;          ///< radians: widest heading sweep before the climb
+  /// Match and weigh with only the returns the scans before could have mapped (within the previous
+  /// scan's farthest return, or an earlier one's, less the distance travelled since) or that land
+  /// on a wall the best particle's map already holds at the pose the correlative search finds on
+  /// the first kind alone (slam/reachable_returns.hpp). A return beyond lands where the map has no
+  /// wall yet, and a pose that pulls it back onto the known part of the wall scores higher, so
+  /// every update pulls the path short: with the 4 m virtual scan along the simulated corridor,
+  /// 3.6 % of the distance with perfect odometry and depth. On in the depth-camera profile; off by
+  /// default (in its first form, with the scan's declared range as the reach, it changed little
+  /// either way on the CARMEN lidar logs, docs/METHOD.md). The map still gets every return.
+  bool within_reach = false;
+};
+
+/// p(z | m, x), eq. (13)-(15), (17) (RbpfOptions::likelihood, keys likelihood_*).
+struct LikelihoodOptions {
+  double sigma = 0.075;  ///< metres: per-return Gaussian of the obstacle distance, > 0
+  /// The weight update uses eta^(1 / this) (>= 1): the returns of a scan are not independent.
+  double temperature = 10.0;
 };
 
 struct MatchResult {
@@ -55,7 +80,9 @@ struct MatchResult {
 
 class ScanMatcher {
  public:
-  explicit ScanMatcher(const MatcherOptions& options);
+  /// Matches against grids of `map.resolution`, a cell an obstacle by `map.occupied_log_odds`.
+  explicit ScanMatcher(const MatcherOptions& options, const MapOptions& map = {},
+                       const LikelihoodOptions& likelihood = {});
 
   /// Score of base pose `pose` for `points` (base frame) in `grid`: in [0, points.size()].
   double Score(const TiledGrid& grid, const Pose2& pose,
@@ -99,6 +126,7 @@ class ScanMatcher {
   void Climb(const TiledGrid& grid, const std::vector<MatchPoint>& points, const MotionPrior* prior,
              double w, bool two_stage, MatchResult* best, double* best_objective) const;
   MatcherOptions options_;
+  double resolution_;         // metres per cell of the grids matched against
   int threshold_q_;           // occupied_log_odds in fixed point
   double likelihood_factor_;  // -1 / (2 likelihood_sigma^2)
   ScoreTable fine_table_;     // score_sigma

@@ -122,14 +122,15 @@ TEST(ScanMatcher, FrontCheckRejectsACellBehindAnObstacleByHand) {
   grid.AddReturn(4, 0, 0.85, 5.0);
   const std::vector<MatchPoint> points = {{4.5, 0.5, 1.0, 0.0}};
   MatcherOptions options;
-  options.resolution = 1.0;
+  MapOptions map;
+  map.resolution = 1.0;
   options.score_sigma = 1.0;
-  EXPECT_GT(ScanMatcher(options).Score(grid, Pose2{}, points), 0.99);
+  EXPECT_GT(ScanMatcher(options, map).Score(grid, Pose2{}, points), 0.99);
   options.front_check = true;
-  EXPECT_NEAR(ScanMatcher(options).Score(grid, Pose2{}, points), std::exp(-0.5), 0.005);
+  EXPECT_NEAR(ScanMatcher(options, map).Score(grid, Pose2{}, points), std::exp(-0.5), 0.005);
   // The same return on a beam along -x: cell 4 is then the wall's front face, and matches.
   const std::vector<MatchPoint> from_behind = {{4.5, 0.5, -1.0, 0.0}};
-  EXPECT_GT(ScanMatcher(options).Score(grid, Pose2{}, from_behind), 0.99);
+  EXPECT_GT(ScanMatcher(options, map).Score(grid, Pose2{}, from_behind), 0.99);
 }
 
 // What counts as an obstacle, one-metre cells. Cell (3, 3): one return (+0.85) and four beams

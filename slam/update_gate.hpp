@@ -10,11 +10,19 @@
 
 namespace testbed::slam {
 
+/// The update policy (RbpfOptions::update; keys linear_update, angular_update, update_every_scan).
+struct UpdateOptions {
+  double linear = 1.0;      ///< metres travelled before the next update (GMapping default), >= 0
+  double angular = 0.5;     ///< radians turned before the next update (GMapping default), >= 0
+  bool every_scan = false;  ///< ignore the two distances above and process every scan
+};
+
 class UpdateGate {
  public:
   /// Thresholds in metres and radians (> 0; +inf disables one); `every_scan`: accept every scan.
   UpdateGate(double linear_update, double angular_update, bool every_scan = false)
       : linear_(linear_update), angular_(angular_update), every_scan_(every_scan) {}
+  explicit UpdateGate(const UpdateOptions& o) : UpdateGate(o.linear, o.angular, o.every_scan) {}
 
   /// Whether a scan with odometry `pose` would be processed now (the first always is). The motion
   /// is summed scan by scan (|translation| and |rotation| of each step since the last processed

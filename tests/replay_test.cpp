@@ -42,7 +42,7 @@ TEST(ReplaySlice, RbpfBeatsOdometryByFarOnTheIntelSlice) {
   ASSERT_EQ(log.scans.size(), 300u);
 
   slam::RbpfOptions options;  // the library's defaults, every scan, as the benchmark runs it
-  options.update_every_scan = true;
+  options.update.every_scan = true;
   slam::RbpfSlam slam(options, /*seed=*/1, /*threads=*/2);
   for (std::size_t i = 0; i < log.scans.size(); ++i)
     slam.AddScan(log.scans[i], log.scan_odometry[i]);

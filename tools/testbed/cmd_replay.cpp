@@ -62,7 +62,7 @@ int RunReplay(int argc, char** argv) {
   }
   slam::RbpfOptions& slam = request.config.slam;
   if (args.Has("particles") && !args.GetInt("particles", &slam.particles)) return 2;
-  if (args.Flag("every-scan")) slam.update_every_scan = true;
+  if (args.Flag("every-scan")) slam.update.every_scan = true;
   if (!hal::ValidateRbpfOptions(slam, &error)) {
     args.PrintError(error);
     return 2;

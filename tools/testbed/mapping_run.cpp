@@ -179,8 +179,8 @@ void ScoreRun(Robot* robot, const MappingRunRequest& request, const hal::Mapping
   if (!note.empty()) std::fprintf(stderr, "%s%s\n", tag.c_str(), note.c_str());
   std::string grid_error;
   if (f->scored && result.map.width > 0 &&
-      robot->GroundTruthGrid(config.slam.resolution, config.scan.band_min_z, config.scan.band_max_z,
-                             truth_grid, &grid_error)) {
+      robot->GroundTruthGrid(config.slam.map.resolution, config.scan.band_min_z,
+                             config.scan.band_max_z, truth_grid, &grid_error)) {
     std::string map_error;
     f->map_scored = slam::EvaluateMapAccuracy(result.map, *truth_grid, f->slam.alignment, {},
                                               &f->map, &map_error);

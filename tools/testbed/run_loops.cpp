@@ -12,7 +12,7 @@ namespace testbed::cli {
 
 RunLoops::RunLoops(const hal::RobotConfig& config, Robot* robot, hal::MappingOptions* options) {
   const LoopClosureOptions o;
-  if (!config.slam.loop_closure ||
+  if (!config.slam.loop.enabled ||
       !robot->RequestKeyframes(o.keyframe_distance_m, o.keyframe_angle_rad))
     return;
   loops_ = std::make_unique<LoopClosure>(robot->geometry().camera, o);

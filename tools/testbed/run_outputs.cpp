@@ -70,7 +70,7 @@ std::string MetricsJson(const MappingRunRequest& request, const std::string& bac
          ",\n  \"particles\": " + std::to_string(request.config.slam.particles) +
          ",\n  \"threads\": " + std::to_string(request.options.threads) +
          ",\n  \"seed\": " + std::to_string(request.seed) + ",\n  \"update_every_scan\": " +
-         (request.config.slam.update_every_scan ? "true" : "false") +
+         (request.config.slam.update.every_scan ? "true" : "false") +
          ",\n  \"scans_read\": " + std::to_string(result.scans_read) +
          ",\n  \"scans_processed\": " + std::to_string(result.scans_processed) +
          ",\n  \"images_skipped\": " + std::to_string(result.images_skipped) +
