@@ -14,9 +14,11 @@ RbpfOptions DepthCamera() {
   o.update.angular = 0.2;         // rad
   o.scan.max_range = 4.0;         // m: the depth camera's useful range
   o.scan.max_usable_range = 3.5;  // m
-  // The motion noise models the realistic preset's odometry (sim/error_presets.hpp) with room to
-  // spare, about 3x its errors: the gyro's heading drifts about 3 deg/min (0.05 deg/s bias) and
-  // the wheels read 1 % short, with slip on turns.
+  // The motion noise of a Kobuki-class base with gyro-fused heading, from the class's published
+  // figures (the ones sim/error_presets.hpp's `realistic` follows): wheels calibrated once read
+  // distance about 1 % off (UMBmark), a consumer MEMS gyro keeps about 0.05 deg/s of bias after
+  // its start-up calibration (3 deg/min) and 0.5 % scale error. The sigmas below are about three
+  // times those, so a unit worse than its datasheet, or slipping in a turn, stays inside them.
   o.motion.rot_from_rot = 0.03;      // rad/rad
   o.motion.rot_from_trans = 0.015;   // rad/m
   o.motion.trans_from_trans = 0.05;  // m/m
