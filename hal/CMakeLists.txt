@@ -7,7 +7,12 @@
 # testbed::hal — the application layer over it: robot files (YAML), the mapping loop, recordings
 #   and their replay, CARMEN logs, the map and trajectory writers, SLAM option text, atomic output
 #   files. Depends on testbed::hal_device, yaml-cpp and zlib.
+# Its header-only files are listed too: tools/check-layers reads this list as the device level.
 add_library(testbed_hal_device
+  sensor_data.hpp
+  devices.hpp
+  robot_geometry.hpp
+  file_paths.hpp
   config_entry.cpp
   device_config.cpp
   depth_to_scan.cpp

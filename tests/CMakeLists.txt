@@ -1,5 +1,10 @@
 # Integration tests that cross layers (unit tests live beside the code they test).
 
+# The layers of docs/ARCHITECTURE.md, include by include (slam <- hal_device <- sim, drivers; hal).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME check_layers
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-layers ${PROJECT_SOURCE_DIR})
+
 # the RBPF on a committed CARMEN slice (tests/data), and the CLI's error paths.
 testbed_add_test(replay_tests
   SOURCES replay_test.cpp
