@@ -1,12 +1,15 @@
 // Reading SimRobotOptions from YAML: the simulation section of a robot file (robots/*.yaml), so the
-// robot-file factory (tools/testbed) delegates it here and unknown keys are caught where they are known.
+// robot-file factory (tools/testbed) delegates it here and unknown keys are caught where they are
+// known.
 #pragma once
-
-#include <yaml-cpp/yaml.h>
 
 #include <string>
 
 #include "sim/sim_devices.hpp"
+
+namespace YAML {
+class Node;  // yaml-cpp's; only sim/sim_config.cpp and its callers' .cpp files include it
+}  // namespace YAML
 
 namespace testbed::sim {
 

@@ -2,6 +2,7 @@
 #include "sim/sim_config.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 
