@@ -42,6 +42,8 @@ bool RunLoops::Output(const std::string& tag, std::string* metrics, hal::OutputS
 
 #else  // no OpenCV: no loop closure
 
+class LoopClosure {};  // never made; complete so that ~RunLoops can be defined
+
 RunLoops::RunLoops(const hal::RobotConfig&, Robot*, hal::MappingOptions*) {}
 void RunLoops::Score(MappingRunFigures* f) const { f->loops_scored = f->scored; }
 bool RunLoops::Output(const std::string&, std::string*, hal::OutputSet*, std::string*) const {
