@@ -121,10 +121,9 @@ TEST(RobotConfig, AnOptionUnderTwoNamesIsAnErrorAndRangeErrorsNameTheirOwnLine) 
   std::string coarse = kSimRobot;
   coarse += "  match_sigma: 0.05\n  match_sigma_coarse: -1\n";
   EXPECT_FALSE(Parse(coarse, &c, &error));
-  EXPECT_NE(
-      error.find(":22: key 'slam.match_sigma_coarse': SLAM option match_sigma_coarse must "
-                 "be >= 0"),
-      std::string::npos)
+  EXPECT_NE(error.find(":22: key 'slam.match_sigma_coarse': SLAM option match_sigma_coarse must "
+                       "be >= 0"),
+            std::string::npos)
       << error;
 }
 

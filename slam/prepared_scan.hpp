@@ -34,7 +34,7 @@ struct MapBeam {
 /// Which beams of a scan the filter uses, and how far (RbpfOptions::scan).
 struct PrepareOptions {
   double max_range = 80.0;  ///< metres: finite returns beyond are ignored
-  /// Metres: longer beams and no-returns clear free space to here; >= max_range is an error.
+  /// Metres: longer beams and no-returns clear free space to here; at most max_range.
   double max_usable_range = 30.0;
   /// Metres: no-returns clear free space only this far (0 = max_usable_range). Indoors a
   /// no-return is as often glass, a dark surface or a specular reflection as open space, and

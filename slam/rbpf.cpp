@@ -204,9 +204,7 @@ bool RbpfSlam::WouldUpdate(const Pose2& odometry) const {
   return impl_->gate.WouldAccept(odometry);
 }
 
-UpdateGate RbpfSlam::GateFor(const RbpfOptions& o) {
-  return UpdateGate(o.update);
-}
+UpdateGate RbpfSlam::GateFor(const RbpfOptions& o) { return UpdateGate(o.update); }
 
 Pose2 RbpfSlam::Impl::WeightedMean() const {
   if (particles.empty()) return {};

@@ -19,8 +19,8 @@ namespace testbed::slam {
 /// What NearestObstacleDistance2 returns when no obstacle lies in the window (cells^2).
 constexpr float kNoMatch = 8.0f;  // (2 cells)^2 * 2: the farthest point of the window
 
-/// Eq. (11)'s match (RbpfOptions::match, keys match_* and min_score): the climb, its heading
-/// sweep, and which returns the filter matches.
+/// Eq. (11)'s match (RbpfOptions::match; keys match_* but match_beams, which is scan's, and
+/// min_score): the climb, its heading sweep, and which returns the filter matches.
 struct MatcherOptions {
   /// Metres: per-return score exp(-d^2 / (2 sigma^2)). Measured (tools/bench-replay --crop full,
   /// mean ATE in m, seeds 1-16; freiburg-079 seeds 1-3) at 0.05 / 0.075: intel 0.063 / 0.059,
