@@ -5,6 +5,9 @@
 // Reading model (the same for every backend): the mapping loop blocks on DepthCamera::Read for the
 // next frame, then drains the base's and the gyro's samples up to that frame's stamp. Reads never
 // block longer than a frame period on a live device; a simulation advances its clock inside Read.
+// A camera that can read in two phases (CanRetrieve) lets the loop consume a frame without its
+// images, decide from the odometry at its stamp whether the filter uses it, and only then fetch
+// them (Retrieve): a simulation renders only the frames the filter uses.
 #pragma once
 
 #include <cstdint>
@@ -36,6 +39,17 @@ class DepthCamera {
   /// Stamp (ns) of the frame the last successful Read consumed, with or without images; -1 when the
   /// backend does not report it (then callers must not rely on image-less reads).
   virtual std::int64_t LastStampNs() const { return -1; }
+  /// True when the backend reports LastStampNs() and implements Retrieve.
+  virtual bool CanRetrieve() const { return false; }
+  /// The images of the frame the last Read consumed without them (both pointers null there),
+  /// exactly as that Read would have produced them; `color` may be null. kError when there is no
+  /// such frame (no Read yet, it produced images, a Retrieve already took them, the backend moved
+  /// on) or the backend cannot (CanRetrieve() false).
+  virtual ReadStatus Retrieve(DepthFrame* depth, ColorFrame* color) {
+    (void)depth;
+    (void)color;
+    return ReadStatus::kError;
+  }
   /// Human-readable description of the last error (empty if none).
   virtual std::string LastError() const = 0;
 };

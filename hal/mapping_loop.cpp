@@ -18,18 +18,11 @@ DeviceScanSource::DeviceScanSource(DepthCamera* camera, Base* base, Gyro* gyro,
       mount_(geometry.camera),
       odometry_(geometry.wheels, odometry),
       ground_truth_(std::move(ground_truth)) {
-  if (filter_gate) {
-    mirror_.enabled = !filter_gate->every_scan();
+  if (filter_gate && !filter_gate->every_scan()) {
+    mirror_.enabled = true;
+    mirror_.two_phase = camera_->CanRetrieve();
     mirror_.gate = *filter_gate;
   }
-}
-
-bool DeviceScanSource::WantImage() const {
-  const UpdateMirror& m = mirror_;
-  if (!m.enabled || !m.camera_stamps || !m.gate.started() || m.held) return true;
-  // AddScan updates once either sum reaches its threshold; extrapolate by one frame step.
-  return m.gate.WouldReachAfter(std::max(m.step_linear[0], m.step_linear[1]),
-                                std::max(m.step_angular[0], m.step_angular[1]));
 }
 
 void DeviceScanSource::RequestKeyframes(double distance_m, double angle_rad) {
@@ -46,21 +39,6 @@ bool DeviceScanSource::KeyframeDue() const {
   return std::hypot(moved.x, moved.y) >= k.distance_m || std::abs(moved.theta) >= k.angle_rad;
 }
 
-bool DeviceScanSource::MirrorAccepts(const slam::Pose2& pose, bool commit) {
-  UpdateMirror& m = mirror_;
-  if (!commit) return m.gate.WouldAccept(pose);
-  if (m.gate.started()) {
-    const slam::Pose2 step = slam::Between(m.gate.last(), pose);
-    m.step_linear[1] = m.step_linear[0];
-    m.step_linear[0] = std::hypot(step.x, step.y);
-    m.step_angular[1] = m.step_angular[0];
-    m.step_angular[0] = std::abs(step.theta);
-  }
-  const bool accepts = m.gate.Accept(pose);
-  if (accepts) m.held = false;
-  return accepts;
-}
-
 ReadStatus DeviceScanSource::ReadFrame(bool image, bool color) {
   const ReadStatus status =
       camera_->Read(image ? &frame_ : nullptr, image && color ? &color_ : nullptr);
@@ -70,13 +48,28 @@ ReadStatus DeviceScanSource::ReadFrame(bool image, bool color) {
   }
   if (status == ReadStatus::kEndOfStream) return status;
   ++stats_.frames;
-  if (image) {
-    // Image-less reads only where the backend reports their stamps (hal/devices.hpp).
-    mirror_.camera_stamps = camera_->LastStampNs() == frame_.stamp_ns;
-  } else {
+  if (!image) {
     frame_.stamp_ns = camera_->LastStampNs();
     frame_.depth_m.clear();
-    ++stats_.images_skipped;
+  }
+  return ReadStatus::kOk;
+}
+
+void DeviceScanSource::SkipImage() {
+  ++frames_without_image_;
+  ++stats_.images_skipped;
+}
+
+ReadStatus DeviceScanSource::RetrieveFrame(bool color) {
+  const std::int64_t stamp = frame_.stamp_ns;
+  if (camera_->Retrieve(&frame_, color ? &color_ : nullptr) != ReadStatus::kOk) {
+    error_ = "camera: " + camera_->LastError();
+    return ReadStatus::kError;
+  }
+  if (frame_.stamp_ns != stamp) {
+    error_ = "camera: the images retrieved are stamped " + std::to_string(frame_.stamp_ns) +
+             " ns, the frame read " + std::to_string(stamp) + " ns";
+    return ReadStatus::kError;
   }
   return ReadStatus::kOk;
 }
@@ -116,24 +109,26 @@ ReadStatus DeviceScanSource::DrainOdometry() {
 
 ReadStatus DeviceScanSource::Next(ScanReading* reading) {
   for (;;) {
-    const bool image = WantImage();
-    const bool color = image && KeyframeDue();
-    if (const ReadStatus status = ReadFrame(image, color); status != ReadStatus::kOk) return status;
-    if (!image) ++frames_without_image_;
+    // Two phases (the images after the gate's verdict), else the images at once. The keyframe
+    // test reads the last reading's odometry, so it gives the same answer before or after the read.
+    const bool two_phase = mirror_.two_phase;
+    const bool color = KeyframeDue();
+    if (const ReadStatus status = ReadFrame(!two_phase, color); status != ReadStatus::kOk) {
+      return status;
+    }
     if (DrainOdometry() == ReadStatus::kError) return ReadStatus::kError;
     if (!odometry_.has_encoders()) {
       ++stats_.frames_without_odometry;  // the motion model needs a first odometry reading
+      if (two_phase) SkipImage();
       continue;
     }
     reading->odometry = odometry_.Reading(frame_.stamp_ns);
-    bool processed = true;  // by the filter, as far as the source can tell
-    if (mirror_.enabled) {
-      if (!image && MirrorAccepts(reading->odometry.pose, false)) {
-        mirror_.held = true;  // the filter would update here: the next frame (with image) will
-        ++stats_.frames_held;
-        continue;
-      }
-      processed = MirrorAccepts(reading->odometry.pose, true);
+    // By the filter, as far as the source can tell (without a gate: every scan).
+    const bool processed = !mirror_.enabled || mirror_.gate.Accept(reading->odometry.pose);
+    const bool image = !two_phase || processed;
+    if (!image) SkipImage();
+    if (two_phase && processed && RetrieveFrame(color) != ReadStatus::kOk) {
+      return ReadStatus::kError;
     }
     keyframes_.latest = reading->odometry.pose;
     reading->keyframe_depth.reset();

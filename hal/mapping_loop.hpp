@@ -9,14 +9,13 @@
 // the depth frame with DepthToScan and hands out the scan stamped at the frame.
 //
 // Frames the filter will not use (RbpfSlam::AddScan skips scans until the robot moved linear_update
-// or turned angular_update) are read without their image when the source was given the filter's
-// gate (RbpfSlam::GateFor) and the camera reports image-less reads' stamps: the source runs a copy
-// of that slam::UpdateGate over the scans it hands out and asks for frame k+1's image when the
-// motion extrapolated by one frame step (the larger of the last two) reaches a threshold. A frame
-// without image is handed out as a scan without ranges (ScanReading::without_image) only when the
-// mirror proves the filter will
-// skip it; a frame the filter would use but whose image was not asked for is held back instead, and
-// the next frame (with image) takes its place: a filter update may come one frame late, never lost.
+// or turned angular_update) are read without their images when the source was given the filter's
+// gate (RbpfSlam::GateFor) and the camera reads in two phases (DepthCamera::CanRetrieve): the
+// source consumes each frame without images, runs its copy of that slam::UpdateGate on the
+// odometry at the frame's stamp, and fetches the images (DepthCamera::Retrieve) only of the frames
+// the gate accepts. The others are handed out as scans without ranges (ScanReading::without_image),
+// which the filter's own gate skips as it would have skipped them with ranges: a gated run and one
+// that reads every image update at the same frames and give the same results.
 #pragma once
 
 #include <chrono>
@@ -91,7 +90,6 @@ class DeviceScanSource : public ScanSource {
     std::int64_t gyro_samples = 0;
     long gyro_intervals = 0, wheel_intervals = 0;  ///< where delta_theta came from (WheelOdometry)
     std::int64_t images_skipped = 0;  ///< frames read without image (the filter skips them)
-    std::int64_t frames_held = 0;     ///< the filter would have used them, image not asked: held
     std::int64_t keyframes = 0;       ///< readings handed out with keyframe images
   };
   const Stats& stats() const { return stats_; }
@@ -100,19 +98,16 @@ class DeviceScanSource : public ScanSource {
  private:
   // RbpfSlam::AddScan's update policy (the same slam::UpdateGate) over the scans handed out.
   struct UpdateMirror {
-    bool enabled = false;        // a filter gate with distances (not every scan)
-    bool camera_stamps = false;  // the camera reports image-less reads' stamps (LastStampNs)
-    slam::UpdateGate gate{0.0, 0.0, true};  // its last() is the last scan handed out
-    // |step| to the last two scans handed out, newest first: frame and encoder rates beat (30 vs
-    // 50 Hz: a frame step spans one or two encoder intervals), so the larger one extrapolates.
-    double step_linear[2] = {0.0, 0.0}, step_angular[2] = {0.0, 0.0};
-    bool held = false;  // a frame the filter would have used was held back
+    bool enabled = false;    // a filter gate with distances (not every scan)
+    bool two_phase = false;  // and a camera that reads in two phases: images of accepted frames
+    slam::UpdateGate gate{0.0, 0.0, true};
   };
-  bool WantImage() const;
   bool KeyframeDue() const;
-  // What AddScan would do with `pose` next; `commit`: update the mirror as AddScan would.
-  bool MirrorAccepts(const slam::Pose2& pose, bool commit);
+  // Reads the next frame: with its images (`color` too, when asked), or without any.
   ReadStatus ReadFrame(bool image, bool color);
+  // The images of the frame ReadFrame(false, ...) consumed.
+  ReadStatus RetrieveFrame(bool color);
+  void SkipImage();  // the frame is handed on (or dropped) without its images
   ReadStatus DrainOdometry();
 
   DepthCamera* camera_;

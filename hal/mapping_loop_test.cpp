@@ -299,7 +299,7 @@ TEST(MappingLoop, AFilterExceptionKeepsWhatWasMappedBefore) {
 // A 30 Hz depth camera facing a wall 2 m away; counts the reads with and without image.
 class WallCamera : public DepthCamera {
  public:
-  WallCamera(int frames, bool reports_stamps) : frames_(frames), reports_stamps_(reports_stamps) {}
+  WallCamera(int frames, bool two_phase) : frames_(frames), two_phase_(two_phase) {}
   CameraIntrinsics Intrinsics() const override {
     CameraIntrinsics k;
     k.width = 32;
@@ -312,10 +312,29 @@ class WallCamera : public DepthCamera {
   ReadStatus Read(DepthFrame* depth, ColorFrame* color) override {
     if (next_ >= frames_) return ReadStatus::kEndOfStream;
     stamp_ = StampOf(next_++);
+    held_ = !depth;
     if (!depth) {
       ++imageless_;
       return ReadStatus::kOk;
     }
+    Images(depth, color);
+    return ReadStatus::kOk;
+  }
+  std::int64_t LastStampNs() const override { return two_phase_ ? stamp_ : -1; }
+  bool CanRetrieve() const override { return two_phase_; }
+  ReadStatus Retrieve(DepthFrame* depth, ColorFrame* color) override {
+    if (!two_phase_ || !held_ || !depth) return ReadStatus::kError;
+    held_ = false;
+    ++retrieved_;
+    Images(depth, color);
+    return ReadStatus::kOk;
+  }
+  std::string LastError() const override { return {}; }
+  static std::int64_t StampOf(int frame) { return (frame * 1000000000LL + 15) / 30; }
+  int images_ = 0, imageless_ = 0, colors_ = 0, retrieved_ = 0;
+
+ private:
+  void Images(DepthFrame* depth, ColorFrame* color) {
     ++images_;
     depth->stamp_ns = stamp_;
     depth->intrinsics = Intrinsics();
@@ -324,23 +343,18 @@ class WallCamera : public DepthCamera {
       ++colors_;
       *color = {stamp_, 32, 24, std::vector<std::uint8_t>(32 * 24 * 3, 7)};
     }
-    return ReadStatus::kOk;
   }
-  std::int64_t LastStampNs() const override { return reports_stamps_ ? stamp_ : -1; }
-  std::string LastError() const override { return {}; }
-  static std::int64_t StampOf(int frame) { return (frame * 1000000000LL + 15) / 30; }
-  int images_ = 0, imageless_ = 0, colors_ = 0;
 
- private:
   int frames_;
-  bool reports_stamps_;
+  bool two_phase_;
   int next_ = 0;
   std::int64_t stamp_ = -1;
+  bool held_ = false;  // the last frame was read without images
 };
 
 // 50 Hz wheel encoders of a base that stands, drives at 0.5 m/s, turns on the spot at 1 rad/s and
-// then drives with a speed that jumps between 0.2 and 1.6 m/s every 0.3 s (the one-frame
-// extrapolation then misses: the update policy's threshold is crossed by an unforeseen step).
+// then drives with a speed that jumps between 0.2 and 1.6 m/s every 0.3 s (a threshold of the
+// update policy is then crossed by a step no extrapolation from the last frames foresees).
 class ScriptedBase : public Base {
  public:
   explicit ScriptedBase(const WheelGeometry& w) {
@@ -379,13 +393,13 @@ class ScriptedBase : public Base {
 
 struct GatedRun {
   MappingResult result;
-  int images = 0, imageless = 0;
+  int images = 0, imageless = 0, retrieved = 0;
   DeviceScanSource::Stats stats;
 };
 
-GatedRun MapWall(bool reports_stamps, const slam::RbpfOptions& slam_options) {
+GatedRun MapWall(bool two_phase, const slam::RbpfOptions& slam_options) {
   RobotGeometry geometry;
-  WallCamera camera(240, reports_stamps);  // 8 s
+  WallCamera camera(240, two_phase);  // 8 s
   ScriptedBase base(geometry.wheels);
   DeviceScanSource source(&camera, &base, nullptr, geometry, DepthToScanOptions{},
                           OdometryOptions{}, slam::RbpfSlam::GateFor(slam_options));
@@ -395,6 +409,7 @@ GatedRun MapWall(bool reports_stamps, const slam::RbpfOptions& slam_options) {
       << error;
   run.images = camera.images_;
   run.imageless = camera.imageless_;
+  run.retrieved = camera.retrieved_;
   run.stats = source.stats();
   return run;
 }
@@ -408,32 +423,30 @@ slam::RbpfOptions DistanceOptions() {
 }
 
 TEST(MappingLoop, ReadsTheImagesOfOnlyTheFramesTheFilterUses) {
-  const GatedRun all = MapWall(false, DistanceOptions());  // no stamps: every image is read
+  const GatedRun all = MapWall(false, DistanceOptions());  // one phase: every image is read
   const GatedRun gated = MapWall(true, DistanceOptions());
   EXPECT_EQ(all.images, 240);
   EXPECT_EQ(all.imageless, 0);
   EXPECT_EQ(all.result.images_skipped, 0);
-  EXPECT_EQ(gated.images + gated.imageless, 240);
-  EXPECT_EQ(gated.result.images_skipped, gated.imageless);
-  // Where the motion is steady (the first 5 s: standing, 0.5 m/s, 1 rad/s) the filter updates at
-  // the very same frames; the first difference is an update one frame late, in the speed jumps.
-  // Every late update delays the schedule by a frame, so the counts differ by at most the holds.
-  const std::vector<slam::StampedPose>& a = all.result.odometry;
-  const std::vector<slam::StampedPose>& g = gated.result.odometry;
-  ASSERT_GT(a.size(), 12u);  // 2 m driven (0.3 m an update) and 2 rad turned (0.4 rad an update)
-  EXPECT_GT(gated.stats.frames_held, 0);
-  const long lost = static_cast<long>(a.size()) - static_cast<long>(g.size());
-  EXPECT_LE(std::abs(lost), gated.stats.frames_held);
-  std::size_t same = 0;
-  while (same < a.size() && same < g.size() && a[same].stamp_ns == g[same].stamp_ns) ++same;
-  ASSERT_LT(same, g.size());
-  EXPECT_GT(a[same].stamp_ns, 5000000000LL);
-  EXPECT_EQ(g[same].stamp_ns,
-            WallCamera::StampOf(static_cast<int>(std::llround(a[same].stamp_ns * 30e-9)) + 1));
-  // Images: the processed frames plus, at most, one per update that the extrapolation asked for
-  // too early (the filter then skips it) and one per held frame.
-  EXPECT_LE(gated.images, 2 * gated.result.scans_processed + gated.stats.frames_held);
-  EXPECT_LT(gated.images, 240 / 3);
+  EXPECT_EQ(gated.images + gated.imageless - gated.retrieved, 240);
+  EXPECT_EQ(gated.result.images_skipped, gated.imageless - gated.retrieved);
+  // Images only of the frames the filter used: one per update.
+  EXPECT_EQ(gated.images, gated.result.scans_processed);
+  EXPECT_EQ(gated.retrieved, gated.images);
+  // The same updates at the same frames with the same results, speed jumps included (2 m driven at
+  // 0.3 m an update and 2 rad turned at 0.4 rad an update before them).
+  ASSERT_GT(all.result.odometry.size(), 12u);
+  ASSERT_EQ(all.result.trajectory.size(), gated.result.trajectory.size());
+  for (std::size_t k = 0; k < all.result.trajectory.size(); ++k) {
+    const slam::StampedPose& a = all.result.trajectory[k];
+    const slam::StampedPose& g = gated.result.trajectory[k];
+    ASSERT_EQ(a.stamp_ns, g.stamp_ns) << k;
+    EXPECT_EQ(a.pose.x, g.pose.x) << k;
+    EXPECT_EQ(a.pose.y, g.pose.y) << k;
+    EXPECT_EQ(a.pose.theta, g.pose.theta) << k;
+  }
+  EXPECT_EQ(all.result.odometry.back().stamp_ns, gated.result.odometry.back().stamp_ns);
+  EXPECT_GT(all.result.odometry.back().stamp_ns, 7000000000LL);  // updates in the speed jumps
 }
 
 TEST(MappingLoop, EveryImageIsReadWhenTheFilterUsesEveryScan) {
@@ -475,10 +488,8 @@ TEST(MappingLoop, KeyframesComeWithColorOnProcessedScansEverySoFar) {
     EXPECT_TRUE(std::hypot(d.x, d.y) >= 1.0 || std::abs(d.theta) >= 1.0) << "keyframe " << k;
   }
   EXPECT_EQ(source.stats().keyframes, static_cast<std::int64_t>(keyframe_odometry.size()));
-  // Color is read with the image the update policy's extrapolation asks for; when that comes one
-  // frame early (the filter skips it) the next frame is read with color again: at most twice.
-  EXPECT_GE(camera.colors_, static_cast<int>(keyframe_odometry.size()));
-  EXPECT_LE(camera.colors_, 2 * static_cast<int>(keyframe_odometry.size()));
+  // Color is retrieved with the images of the frames the filter uses: the keyframes' only.
+  EXPECT_EQ(camera.colors_, static_cast<int>(keyframe_odometry.size()));
 }
 
 }  // namespace

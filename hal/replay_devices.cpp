@@ -89,7 +89,9 @@ class ReplayCamera : public DepthCamera {
     if (s_->depth.empty())
       return s_->status == ReadStatus::kError ? ReadStatus::kError : ReadStatus::kEndOfStream;
     last_stamp_ns_ = s_->depth.front().stamp_ns;
-    if (depth) *depth = std::move(s_->depth.front());  // null: the frame is consumed unseen
+    // Null: the frame is consumed unseen, and kept for Retrieve.
+    held_ = !depth && !color;
+    *(depth ? depth : &held_depth_) = std::move(s_->depth.front());
     s_->depth.pop_front();
     // The writer puts a frame's color right after its depth: read one record further to see it,
     // once the colors of earlier frames (read ahead, never asked for) are dropped.
@@ -100,22 +102,40 @@ class ReplayCamera : public DepthCamera {
     drop_older();
     if (s_->color.empty()) s_->ReadOne();
     drop_older();
-    if (color) {
-      *color = ColorFrame{};
-      if (!s_->color.empty() && s_->color.front().stamp_ns == last_stamp_ns_) {
-        *color = std::move(s_->color.front());
-        s_->color.pop_front();
-      }
-    }
+    if (color) TakeColor(color);
     return ReadStatus::kOk;
   }
   std::int64_t LastStampNs() const override { return last_stamp_ns_; }
-  std::string LastError() const override { return s_->Error(); }
+  bool CanRetrieve() const override { return true; }
+  ReadStatus Retrieve(DepthFrame* depth, ColorFrame* color) override {
+    if (!held_) {
+      error_ = "recording: no frame read without its images to retrieve";
+      return ReadStatus::kError;
+    }
+    held_ = false;
+    if (depth) *depth = std::move(held_depth_);
+    // Its color, if recorded, is still at the queue's front (Read drops only older ones).
+    if (color) TakeColor(color);
+    return ReadStatus::kOk;
+  }
+  std::string LastError() const override { return error_.empty() ? s_->Error() : error_; }
 
  private:
+  // The color recorded with the last frame read (empty if none).
+  void TakeColor(ColorFrame* color) {
+    *color = ColorFrame{};
+    if (!s_->color.empty() && s_->color.front().stamp_ns == last_stamp_ns_) {
+      *color = std::move(s_->color.front());
+      s_->color.pop_front();
+    }
+  }
+
   RecordingReplay::State* s_;
   const RecordingHeader* header_;
   std::int64_t last_stamp_ns_ = -1;
+  bool held_ = false;  // the last frame was read without images and is kept in held_depth_
+  DepthFrame held_depth_;
+  std::string error_;  // the camera's own (a Retrieve out of turn); else the reader's
 };
 
 template <class Sample>

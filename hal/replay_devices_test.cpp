@@ -144,6 +144,34 @@ TEST(RecordingReplay, AColorAskedForNowAndThenIsTheFramesOwn) {
   std::remove(path.c_str());
 }
 
+// Two phases (hal/devices.hpp): frames consumed without images, and some of them then retrieved
+// with their color, after the base's and gyro's samples up to the frame were drained.
+TEST(RecordingReplay, RetrievesTheImagesOfAFrameReadWithoutThem) {
+  const std::string path = TempPath("retrieve.tbrec");
+  const Sample s = WriteRecording(path, 1);
+  std::string error;
+  auto replay = RecordingReplay::Open(path, &error);
+  ASSERT_TRUE(replay) << error;
+  DepthCamera& camera = replay->camera();
+  ASSERT_TRUE(camera.CanRetrieve());
+  DepthFrame depth;
+  ColorFrame color;
+  std::vector<WheelEncoderSample> encoders;
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    ASSERT_EQ(camera.Read(nullptr, nullptr), ReadStatus::kOk);
+    EXPECT_EQ(camera.LastStampNs(), s.frames[i].stamp_ns);
+    EXPECT_EQ(replay->base().ReadEncoders(camera.LastStampNs(), &encoders), ReadStatus::kOk);
+    if (i % 2 == 1) continue;
+    ASSERT_EQ(camera.Retrieve(&depth, &color), ReadStatus::kOk) << camera.LastError();
+    EXPECT_EQ(depth.stamp_ns, s.frames[i].stamp_ns) << "frame " << i;
+    EXPECT_EQ(depth.depth_m, s.frames[i].depth_m) << "frame " << i;
+    EXPECT_EQ(color.stamp_ns, s.frames[i].stamp_ns) << "frame " << i;
+    EXPECT_EQ(color.rgb, s.colors[i].rgb) << "frame " << i;
+    EXPECT_EQ(camera.Retrieve(&depth, &color), ReadStatus::kError);  // taken already
+  }
+  std::remove(path.c_str());
+}
+
 TEST(RecordingReplay, ScanSourceOverReplayedDevicesMatchesTheRecordedStreams) {
   const std::string path = TempPath("source.tbrec");
   const Sample s = WriteRecording(path);

@@ -45,7 +45,13 @@ class SimRobotImpl {
       return r_->ReadFrame(depth, color);
     }
     std::int64_t LastStampNs() const override { return r_->last_frame_ns; }
-    std::string LastError() const override { return r_->camera_error; }
+    bool CanRetrieve() const override { return true; }
+    hal::ReadStatus Retrieve(hal::DepthFrame* depth, hal::ColorFrame* color) override {
+      return r_->RetrieveFrame(depth, color);
+    }
+    std::string LastError() const override {
+      return r_->camera_error.empty() ? r_->retrieve_error : r_->camera_error;
+    }
 
    private:
     SimRobotImpl* r_;
@@ -176,6 +182,28 @@ class SimRobotImpl {
     RecordTruth();
     ++stats.frames;
     last_frame_ns = now;
+    // Kinematics refreshed at every frame, images asked or not: the route follower reads them, so
+    // the physics (and every sensor's data) does not depend on which frames are rendered.
+    if (renderer) sim->UpdateKinematics();
+    retrievable = !depth && !color;
+    return RenderFrame(depth, color);
+  }
+
+  // hal::DepthCamera::Retrieve: the frame last read without images, while the simulation is still
+  // at its instant.
+  hal::ReadStatus RetrieveFrame(hal::DepthFrame* depth, hal::ColorFrame* color) {
+    if (!retrievable || sim->NowNs() != last_frame_ns) {
+      // Not sticky like camera_error: the camera still works.
+      retrieve_error = "simulated camera: no frame read without its images to retrieve";
+      return hal::ReadStatus::kError;
+    }
+    retrievable = false;
+    return RenderFrame(depth, color);
+  }
+
+  // The images of the frame at the simulation's instant (last_frame_ns); none when both are null.
+  hal::ReadStatus RenderFrame(hal::DepthFrame* depth, hal::ColorFrame* color) {
+    const std::int64_t now = last_frame_ns;
     if (depth) {
       depth->stamp_ns = now;
       depth->intrinsics = intrinsics;
@@ -187,9 +215,6 @@ class SimRobotImpl {
       color->height = intrinsics.height;
       color->rgb.clear();
     }
-    // Kinematics refreshed at every frame, images asked or not: the route follower reads them, so
-    // the physics (and every sensor's data) does not depend on which frames are rendered.
-    if (renderer) sim->UpdateKinematics();
     if (!renderer || (!depth && !color)) return hal::ReadStatus::kOk;
     std::string error;
     const bool band = band_end > band_begin;
@@ -240,8 +265,10 @@ class SimRobotImpl {
   std::vector<slam::StampedPose> truth;
   std::int64_t encoder_index = 0, gyro_index = 0, frame_index = 0;
   std::int64_t last_frame_ns = -1;   // stamp of the last frame delivered (hal::DepthCamera)
+  bool retrievable = false;          // that frame was read without images, none retrieved yet
   int band_begin = 0, band_end = 0;  // depth rows delivered (band_rows > 0), else empty
-  std::string camera_error;
+  std::string camera_error;    // the camera failed for good
+  std::string retrieve_error;  // the last Retrieve out of turn
   SimRobot::Stats stats;
   ClockDevice clock_device;
   CameraDevice camera_device;

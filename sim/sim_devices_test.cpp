@@ -252,6 +252,41 @@ TEST(SimRobot, DepthBandIsTheFullFramesCentreRows) {
   EXPECT_EQ(color.rgb.size(), 3u * 320u * 240u);
 }
 
+// Two phases (hal/devices.hpp): a frame read without images and then retrieved is the frame a read
+// with images gives, depth noise included (one noise stream per frame), whichever frames before
+// it were rendered.
+TEST(SimRobot, RetrievedImagesAreTheFramesOwn) {
+  auto make = [] {
+    SimRobotOptions o;
+    o.scene_file = SourcePath("scenes/restaurant.xml");
+    o.camera.width = 320;
+    o.camera.height = 240;
+    std::string error;
+    auto robot = MakeSimRobot(o, &error);
+    EXPECT_TRUE(robot) << error;
+    if (robot) robot->base().SetVelocity({0.4, 0.3});
+    return robot;
+  };
+  auto direct = make(), two_phase = make();
+  ASSERT_TRUE(direct && two_phase);
+  ASSERT_TRUE(two_phase->camera().CanRetrieve());
+  hal::DepthFrame a, b;
+  hal::ColorFrame ca, cb;
+  for (int i = 0; i < 6; ++i) {
+    ASSERT_EQ(direct->camera().Read(&a, &ca), hal::ReadStatus::kOk);
+    ASSERT_EQ(two_phase->camera().Read(nullptr, nullptr), hal::ReadStatus::kOk)
+        << two_phase->camera().LastError();
+    EXPECT_EQ(two_phase->camera().LastStampNs(), a.stamp_ns);
+    if (i % 3 != 2) continue;
+    ASSERT_EQ(two_phase->camera().Retrieve(&b, &cb), hal::ReadStatus::kOk)
+        << two_phase->camera().LastError();
+    EXPECT_EQ(b.stamp_ns, a.stamp_ns);
+    EXPECT_EQ(b.depth_m, a.depth_m) << "frame " << i;
+    EXPECT_EQ(cb.rgb, ca.rgb) << "frame " << i;
+    EXPECT_EQ(two_phase->camera().Retrieve(&b, nullptr), hal::ReadStatus::kError);
+  }
+}
+
 TEST(SimRobot, ManualDrivingTakesOverFromTheRoute) {
   std::string error;
   auto robot = MakeSimRobot(

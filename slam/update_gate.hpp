@@ -49,12 +49,6 @@ class UpdateGate {
     return true;
   }
 
-  /// Whether the sums so far plus a further step of `linear` metres and `angular` radians reach a
-  /// threshold (a prediction for the next scan).
-  bool WouldReachAfter(double linear, double angular) const {
-    return !started_ || Reached(travelled_ + linear, turned_ + angular);
-  }
-
   bool every_scan() const { return every_scan_; }
   bool started() const { return started_; }
   const Pose2& last() const { return last_; }      ///< odometry of the last scan recorded

@@ -40,8 +40,8 @@ TEST(UpdateGate, EveryScanAndDisabledThresholds) {
   UpdateGate turn_only(off, 0.5);
   turn_only.Accept({0.0, 0.0, 0.0});
   EXPECT_FALSE(turn_only.Accept({100.0, 0.0, 0.0}));
-  EXPECT_TRUE(turn_only.WouldReachAfter(0.0, 0.5));
-  EXPECT_FALSE(turn_only.WouldReachAfter(0.0, 0.4));
+  EXPECT_FALSE(turn_only.WouldAccept({200.0, 0.0, 0.4}));
+  EXPECT_TRUE(turn_only.WouldAccept({200.0, 0.0, 0.5}));
 }
 
 }  // namespace

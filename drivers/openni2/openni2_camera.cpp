@@ -34,6 +34,8 @@ class OpenNI2Camera::Impl {
   void SetIntrinsics(const VideoModeSpec& depth_mode);
   void Close();
   hal::ReadStatus Read(hal::DepthFrame* depth, hal::ColorFrame* color);
+  hal::ReadStatus Retrieve(hal::DepthFrame* depth, hal::ColorFrame* color);
+  void ConvertDepth(const openni::VideoFrameRef& frame, hal::DepthFrame* depth) const;
   void ReadColor(hal::ColorFrame* color);
 
   const OpenNI2CameraOptions options_;
@@ -57,6 +59,8 @@ class OpenNI2Camera::Impl {
   std::uint64_t last_timestamp_us_ = 0;
   std::int64_t last_stamp_ns_ = -1;  // robot-clock stamp of the last depth frame read
   int last_frame_index_ = 0;
+  bool held_ = false;                 // the last frame was read without images: held_frame_
+  openni::VideoFrameRef held_frame_;  // for Retrieve
   SteadyTime last_attempt_;
 };
 
@@ -192,6 +196,8 @@ void OpenNI2Camera::Impl::SetIntrinsics(const VideoModeSpec& depth_mode) {
 }
 
 void OpenNI2Camera::Impl::Close() {
+  held_ = false;
+  held_frame_.release();  // before its stream goes
   if (!open_) return;
   // The Dummy driver's frame thread marks itself running when it first runs: stopped before that,
   // it never stops, and crashes once the stream is destroyed (2 of 10 runs of 30 quick open-close
@@ -268,10 +274,31 @@ hal::ReadStatus OpenNI2Camera::Impl::Read(hal::DepthFrame* depth, hal::ColorFram
   const auto device_ns = static_cast<std::int64_t>(ts_us) * 1000;
   last_stamp_ns_ = info_.is_file ? device_ns : mapper_.Map(device_ns, arrival_ns);
   ++stats_.frames;
-  if (!depth) {  // consumed without its depth image (hal/devices.hpp)
+  held_ = !depth && !color;
+  if (!depth) {                      // consumed without its depth image (hal/devices.hpp)
+    if (held_) held_frame_ = frame;  // for Retrieve: the driver keeps it while referenced
     if (color) ReadColor(color);
     return hal::ReadStatus::kOk;
   }
+  ConvertDepth(frame, depth);
+  if (color) ReadColor(color);
+  return hal::ReadStatus::kOk;
+}
+
+hal::ReadStatus OpenNI2Camera::Impl::Retrieve(hal::DepthFrame* depth, hal::ColorFrame* color) {
+  if (!held_ || !open_) {
+    error_ = "openni2: no frame read without its images to retrieve";
+    return hal::ReadStatus::kError;
+  }
+  held_ = false;
+  if (depth) ConvertDepth(held_frame_, depth);
+  held_frame_.release();
+  if (color) ReadColor(color);
+  return hal::ReadStatus::kOk;
+}
+
+void OpenNI2Camera::Impl::ConvertDepth(const openni::VideoFrameRef& frame,
+                                       hal::DepthFrame* depth) const {
   depth->stamp_ns = last_stamp_ns_;
   depth->intrinsics = intrinsics_;
   depth->depth_m.resize(static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height);
@@ -283,8 +310,6 @@ hal::ReadStatus OpenNI2Camera::Impl::Read(hal::DepthFrame* depth, hal::ColorFram
     float* out = depth->depth_m.data() + static_cast<std::size_t>(v) * intrinsics_.width;
     for (int u = 0; u < intrinsics_.width; ++u) out[u] = row[u] * scale;  // 0 stays "no return"
   }
-  if (color) ReadColor(color);
-  return hal::ReadStatus::kOk;
 }
 
 void OpenNI2Camera::Impl::ReadColor(hal::ColorFrame* color) {
@@ -324,6 +349,9 @@ hal::ReadStatus OpenNI2Camera::Read(hal::DepthFrame* depth, hal::ColorFrame* col
 }
 
 std::int64_t OpenNI2Camera::LastStampNs() const { return impl_->last_stamp_ns_; }
+hal::ReadStatus OpenNI2Camera::Retrieve(hal::DepthFrame* depth, hal::ColorFrame* color) {
+  return impl_->Retrieve(depth, color);
+}
 std::string OpenNI2Camera::LastError() const { return impl_->error_; }
 const OpenNI2CameraInfo& OpenNI2Camera::info() const { return impl_->info_; }
 OpenNI2CameraStats OpenNI2Camera::stats() const { return impl_->stats_; }

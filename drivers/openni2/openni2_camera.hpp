@@ -65,6 +65,8 @@ class OpenNI2Camera : public hal::DepthCamera {
   /// that has played its last frame returns kEndOfStream.
   hal::ReadStatus Read(hal::DepthFrame* depth, hal::ColorFrame* color) override;
   std::int64_t LastStampNs() const override;
+  bool CanRetrieve() const override { return true; }
+  hal::ReadStatus Retrieve(hal::DepthFrame* depth, hal::ColorFrame* color) override;
   std::string LastError() const override;
 
   const OpenNI2CameraInfo& info() const;

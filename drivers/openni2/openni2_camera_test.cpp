@@ -89,6 +89,26 @@ TEST(OpenNI2Camera, DummyStreamsDepthInMetresOnTheRobotClock) {
   EXPECT_FALSE(camera->info().color_mode.empty());
 }
 
+// Two phases (hal/devices.hpp): a frame consumed without images, then its depth fetched, stamped
+// as the read reported; a second Retrieve, or one after a read with images, is refused.
+TEST(OpenNI2Camera, RetrievesTheDepthOfAFrameReadWithoutIt) {
+  auto camera = OpenDummy({}, nullptr);
+  ASSERT_TRUE(camera);
+  ASSERT_TRUE(camera->CanRetrieve());
+  hal::DepthFrame depth;
+  EXPECT_EQ(camera->Retrieve(&depth, nullptr), hal::ReadStatus::kError);  // nothing read yet
+  ASSERT_EQ(camera->Read(nullptr, nullptr), hal::ReadStatus::kOk) << camera->LastError();
+  const std::int64_t stamp = camera->LastStampNs();
+  ASSERT_EQ(camera->Retrieve(&depth, nullptr), hal::ReadStatus::kOk) << camera->LastError();
+  EXPECT_EQ(depth.stamp_ns, stamp);
+  ASSERT_EQ(depth.depth_m.size(), 320u * 240u);
+  for (int u = 0; u < 320; ++u) ASSERT_FLOAT_EQ(depth.depth_m[u], 2.0f);
+  EXPECT_EQ(camera->Retrieve(&depth, nullptr), hal::ReadStatus::kError);
+  EXPECT_FALSE(camera->LastError().empty());
+  ASSERT_EQ(camera->Read(&depth, nullptr), hal::ReadStatus::kOk) << camera->LastError();
+  EXPECT_EQ(camera->Retrieve(&depth, nullptr), hal::ReadStatus::kError);
+}
+
 TEST(OpenNI2Camera, CountsFramesDroppedWhileNobodyRead) {
   auto camera = OpenDummy({}, nullptr);
   ASSERT_TRUE(camera);
