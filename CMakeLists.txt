@@ -57,6 +57,7 @@ endif()
 
 add_subdirectory(slam)
 add_subdirectory(hal)
+add_subdirectory(config)
 
 if(TESTBED_BUILD_SIM)
   add_subdirectory(sim)

@@ -49,14 +49,14 @@ testbed_add_fuzzer(robot_config SOURCES robot_config_fuzzer.cpp LIBS testbed::ha
                    MAX_LEN 16384 MALLOC_LIMIT_MB 64)
 
 # The scenario reader lives in testbed::sim (MuJoCo, OSMesa, OpenCV). Without the simulation build
-# its two sources, which need only yaml-cpp and hal, are compiled into the fuzzer directly.
+# its source, which needs only testbed::config (yaml-cpp) and hal, is compiled into the fuzzer.
 if(TARGET testbed::sim)
   set(scenario_libs testbed::sim)
 else()
-  add_library(testbed_fuzz_scenario STATIC ${PROJECT_SOURCE_DIR}/sim/scenario.cpp
-                                           ${PROJECT_SOURCE_DIR}/sim/yaml_fields.cpp)
+  add_library(testbed_fuzz_scenario STATIC ${PROJECT_SOURCE_DIR}/sim/scenario.cpp)
   target_include_directories(testbed_fuzz_scenario PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(testbed_fuzz_scenario PUBLIC testbed::hal yaml-cpp PRIVATE testbed::flags)
+  target_link_libraries(testbed_fuzz_scenario PUBLIC testbed::config testbed::hal
+                        PRIVATE testbed::flags)
   set(scenario_libs testbed_fuzz_scenario)
 endif()
 testbed_add_fuzzer(scenario SOURCES scenario_fuzzer.cpp LIBS ${scenario_libs}

@@ -4,9 +4,9 @@
 #   data and device interfaces, depth -> scan, wheel/gyro odometry, the robot's geometry, a device
 #   section's keys (ConfigEntry, DeviceConfig) and their number grammar. Depends on testbed::slam's
 #   data types only: no YAML, no file formats.
-# testbed::hal — the application layer over it: robot files (YAML), the mapping loop, recordings
-#   and their replay, CARMEN logs, the map and trajectory writers, SLAM option text, atomic output
-#   files. Depends on testbed::hal_device, yaml-cpp and zlib.
+# testbed::hal — the application layer over it: robot files (YAML, read by testbed::config), the
+#   mapping loop, recordings and their replay, CARMEN logs, the map and trajectory writers, SLAM
+#   option text, atomic output files. Depends on testbed::hal_device, testbed::config and zlib.
 # Its header-only files are listed too: tools/check-layers reads this list as the device level.
 add_library(testbed_hal_device
   sensor_data.hpp
@@ -47,8 +47,8 @@ add_library(testbed_hal
 add_library(testbed::hal ALIAS testbed_hal)
 target_include_directories(testbed_hal PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(ZLIB REQUIRED)  # recordings' color frames (deflate)
-target_link_libraries(testbed_hal PUBLIC testbed::hal_device yaml-cpp
-                      PRIVATE ZLIB::ZLIB testbed::flags)
+target_link_libraries(testbed_hal PUBLIC testbed::hal_device
+                      PRIVATE testbed::config yaml-cpp ZLIB::ZLIB testbed::flags)
 # hal_core_tests: the mapping loop (also under ThreadSanitizer, slam/CMakeLists.txt), recordings,
 # replay and robot files; hal_io_tests: logs, maps, trajectories, option text, output files.
 testbed_add_test(hal_core_tests

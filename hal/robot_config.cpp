@@ -3,12 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <map>
 #include <set>
-#include <sstream>
 
+#include "config/yaml_fields.hpp"
 #include "hal/file_paths.hpp"
 #include "hal/options_text.hpp"
 #include "hal/robot_config_rules.hpp"
@@ -18,38 +17,6 @@
 
 namespace testbed::hal {
 namespace {
-
-// Flattens nested maps into dotted keys. Every leaf must be a scalar.
-bool Flatten(const YAML::Node& node, const std::string& prefix, const std::string& path,
-             const std::string& base_dir, std::vector<ConfigEntry>* entries,
-             std::set<std::string>* seen, std::string* error) {
-  for (const auto& item : node) {
-    const int line = item.first.Mark().line + 1;
-    if (!item.first.IsScalar()) {
-      *error = path + ":" + std::to_string(line) + ": expected a key (a plain word)";
-      return false;
-    }
-    const std::string key = prefix + item.first.Scalar();
-    ConfigEntry e{key, "", path, line, base_dir};
-    if (!seen->insert(key).second) return FailAt(e, "given twice", error);
-    const YAML::Node& value = item.second;
-    if (key == "sim") {
-      if (!value.IsMap()) return FailAt(e, "expected a section (the simulation's settings)", error);
-      e.value = "<section>";
-      entries->push_back(e);  // kept as a node, see ParseRobotConfig
-    } else if (value.IsMap()) {
-      if (!Flatten(value, key + ".", path, base_dir, entries, seen, error)) return false;
-    } else if (value.IsScalar()) {
-      e.value = value.Scalar();
-      entries->push_back(e);
-    } else if (value.IsSequence()) {
-      return FailAt(e, "expected a single value or a section, got a list", error);
-    } else {
-      return FailAt(e, "has no value", error);
-    }
-  }
-  return true;
-}
 
 bool ParseBackend(const ConfigEntry& e, const std::string& device, Backend* out,
                   std::string* error) {
@@ -295,25 +262,16 @@ bool ApplyEntries(const std::vector<ConfigEntry>& entries, RobotConfig* config,
   return true;
 }
 
-}  // namespace
-
-bool ParseRobotConfig(const std::string& text, const std::string& path,
-                      const std::vector<std::string>& overrides, RobotConfig* config,
-                      std::string* error) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    *error = path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg;
-    return false;
-  }
+bool ParseRobotConfigNode(const YAML::Node& root, const std::string& path,
+                          const std::vector<std::string>& overrides, RobotConfig* out,
+                          std::string* error) {
   if (!root.IsMap()) {
     *error = path + ": expected a robot description (a YAML map of sections), see robots/README.md";
     return false;
   }
   std::vector<ConfigEntry> entries;
-  std::set<std::string> seen;
-  if (!Flatten(root, "", path, ParentDirectory(path), &entries, &seen, error)) return false;
+  if (!config::FlattenYaml(root, "", path, ParentDirectory(path), {"sim"}, &entries, error))
+    return false;
   RobotConfig c;
   c.path = path;
   if (const YAML::Node& const_root = root; const_root["sim"]) {
@@ -330,31 +288,25 @@ bool ParseRobotConfig(const std::string& text, const std::string& path,
   if (!rules::CheckDevices(c, entries, sections_used, error) ||
       !rules::CheckGeometryAndOptions(c, entries, geometry_keys, error))
     return false;
-  *config = std::move(c);
+  *out = std::move(c);
   return true;
 }
 
+}  // namespace
+
+bool ParseRobotConfig(const std::string& text, const std::string& path,
+                      const std::vector<std::string>& overrides, RobotConfig* out,
+                      std::string* error) {
+  YAML::Node root;
+  return config::ParseYaml(text, path, &root, error) &&
+         ParseRobotConfigNode(root, path, overrides, out, error);
+}
+
 bool LoadRobotConfig(const std::string& path, const std::vector<std::string>& overrides,
-                     RobotConfig* config, std::string* error) {
-  std::ifstream in(path);
-  if (!in) {
-    *error = path + ": cannot open the robot file";
-    return false;
-  }
-  // A robot file is a few kB; YAML's parser takes about 100x a file's size in memory.
-  constexpr std::uintmax_t kMaxBytes = 1 << 20;
-  std::error_code ec;
-  if (const std::uintmax_t size = std::filesystem::file_size(path, ec); !ec && size > kMaxBytes) {
-    *error = path + ": " + std::to_string(size) + " bytes: larger than a robot file can be (1 MiB)";
-    return false;
-  }
-  std::stringstream text;
-  text << in.rdbuf();
-  if (in.bad()) {
-    *error = path + ": cannot read the robot file";
-    return false;
-  }
-  return ParseRobotConfig(text.str(), path, overrides, config, error);
+                     RobotConfig* out, std::string* error) {
+  YAML::Node root;
+  return config::LoadYamlFile(path, "robot file", &root, error) &&
+         ParseRobotConfigNode(root, path, overrides, out, error);
 }
 
 }  // namespace testbed::hal

@@ -81,11 +81,11 @@ struct RobotConfig {
 /// section is a `slam` key, as for `testbed replay --set`). Returns false with `*error` on any
 /// problem.
 bool ParseRobotConfig(const std::string& text, const std::string& path,
-                      const std::vector<std::string>& overrides, RobotConfig* config,
+                      const std::vector<std::string>& overrides, RobotConfig* out,
                       std::string* error);
 
 /// Reads and parses the robot file at `path`.
 bool LoadRobotConfig(const std::string& path, const std::vector<std::string>& overrides,
-                     RobotConfig* config, std::string* error);
+                     RobotConfig* out, std::string* error);
 
 }  // namespace testbed::hal

@@ -41,6 +41,17 @@ bool ParseInt(std::string_view text, long long* out) {
   return true;
 }
 
+bool ParseUint64(std::string_view text, unsigned long long* out) {
+  const char* begin = NumberStart(text);
+  const char* end = text.data() + text.size();
+  if (!begin || begin == end || *begin == '-') return false;
+  unsigned long long value = 0;
+  const auto result = std::from_chars(begin, end, value);
+  if (result.ec != std::errc() || result.ptr != end) return false;
+  *out = value;
+  return true;
+}
+
 bool ParseInt32(std::string_view text, int* out) {
   long long v = 0;
   if (!ParseInt(text, &v) || v < -2147483647LL || v > 2147483647LL) return false;

@@ -15,6 +15,10 @@ bool ParseFiniteDouble(std::string_view text, double* out);
 /// Parses the whole of `text` as a decimal integer. Returns false on anything else.
 bool ParseInt(std::string_view text, long long* out);
 
+/// Parses the whole of `text` as a decimal integer in [0, 2^64 - 1] (seeds). False on anything
+/// else.
+bool ParseUint64(std::string_view text, unsigned long long* out);
+
 /// ParseInt into an int: also false outside [-2147483647, 2147483647].
 bool ParseInt32(std::string_view text, int* out);
 

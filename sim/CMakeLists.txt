@@ -8,7 +8,8 @@ add_library(testbed_sim)
 add_library(testbed::sim ALIAS testbed_sim)
 target_include_directories(testbed_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(testbed_sim
-  PUBLIC testbed::hal_device yaml-cpp mujoco::mujoco
+  PUBLIC testbed::hal_device mujoco::mujoco
+  PRIVATE testbed::config
   PRIVATE PkgConfig::OSMESA ${OpenCV_LIBS} testbed::flags)
 
 # Sources are split by owner/concept: the world (physics, robot, sensors, scenarios) and the renderer.

@@ -1,14 +1,14 @@
 #include "sim/robot_profile.hpp"
 
-#include "sim/yaml_fields.hpp"
+#include "config/yaml_fields.hpp"
 
 namespace testbed::sim {
 
 bool LoadRobotProfile(const std::string& path, RobotProfile* out, std::string* error) {
   YAML::Node root;
-  if (!LoadYamlFile(path, &root, error)) return false;
+  if (!config::LoadYamlFile(path, "robot profile", &root, error)) return false;
   RobotProfile p;
-  YamlFields f(root, path, "robot profile");
+  config::YamlFields f(root, path, "");
   f.String("name", &p.name);
   f.PositiveDouble("wheel_radius_m", &p.wheel_radius_m);
   f.PositiveDouble("track_width_m", &p.track_width_m);

@@ -1,50 +1,50 @@
 #include "sim/scenario.hpp"
 
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <cstring>
-#include <filesystem>
 
+#include "config/yaml_fields.hpp"
 #include "hal/file_paths.hpp"
-#include "sim/yaml_fields.hpp"
+#include "hal/text_number.hpp"
 
 namespace testbed::sim {
 namespace {
 
+using config::WhereOf;
+using config::YamlFields;
+
 constexpr double kDegToRad = M_PI / 180.0;
 
-// Reads a sequence of numbers of length `n` ([x, y] or [x, y, yaw_deg]).
-bool ReadNumbers(const YAML::Node& node, const std::string& file, const std::string& what,
-                 std::size_t n, double* out, std::string* error) {
+// Reads a sequence of numbers of length `n` ([x, y] or [x, y, yaw_deg]) at key path `path`;
+// `shape` says what the list holds, for the message.
+bool ReadNumbers(const YAML::Node& node, const std::string& file, const std::string& path,
+                 const std::string& shape, std::size_t n, double* out, std::string* error) {
   if (!node.IsSequence() || node.size() != n) {
-    *error =
-        YamlLocation(file, node) + what + ": expected a list of " + std::to_string(n) + " numbers";
+    *error = WhereOf(file, path, node) + ": expected a list of " + std::to_string(n) + " numbers " +
+             shape;
     return false;
   }
   for (std::size_t i = 0; i < n; ++i) {
     const std::string text = node[i].IsScalar() ? node[i].Scalar() : std::string();
-    char* end = nullptr;
-    out[i] = std::strtod(text.c_str(), &end);
-    if (text.empty() || *end != '\0' || !std::isfinite(out[i])) {
-      *error = YamlLocation(file, node[i]) + what + ": '" + text + "' is not a number";
+    if (!hal::ParseFiniteDouble(text, &out[i])) {
+      *error = WhereOf(file, path + "[" + std::to_string(i) + "]", node[i]) +
+               ": expected a number, got '" + text + "'";
       return false;
     }
   }
   return true;
 }
 
-bool ReadPoints(const YAML::Node& node, const std::string& file, const std::string& what,
+bool ReadPoints(const YAML::Node& node, const std::string& file, const std::string& path,
                 std::size_t min_points, std::vector<Point2>* out, std::string* error) {
   if (!node.IsSequence() || node.size() < min_points) {
-    *error = YamlLocation(file, node) + what + ": expected a list of at least " +
+    *error = WhereOf(file, path, node) + ": expected a list of at least " +
              std::to_string(min_points) + " [x, y] points";
     return false;
   }
-  for (const YAML::Node& p : node) {
+  for (std::size_t i = 0; i < node.size(); ++i) {
     double xy[2];
-    if (!ReadNumbers(p, file, what, 2, xy, error)) return false;
+    const std::string item = path + "[" + std::to_string(i) + "]";
+    if (!ReadNumbers(node[i], file, item, "[x, y]", 2, xy, error)) return false;
     out->push_back({xy[0], xy[1]});
   }
   return true;
@@ -70,7 +70,7 @@ bool ParseRoute(const YAML::Node& node, const std::string& file, Route* route, s
            "must be at most " + std::to_string(static_cast<int>(kMaxDurationS)) + " s");
   const YAML::Node points = f.Node("waypoints", true);
   if (!f.Finish()) return Fail(f, error);
-  return ReadPoints(points, file, "route: waypoints", 1, &route->waypoints, error);
+  return ReadPoints(points, file, f.PathOf("waypoints"), 1, &route->waypoints, error);
 }
 
 bool ParseExpectations(const YAML::Node& node, const std::string& file, Expectations* e,
@@ -94,36 +94,36 @@ bool ParseExpectations(const YAML::Node& node, const std::string& file, Expectat
   return true;
 }
 
-bool ParsePerson(const YAML::Node& node, const std::string& file, PersonPath* person,
-                 std::string* error) {
-  YamlFields f(node, file, "people");
+bool ParsePerson(const YAML::Node& node, const std::string& file, const std::string& path,
+                 PersonPath* person, std::string* error) {
+  YamlFields f(node, file, path);
   f.String("body", &person->body, true);
   f.PositiveDouble("speed", &person->speed);
   f.NonNegativeDouble("start_s", &person->start_s);
   f.Bool("pingpong", &person->pingpong);
-  const YAML::Node path = f.Node("path", true);
+  const YAML::Node points = f.Node("path", true);
   if (!f.Finish()) return Fail(f, error);
-  return ReadPoints(path, file, "people: path", 2, &person->path, error);
+  return ReadPoints(points, file, f.PathOf("path"), 2, &person->path, error);
 }
 
-bool ParseMove(const YAML::Node& node, const std::string& file, BodyMove* move,
-               std::string* error) {
-  YamlFields f(node, file, "moves");
+bool ParseMove(const YAML::Node& node, const std::string& file, const std::string& path,
+               BodyMove* move, std::string* error) {
+  YamlFields f(node, file, path);
   f.String("body", &move->body, true);
   f.NonNegativeDouble("at_s", &move->at_s, true);
   const YAML::Node to = f.Node("to", true);
   if (!f.Finish()) return Fail(f, error);
   double v[3];
-  if (!ReadNumbers(to, file, "moves: to [x, y, yaw_deg]", 3, v, error)) return false;
+  if (!ReadNumbers(to, file, f.PathOf("to"), "[x, y, yaw_deg]", 3, v, error)) return false;
   move->x = v[0];
   move->y = v[1];
   move->yaw = v[2] * kDegToRad;
   return true;
 }
 
-bool ParseFault(const YAML::Node& node, const std::string& file, SensorFault* fault,
-                std::string* error) {
-  YamlFields f(node, file, "faults");
+bool ParseFault(const YAML::Node& node, const std::string& file, const std::string& path,
+                SensorFault* fault, std::string* error) {
+  YamlFields f(node, file, path);
   std::string type;
   f.String("type", &type, true);
   f.NonNegativeDouble("from_s", &fault->from_s, true);
@@ -155,36 +155,29 @@ bool ParseFault(const YAML::Node& node, const std::string& file, SensorFault* fa
   return Fail(f, error);
 }
 
+// A list of mappings at key `what`, each read by parse_one at its path ("faults[2]").
 template <typename T, typename ParseOne>
 bool ParseList(const YAML::Node& node, const std::string& file, const std::string& what,
                std::vector<T>* out, ParseOne parse_one, std::string* error) {
   if (!node) return true;
   if (!node.IsSequence()) {
-    *error = YamlLocation(file, node) + what + ": expected a list";
+    *error = WhereOf(file, what, node) + ": expected a list";
     return false;
   }
-  for (const YAML::Node& item : node) {
+  for (std::size_t i = 0; i < node.size(); ++i) {
     T value;
-    if (!parse_one(item, file, &value, error)) return false;
+    if (!parse_one(node[i], file, what + "[" + std::to_string(i) + "]", &value, error))
+      return false;
     out->push_back(value);
   }
   return true;
 }
 
-}  // namespace
-
-bool ParseScenario(const std::string& text, const std::string& file, const std::string& base_dir,
-                   Scenario* out, std::string* error) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    *error = file + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg;
-    return false;
-  }
+bool ParseScenarioNode(const YAML::Node& root, const std::string& file, const std::string& base_dir,
+                       Scenario* out, std::string* error) {
   Scenario s;
   s.file = file;
-  YamlFields f(root, file, "scenario");
+  YamlFields f(root, file, "");
   f.String("scene", &s.scene, true);
   f.String("profile", &s.profile);
   f.String("robot", &s.robot);
@@ -204,7 +197,7 @@ bool ParseScenario(const std::string& text, const std::string& file, const std::
   if (!s.robot.empty()) s.robot = hal::ResolvePath(base_dir, s.robot);
   if (expect && !ParseExpectations(expect, file, &s.expect, error)) return false;
   if (start) {
-    YamlFields g(start, file, "start");
+    YamlFields g(start, file, f.PathOf("start"));
     double yaw_deg = 0.0;
     g.Double("x", &s.start_x, true);
     g.Double("y", &s.start_y, true);
@@ -221,6 +214,15 @@ bool ParseScenario(const std::string& text, const std::string& file, const std::
   }
   *out = std::move(s);
   return true;
+}
+
+}  // namespace
+
+bool ParseScenario(const std::string& text, const std::string& file, const std::string& base_dir,
+                   Scenario* out, std::string* error) {
+  YAML::Node root;
+  return config::ParseYaml(text, file, &root, error) &&
+         ParseScenarioNode(root, file, base_dir, out, error);
 }
 
 double RouteLength(const Scenario& scenario) {
@@ -245,25 +247,10 @@ double RouteLength(const Scenario& scenario) {
 }
 
 bool LoadScenario(const std::string& path, Scenario* out, std::string* error) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (!f) {
-    *error = "cannot open scenario '" + path + "': " + std::strerror(errno);
-    return false;
-  }
-  // A scenario is a few kB; YAML's parser takes about 100x a file's size in memory (an 11.7 MB
-  // file took 1.18 GB).
-  constexpr std::uintmax_t kMaxBytes = 1 << 20;
-  std::error_code ec;
-  if (const std::uintmax_t size = std::filesystem::file_size(path, ec); !ec && size > kMaxBytes) {
-    std::fclose(f);
-    *error = path + ": " + std::to_string(size) + " bytes: larger than a scenario can be (1 MiB)";
-    return false;
-  }
-  std::string text;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof(buffer), f)) > 0;) text.append(buffer, n);
-  std::fclose(f);
-  return ParseScenario(text, path, hal::ParentDirectory(path), out, error);
+  // 1 MiB: a scenario is a few kB (an 11.7 MB file took yaml-cpp 1.18 GB).
+  YAML::Node root;
+  if (!config::LoadYamlFile(path, "scenario", &root, error)) return false;
+  return ParseScenarioNode(root, path, hal::ParentDirectory(path), out, error);
 }
 
 }  // namespace testbed::sim

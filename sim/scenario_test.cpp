@@ -94,29 +94,34 @@ TEST(ScenarioParse, RouteLengthOfManyLapsIsImmediate) {
 TEST(ScenarioParse, UnknownKeysNameFileLineAndKey) {
   std::string e = ParseError("scene: a.xml\nroute:\n  waypoints: [[0, 0]]\n  sped: 0.4\n");
   EXPECT_NE(e.find("bad.yaml:4:"), std::string::npos) << e;
-  EXPECT_NE(e.find("unknown key 'sped'"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'route.sped': unknown key (keys of 'route': speed,"), std::string::npos)
+      << e;
   e = ParseError("scene: a.xml\nroute: {waypoint: [[2, 0]]}\n");  // misspelt, not just missing
-  EXPECT_NE(e.find("unknown key 'waypoint'"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'route.waypoint': unknown key"), std::string::npos) << e;
   e = ParseError("scene: a.xml\ndurations: 3\n");
   EXPECT_NE(e.find("bad.yaml:2:"), std::string::npos) << e;
   EXPECT_NE(e.find("'durations'"), std::string::npos) << e;
   e = ParseError("scene: a.xml\nfaults: [{type: camera_drop, from_s: 1, to_s: 2, scale: 1}]\n");
-  EXPECT_NE(e.find("key 'scale' only applies to an encoder_slip fault"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'faults[0].scale': only applies to an encoder_slip fault"),
+            std::string::npos)
+      << e;
 }
 
 // yaml-cpp accepts a repeated key and reads the first: an error, with the second's line.
 TEST(ScenarioParse, ARepeatedKeyIsAnError) {
   std::string e = ParseError("scene: a.xml\nduration_s: 30\nduration_s: 60\n");
   EXPECT_NE(e.find("bad.yaml:3:"), std::string::npos) << e;
-  EXPECT_NE(e.find("key 'duration_s' given twice"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'duration_s': given twice"), std::string::npos) << e;
   e = ParseError("scene: a.xml\nroute:\n  waypoints: [[0, 0]]\n  speed: 0.4\n  speed: 0.5\n");
   EXPECT_NE(e.find("bad.yaml:5:"), std::string::npos) << e;
-  EXPECT_NE(e.find("key 'speed' given twice"), std::string::npos) << e;
+  EXPECT_NE(e.find("key 'route.speed': given twice"), std::string::npos) << e;
 }
 
 TEST(ScenarioParse, BadValuesAreErrors) {
-  EXPECT_NE(ParseError("duration_s: 3\n").find("missing required key 'scene'"), std::string::npos);
-  EXPECT_NE(ParseError("scene: a.xml\nduration_s: soon\n").find("expects a number, got 'soon'"),
+  EXPECT_NE(ParseError("duration_s: 3\n").find("key 'scene': missing (required)"),
+            std::string::npos);
+  EXPECT_NE(ParseError("scene: a.xml\nduration_s: soon\n")
+                .find("key 'duration_s': expected a number, got 'soon'"),
             std::string::npos);
   EXPECT_NE(ParseError("scene: a.xml\nduration_s: -1\n").find("must not be negative"),
             std::string::npos);
@@ -143,7 +148,7 @@ TEST(ScenarioParse, BadValuesAreErrors) {
             std::string::npos);
   EXPECT_NE(ParseError("scene: a.xml\npeople: [{body: p, path: [[0, 0]]}]\n").find("at least 2"),
             std::string::npos);
-  EXPECT_NE(ParseError("scene: [a\n").find("YAML syntax error"), std::string::npos);
+  EXPECT_NE(ParseError("scene: [a\n").find("not valid YAML"), std::string::npos);
   EXPECT_NE(ParseError("- just\n- a list\n").find("expected a mapping"), std::string::npos);
 }
 

@@ -1,11 +1,13 @@
 #include "sim/sim_config.hpp"
 
+#include "config/yaml_fields.hpp"
 #include "hal/file_paths.hpp"
 #include "sim/error_presets.hpp"
-#include "sim/yaml_fields.hpp"
 
 namespace testbed::sim {
 namespace {
+
+using config::YamlFields;
 
 bool Done(YamlFields& f, std::string* error) {
   if (f.Finish()) return true;
@@ -13,9 +15,9 @@ bool Done(YamlFields& f, std::string* error) {
   return false;
 }
 
-bool ParseNoise(const YAML::Node& node, const std::string& file, DepthNoiseOptions* n,
-                std::string* error) {
-  YamlFields f(node, file, "simulation camera noise");
+bool ParseNoise(const YAML::Node& node, const std::string& file, const std::string& path,
+                DepthNoiseOptions* n, std::string* error) {
+  YamlFields f(node, file, path);
   f.Bool("axial_noise", &n->axial_noise);
   f.NonNegativeDouble("axial_sigma_coeff", &n->axial_sigma_coeff);
   f.Bool("quantisation", &n->quantisation);
@@ -35,15 +37,15 @@ bool ParseNoise(const YAML::Node& node, const std::string& file, DepthNoiseOptio
   f.NonNegativeDouble("dropout_probability", &n->dropout_probability);
   if (!Done(f, error)) return false;
   if (const std::string bad = ValidateDepthNoiseOptions(*n); !bad.empty()) {
-    *error = YamlLocation(file, node) + "simulation camera noise: " + bad;
+    *error = config::WhereOf(file, path, node) + ": " + bad;
     return false;
   }
   return true;
 }
 
-bool ParseCamera(const YAML::Node& node, const std::string& file, SimCameraOptions* c,
-                 std::string* error) {
-  YamlFields f(node, file, "simulation camera");
+bool ParseCamera(const YAML::Node& node, const std::string& file, const std::string& path,
+                 SimCameraOptions* c, std::string* error) {
+  YamlFields f(node, file, path);
   f.String("camera_name", &c->camera_name);
   f.Int("width", &c->width);
   f.Int("height", &c->height);
@@ -61,12 +63,12 @@ bool ParseCamera(const YAML::Node& node, const std::string& file, SimCameraOptio
     f.Fail("band_rows", "must be within 0 and the image height");
   }
   if (!Done(f, error)) return false;
-  return !noise || ParseNoise(noise, file, &c->noise, error);
+  return !noise || ParseNoise(noise, file, f.PathOf("noise"), &c->noise, error);
 }
 
-bool ParseEncoders(const YAML::Node& node, const std::string& file, EncoderOptions* e,
-                   std::string* error) {
-  YamlFields f(node, file, "simulation encoders");
+bool ParseEncoders(const YAML::Node& node, const std::string& file, const std::string& path,
+                   EncoderOptions* e, std::string* error) {
+  YamlFields f(node, file, path);
   f.PositiveDouble("rate_hz", &e->rate_hz);
   f.PositiveDouble("left_radius_scale", &e->left_radius_scale);
   f.PositiveDouble("right_radius_scale", &e->right_radius_scale);
@@ -75,9 +77,9 @@ bool ParseEncoders(const YAML::Node& node, const std::string& file, EncoderOptio
   return Done(f, error);
 }
 
-bool ParseGyro(const YAML::Node& node, const std::string& file, GyroOptions* g,
-               std::string* error) {
-  YamlFields f(node, file, "simulation gyro");
+bool ParseGyro(const YAML::Node& node, const std::string& file, const std::string& path,
+               GyroOptions* g, std::string* error) {
+  YamlFields f(node, file, path);
   f.PositiveDouble("rate_hz", &g->rate_hz);
   f.NonNegativeDouble("noise_density", &g->noise_density);
   f.Double("initial_bias", &g->initial_bias);
@@ -93,7 +95,7 @@ bool ParseGyro(const YAML::Node& node, const std::string& file, GyroOptions* g,
 bool ParseSimRobotOptions(const YAML::Node& node, const std::string& file,
                           const std::string& base_dir, SimRobotOptions* out, std::string* error) {
   SimRobotOptions o = *out;
-  YamlFields f(node, file, "simulation");
+  YamlFields f(node, file, "sim");
   f.String("scene", &o.scene_file);
   f.String("scenario", &o.scenario_file);
   f.String("profile", &o.profile_file);
@@ -112,15 +114,16 @@ bool ParseSimRobotOptions(const YAML::Node& node, const std::string& file,
   if (!Done(f, error)) return false;
   // The preset first: the sections' keys then override single fields.
   ApplyErrorPreset(preset, &o);
-  if (camera && !ParseCamera(camera, file, &o.camera, error)) return false;
-  if (encoders && !ParseEncoders(encoders, file, &o.encoders, error)) return false;
-  if (gyro && !ParseGyro(gyro, file, &o.gyro, error)) return false;
+  if (camera && !ParseCamera(camera, file, f.PathOf("camera"), &o.camera, error)) return false;
+  if (encoders && !ParseEncoders(encoders, file, f.PathOf("encoders"), &o.encoders, error))
+    return false;
+  if (gyro && !ParseGyro(gyro, file, f.PathOf("gyro"), &o.gyro, error)) return false;
   o.seed = seed;
   if (node["scene"]) o.scene_file = hal::ResolvePath(base_dir, o.scene_file);
   if (node["scenario"]) o.scenario_file = hal::ResolvePath(base_dir, o.scenario_file);
   if (node["profile"]) o.profile_file = hal::ResolvePath(base_dir, o.profile_file);
   if (o.scene_file.empty() && o.scenario_file.empty()) {
-    *error = YamlLocation(file, node) + "simulation: needs a 'scene' or a 'scenario'";
+    *error = config::WhereOf(file, "sim", node) + ": needs a 'scene' or a 'scenario'";
     return false;
   }
   *out = o;

@@ -34,16 +34,18 @@ gyro: {noise_density: 0.001, integrate_angle: false}
     EXPECT_FALSE(ParseSimRobotOptions(YAML::Load(text), "robots/sim.yaml", "robots", &o, &error));
     EXPECT_NE(error.find(expected), std::string::npos) << error;
   };
-  fails("scene: a.xml\nsede: 3\n", "robots/sim.yaml:2: simulation: unknown key 'sede'");
-  fails("scene: a.xml\nseed: 3\nseed: 4\n",
-        "robots/sim.yaml:3: simulation: key 'seed' given twice");
+  fails("scene: a.xml\nsede: 3\n",
+        "robots/sim.yaml:2: key 'sim.sede': unknown key (keys of 'sim': scene,");
+  fails("scene: a.xml\nseed: 3\nseed: 4\n", "robots/sim.yaml:3: key 'sim.seed': given twice");
   fails("scene: a.xml\ncamera:\n  widht: 3\n",
-        "robots/sim.yaml:3: simulation camera: unknown key 'widht'");
-  fails("scene: a.xml\ngyro: {noise_density: -1}\n", "key 'noise_density' must not be negative");
+        "robots/sim.yaml:3: key 'sim.camera.widht': unknown key");
+  fails("scene: a.xml\ngyro: {noise_density: -1}\n",
+        "key 'sim.gyro.noise_density': must not be negative");
   fails("scene: a.xml\ncamera: {width: 100, height: 100}\n", "640x480 or 320x240");
   fails("scene: a.xml\ncamera: {noise: {min_range_m: 4, max_range_m: 3}}\n", "min_range_m");
   fails("seed: 1\n", "needs a 'scene' or a 'scenario'");
-  fails("scene: a.xml\nrealtime: maybe\n", "expects true or false");
+  fails("scene: a.xml\nrealtime: maybe\n",
+        "key 'sim.realtime': expected true or false, got 'maybe'");
   // One bool grammar with the robot file's own keys and --set (hal::ParseBool): 1 and 0 too.
   SimRobotOptions one;
   ASSERT_TRUE(
@@ -78,7 +80,7 @@ TEST(SimConfig, ErrorPresetsAreRealisticByDefaultAndSectionsOverrideThem) {
   std::string error;
   EXPECT_FALSE(
       ParseSimRobotOptions(YAML::Load("scene: a.xml\nerrors: rough\n"), "r.yaml", ".", &o, &error));
-  EXPECT_NE(error.find("r.yaml:2: simulation: key 'errors' must be ideal, realistic or harsh"),
+  EXPECT_NE(error.find("r.yaml:2: key 'sim.errors': must be ideal, realistic or harsh"),
             std::string::npos)
       << error;
 }

@@ -267,8 +267,8 @@ class SimRobotImpl {
   std::int64_t last_frame_ns = -1;   // stamp of the last frame delivered (hal::DepthCamera)
   bool retrievable = false;          // that frame was read without images, none retrieved yet
   int band_begin = 0, band_end = 0;  // depth rows delivered (band_rows > 0), else empty
-  std::string camera_error;    // the camera failed for good
-  std::string retrieve_error;  // the last Retrieve out of turn
+  std::string camera_error;          // the camera failed for good
+  std::string retrieve_error;        // the last Retrieve out of turn
   SimRobot::Stats stats;
   ClockDevice clock_device;
   CameraDevice camera_device;

@@ -1,6 +1,5 @@
 # Simulation world: physics, robot, encoders, gyro, scenarios, HAL devices.
 target_sources(testbed_sim PRIVATE
-  ${CMAKE_CURRENT_LIST_DIR}/yaml_fields.cpp
   ${CMAKE_CURRENT_LIST_DIR}/robot_profile.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/wheel_encoders.cpp

@@ -120,7 +120,7 @@ TEST(SweepCli, UsageAndSpecErrorsExitTwo) {
   std::ofstream(dir + "/bad.yaml") << "scenarios: [a.yaml]\nseeds: [1]\nsets: {a: 1}\n";
   Result r = RunTestbed("sweep " + dir + "/bad.yaml --out " + dir + "/out");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.output.find(dir + "/bad.yaml:3: sweep: unknown key 'sets'"), std::string::npos)
+  EXPECT_NE(r.output.find(dir + "/bad.yaml:3: key 'sets': unknown key"), std::string::npos)
       << r.output;
   const std::string spec = WriteSpec(dir);
   r = RunTestbed("sweep " + spec + " --emit make");

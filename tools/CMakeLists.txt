@@ -52,13 +52,13 @@ if(TESTBED_BUILD_SIM)
 endif()
 
 # `testbed sweep`: a grid of `testbed run`s run here, or emitted for GNU parallel / Slurm, and
-# summarised. Needs testbed::sim for YamlFields (strict spec parsing).
+# summarised (its specs and grids read by testbed::config); built with the simulation it drives.
 if(TESTBED_BUILD_SIM)
   add_library(testbed_sweep STATIC
     testbed/sweep_spec.cpp testbed/sweep_grid.cpp testbed/sweep_jobs.cpp testbed/sweep_local.cpp
     testbed/sweep_summary.cpp testbed/sweep_html.cpp)
   target_include_directories(testbed_sweep PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(testbed_sweep PUBLIC testbed::sim testbed::hal PRIVATE testbed::flags)
+  target_link_libraries(testbed_sweep PUBLIC testbed::config testbed::hal PRIVATE testbed::flags)
   target_sources(testbed PRIVATE testbed/cmd_sweep.cpp)
   target_link_libraries(testbed PRIVATE testbed_sweep)
   testbed_add_test(sweep_tests

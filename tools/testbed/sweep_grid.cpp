@@ -2,13 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "config/yaml_fields.hpp"
 #include "hal/atomic_file.hpp"
-#include "sim/yaml_fields.hpp"
 
 namespace testbed::cli {
 namespace {
 
-using sim::YamlFields;
+using config::YamlFields;
 
 bool Failed(const YamlFields& f, std::string* error) {
   *error = f.error();
@@ -28,15 +28,16 @@ bool ReadPairs(const YAML::Node& node, const std::string& file, const std::strin
   return f.Finish() || Failed(f, error);
 }
 
-bool ReadRun(const YAML::Node& node, const std::string& file, SweepRun* run, std::string* error) {
-  YamlFields f(node, file, "runs");
+bool ReadRun(const YAML::Node& node, const std::string& file, const std::string& path,
+             SweepRun* run, std::string* error) {
+  YamlFields f(node, file, path);
   f.String("name", &run->name, true);
   f.String("scenario", &run->scenario, true);
   f.String("scenario_path", &run->scenario_path, true);
   f.Uint64("seed", &run->seed, true);
   const YAML::Node set = f.Node("set");
   if (!f.Finish()) return Failed(f, error);
-  return !set || ReadPairs(set, file, "runs: set", &run->set, error);
+  return !set || ReadPairs(set, file, f.PathOf("set"), &run->set, error);
 }
 
 }  // namespace
@@ -79,11 +80,11 @@ bool ReadSweepGrid(const std::string& dir, SweepGrid* grid, std::string* error) 
   *grid = SweepGrid{};
   const std::string file = dir + "/grid.yaml";
   YAML::Node root;
-  if (!sim::LoadYamlFile(file, &root, error)) {
+  if (!config::LoadYamlFile(file, "sweep grid", &root, error)) {
     *error += " (not a sweep folder? `testbed sweep SPEC.yaml --out DIR` writes it)";
     return false;
   }
-  YamlFields f(root, file, "grid");
+  YamlFields f(root, file, "");
   f.String("name", &grid->name, true);
   f.String("robot", &grid->robot);
   f.Int("threads", &grid->threads, true);
@@ -93,15 +94,15 @@ bool ReadSweepGrid(const std::string& dir, SweepGrid* grid, std::string* error) 
   const YAML::Node runs = f.Node("runs", true);
   if (!f.Finish()) return Failed(f, error);
   if (!swept.IsSequence() || !runs.IsSequence()) {
-    *error = sim::YamlLocation(file, root) + "grid: 'swept' and 'runs' must be lists";
+    *error = config::WhereOf(file, "", root) + ": 'swept' and 'runs' must be lists";
     return false;
   }
   for (const YAML::Node& k : swept) grid->swept_keys.push_back(k.Scalar());
   if (constants.size() > 0 && !ReadPairs(constants, file, "constants", &grid->constants, error))
     return false;
-  for (const YAML::Node& node : runs) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
     SweepRun run;
-    if (!ReadRun(node, file, &run, error)) return false;
+    if (!ReadRun(runs[i], file, "runs[" + std::to_string(i) + "]", &run, error)) return false;
     grid->runs.push_back(std::move(run));
   }
   return true;

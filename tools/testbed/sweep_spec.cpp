@@ -1,18 +1,15 @@
 #include "tools/testbed/sweep_spec.hpp"
 
-#include <yaml-cpp/yaml.h>
-
-#include <cerrno>
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
 #include <utility>
 
+#include "config/yaml_fields.hpp"
 #include "hal/file_paths.hpp"
-#include "sim/yaml_fields.hpp"
+#include "hal/text_number.hpp"
 
 namespace testbed::cli {
 namespace {
@@ -20,13 +17,12 @@ namespace {
 constexpr unsigned long long kMaxSeeds = 100000;  // a typo guard for `seeds: {from, to}`
 constexpr std::size_t kMaxNameLength = 120;
 
-using sim::YamlFields;
-using sim::YamlLocation;
+using config::YamlFields;
 
-// "file:line: sweep: key 'key': what" at `node`.
+// "FILE:LINE: key 'KEY': what" at `node`.
 std::string At(const std::string& file, const YAML::Node& node, const std::string& key,
                const std::string& what) {
-  return YamlLocation(file, node) + "sweep: key '" + key + "': " + what;
+  return config::WhereOf(file, key, node) + ": " + what;
 }
 
 // A non-empty sequence of distinct non-empty scalars (`one_ok`: a lone scalar is a 1-list).
@@ -37,7 +33,8 @@ bool ReadScalars(const std::string& file, const YAML::Node& node, const std::str
     return true;
   }
   if (!node.IsSequence()) {
-    *error = At(file, node, key, one_ok ? "expects a value or a list of values" : "expects a list");
+    *error =
+        At(file, node, key, one_ok ? "expected a value or a list of values" : "expected a list");
     return false;
   }
   if (node.size() == 0) {
@@ -47,7 +44,7 @@ bool ReadScalars(const std::string& file, const YAML::Node& node, const std::str
   std::set<std::string> seen;
   for (const YAML::Node& item : node) {
     if (!item.IsScalar() || item.Scalar().empty()) {
-      *error = At(file, item, key, "expects plain values in its list");
+      *error = At(file, item, key, "expected plain values in its list");
       return false;
     }
     if (!seen.insert(item.Scalar()).second) {
@@ -59,17 +56,10 @@ bool ReadScalars(const std::string& file, const YAML::Node& node, const std::str
   return true;
 }
 
-bool ParseSeed(const std::string& text, unsigned long long* out) {
-  char* end = nullptr;
-  errno = 0;
-  *out = std::strtoull(text.c_str(), &end, 10);
-  return !text.empty() && text[0] != '-' && *end == '\0' && errno == 0;
-}
-
 bool ReadSeeds(const std::string& file, const YAML::Node& node, SweepSpec* spec,
                std::string* error) {
   if (node.IsMap()) {
-    YamlFields f(node, file, "sweep: seeds");
+    YamlFields f(node, file, "seeds");
     unsigned long long from = 0, to = 0;
     f.Uint64("from", &from, true);
     f.Uint64("to", &to, true);
@@ -91,9 +81,9 @@ bool ReadSeeds(const std::string& file, const YAML::Node& node, SweepSpec* spec,
   std::size_t i = 0;
   for (const YAML::Node& item : node) {
     unsigned long long seed = 0;
-    if (!ParseSeed(texts[i++], &seed)) {
+    if (!hal::ParseUint64(texts[i++], &seed)) {
       *error =
-          At(file, item, "seeds", "expects non-negative integers, got '" + item.Scalar() + "'");
+          At(file, item, "seeds", "expected non-negative integers, got '" + item.Scalar() + "'");
       return false;
     }
     spec->seeds.push_back(seed);
@@ -102,7 +92,7 @@ bool ReadSeeds(const std::string& file, const YAML::Node& node, SweepSpec* spec,
 }
 
 bool ReadSet(const std::string& file, const YAML::Node& node, SweepSpec* spec, std::string* error) {
-  YamlFields f(node, file, "sweep: set");
+  YamlFields f(node, file, "set");
   if (!f.ok()) {
     *error = f.error();
     return false;
@@ -165,8 +155,8 @@ std::string SanitizeName(const std::string& text) {
 bool LoadSweepSpec(const std::string& path, SweepSpec* spec, std::string* error) {
   *spec = SweepSpec{};
   YAML::Node root;
-  if (!sim::LoadYamlFile(path, &root, error)) return false;
-  YamlFields f(root, path, "sweep");
+  if (!config::LoadYamlFile(path, "sweep spec", &root, error)) return false;
+  YamlFields f(root, path, "");
   f.String("name", &spec->name);
   const YAML::Node scenarios = f.Node("scenarios", true);
   const YAML::Node seeds = f.Node("seeds", true);

@@ -80,38 +80,39 @@ TEST(SweepSpec, DefaultsNameToTheFileStem) {
 TEST(SweepSpec, ErrorsNameFileLineAndKey) {
   const std::string file = ::testing::TempDir() + "/sweep_spec_errors/spec.yaml";
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1]\nseedz: [2]\n"),
-            file + ":3: sweep: unknown key 'seedz'");
+            file +
+                ":3: key 'seedz': unknown key (keys: name, scenarios, seeds, robot, threads, "
+                "duration, set)");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1]\nscenarios: [b.yaml]\n"),
-            file + ":3: sweep: key 'scenarios' given twice");
-  EXPECT_EQ(ErrorOf("seeds: [1]\n"), file + ":1: sweep: missing required key 'scenarios'");
+            file + ":3: key 'scenarios': given twice");
+  EXPECT_EQ(ErrorOf("seeds: [1]\n"), file + ":1: key 'scenarios': missing (required)");
   EXPECT_EQ(ErrorOf("scenarios: []\nseeds: [1]\n"),
-            file + ":1: sweep: key 'scenarios': the list is empty");
+            file + ":1: key 'scenarios': the list is empty");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds:\n  - 1\n  - x\n"),
-            file + ":4: sweep: key 'seeds': expects non-negative integers, got 'x'");
+            file + ":4: key 'seeds': expected non-negative integers, got 'x'");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1, 2, 1]\n"),
-            file + ":2: sweep: key 'seeds': '1' is listed twice");
+            file + ":2: key 'seeds': '1' is listed twice");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: {from: 5, to: 2}\n"),
-            file + ":2: sweep: seeds: key 'to' must not be below from");
+            file + ":2: key 'seeds.to': must not be below from");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: {from: 1, upto: 2}\n"),
-            file + ":2: sweep: seeds: unknown key 'upto'");
-  EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: 3\n"),
-            file + ":2: sweep: key 'seeds': expects a list");
+            file + ":2: key 'seeds.upto': unknown key (keys of 'seeds': from, to)");
+  EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: 3\n"), file + ":2: key 'seeds': expected a list");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1]\nthreads: 0\n"),
-            file + ":3: sweep: key 'threads' must be at least 1");
+            file + ":3: key 'threads': must be at least 1");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1]\nduration: -1\n"),
-            file + ":3: sweep: key 'duration' must not be negative, got -1");
+            file + ":3: key 'duration': must not be negative, got -1");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1]\nset:\n  particles: []\n"),
-            file + ":4: sweep: key 'set.particles': the list is empty");
+            file + ":4: key 'set.particles': the list is empty");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1]\nset:\n  a: 1\n  a: 2\n"),
-            file + ":5: sweep: set: key 'a' given twice");
+            file + ":5: key 'set.a': given twice");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1]\nset:\n  a: {b: 1}\n"),
-            file + ":4: sweep: key 'set.a': expects a value or a list of values");
+            file + ":4: key 'set.a': expected a value or a list of values");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1]\nset:\n  a:\n"),
-            file + ":4: sweep: key 'set.a': has no value");
+            file + ":4: key 'set.a': has no value");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml]\nseeds: [1]\nset:\n  a: [1, [2]]\n"),
-            file + ":4: sweep: key 'set.a': expects plain values in its list");
+            file + ":4: key 'set.a': expected plain values in its list");
   EXPECT_EQ(ErrorOf("scenarios: [a.yaml\n"),
-            file + ":2: YAML syntax error: end of sequence flow not found");
+            file + ":2: not valid YAML: end of sequence flow not found");
 }
 
 TEST(SweepSpec, ExpandsScenarioThenSeedThenSweptKeys) {

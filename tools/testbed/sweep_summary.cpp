@@ -6,8 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "config/yaml_fields.hpp"
 #include "hal/atomic_file.hpp"
-#include "sim/yaml_fields.hpp"
 #include "tools/testbed/sweep_html.hpp"
 #include "tools/testbed/sweep_jobs.hpp"
 
@@ -37,7 +37,8 @@ bool ReadMetrics(const std::string& path, RunOutcome* outcome) {
   }
   YAML::Node root;
   std::string error;
-  if (!sim::LoadYamlFile(path, &root, &error) || !root.IsMap()) {
+  if (!config::LoadYamlFile(path, "metrics file", &root, &error, std::uintmax_t{64} << 20) ||
+      !root.IsMap()) {
     outcome->note = error.empty() ? "metrics.json is not a JSON object" : error;
     return false;
   }

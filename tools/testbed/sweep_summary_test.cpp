@@ -113,7 +113,7 @@ TEST(SweepSummary, StatusWithoutExitCodeComesFromMetrics) {
   EXPECT_EQ(CollectRun(dir + "/f").note, "interrupted");
   const RunOutcome d = CollectRun(dir + "/d");
   EXPECT_EQ(d.status, RunStatus::kError);
-  EXPECT_NE(d.note.find("YAML syntax error"), std::string::npos) << d.note;
+  EXPECT_NE(d.note.find("not valid YAML"), std::string::npos) << d.note;
 }
 
 TEST(SweepSummary, CsvHasOneRowPerRunInGridOrder) {
