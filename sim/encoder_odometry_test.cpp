@@ -117,8 +117,8 @@ TEST(EncoderOdometrySystematic, MisSizedWheelCurvesTheTruePath) {
   const double tick_rad = 2.0 * M_PI / run.profile.ticks_per_rev;
   double left_ticks = 0.0, right_ticks = 0.0;
   for (std::size_t i = 1; i < run.samples.size(); ++i) {
-    left_ticks += TickDelta(run.samples[i - 1].left_ticks, run.samples[i].left_ticks);
-    right_ticks += TickDelta(run.samples[i - 1].right_ticks, run.samples[i].right_ticks);
+    left_ticks += hal::TickDelta(run.samples[i - 1].left_ticks, run.samples[i].left_ticks);
+    right_ticks += hal::TickDelta(run.samples[i - 1].right_ticks, run.samples[i].right_ticks);
   }
   const double r = run.profile.wheel_radius_m, L = run.profile.track_width_m;
   // Physical heading change from the physical wheel travel (radii 1.01 r and r).

@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "hal/odometry.hpp"
+
 namespace testbed::sim {
 
 /// Nominal drive geometry. Defaults are the project's default restaurant robot
@@ -25,5 +27,10 @@ struct RobotProfile {
 /// max_linear_accel, max_angular_accel; all but name optional, defaulting to RobotProfile{}).
 /// Unknown keys and impossible values (non-positive sizes) are errors naming the file and key.
 bool LoadRobotProfile(const std::string& path, RobotProfile* out, std::string* error);
+
+/// The profile's geometry as hal's odometry takes it (the one conversion).
+inline hal::WheelGeometry WheelGeometryOf(const RobotProfile& p) {
+  return {p.wheel_radius_m, p.track_width_m, p.ticks_per_rev};
+}
 
 }  // namespace testbed::sim

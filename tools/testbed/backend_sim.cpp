@@ -34,7 +34,7 @@ bool BuildSim(const hal::RobotConfig& c, RobotImpl* r, std::string* error) {
   r->sim_realtime = options.realtime;
   const sim::SimRobotGeometry& g = r->sim->geometry();
   hal::RobotGeometry nominal;
-  nominal.wheels = {g.profile.wheel_radius_m, g.profile.track_width_m, g.profile.ticks_per_rev};
+  nominal.wheels = sim::WheelGeometryOf(g.profile);
   nominal.camera = hal::CameraMountFromOpticalFrame(g.camera_position, g.camera_rotation);
   r->geometry_ = c.has_geometry ? c.geometry : nominal;
   if (c.has_geometry) {
