@@ -86,6 +86,13 @@ class FeedingCamera : public hal::DepthCamera {
     s_->clock.Publish(now);
     return status;
   }
+  // Two phases as the simulated camera reads them: Read only drains the simulated wheels and gyro
+  // (the simulation stays at the frame's instant), so the frame's images can still be rendered.
+  std::int64_t LastStampNs() const override { return s_->robot->camera().LastStampNs(); }
+  bool CanRetrieve() const override { return s_->robot->camera().CanRetrieve(); }
+  hal::ReadStatus Retrieve(hal::DepthFrame* depth, hal::ColorFrame* color) override {
+    return s_->robot->camera().Retrieve(depth, color);
+  }
   std::string LastError() const override { return s_->robot->camera().LastError(); }
 
  private:
