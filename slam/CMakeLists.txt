@@ -40,6 +40,7 @@ testbed_add_test(slam_tests
           motion_model_test.cpp
           proposal_test.cpp
           rbpf_test.cpp
+          rbpf_widen_test.cpp
           rbpf_loop_test.cpp
           loop_correction_test.cpp
           loop_pose_graph_test.cpp

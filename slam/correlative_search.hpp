@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "slam/motion_model.hpp"
@@ -79,6 +80,18 @@ struct SearchOptions {
   /// must be as certain as a good match, not only better than a bad one).
   double recover_accept = 0.8;
   double recover_linear = 1.5;  ///< metres: half-width in x and y of the whole-circle search
+  /// The motion model too sure of a step (the filter's, slam/rbpf_update.cpp): when the search's
+  /// best pose explains less than this fraction of the moving average, and the step's window is
+  /// its sigmas' own (neither half-width clamped to max_linear / max_angular: a long step's
+  /// clamped window widened would only add aliases), the search runs again over a window
+  /// `widen_factor` times wider (heading bound raised to `widen_max_angular`), and takes that
+  /// pose when it recovers at least half of the score the first one lacked. 0 = never.
+  /// 0.8: on freiburg-079 with the harsh noise family (tuning seeds 1-2), the updates that went
+  /// wrong explained 0.53-0.77 of the average where the true pose, outside the window, explained
+  /// 0.93-0.99 (docs/ROBUSTNESS.md).
+  double widen_ratio = 0.8;
+  double widen_factor = 2.0;        ///< >= 1
+  double widen_max_angular = M_PI;  ///< radians, in (0, pi]
 };
 
 struct SearchResult {

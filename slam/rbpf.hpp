@@ -57,6 +57,10 @@ struct UpdateReport {
   bool recovery_searched = false;        ///< the search scored too low: the whole-circle search ran
   double recovery_score_fraction = 0.0;  ///< that search's score per return (0 when it did not run)
   bool recovered = false;                ///< and its pose replaced the first search's
+  /// The search scored below search.widen_ratio of the average in a window of the step's own
+  /// sigmas: the widened search ran; and its pose replaced the first search's.
+  bool widen_searched = false;
+  bool widened = false;
 };
 
 class RbpfSlam {

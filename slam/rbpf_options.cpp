@@ -59,6 +59,7 @@ std::string SignsError(const RbpfOptions& o) {
                       {"search_recover_ratio", o.search.recover_ratio},
                       {"search_recover_linear", o.search.recover_linear},
                       {"search_recover_accept", o.search.recover_accept},
+                      {"search_widen_ratio", o.search.widen_ratio},
                       {"proposal_min_sigma_linear", o.proposal.min_sigma_linear},
                       {"proposal_min_sigma_angular", o.proposal.min_sigma_angular}};
   for (const auto& f : non_negative) {
@@ -82,6 +83,8 @@ std::string SignsError(const RbpfOptions& o) {
                   {"search_max_linear", o.search.max_linear},
                   {"search_max_angular", o.search.max_angular},
                   {"search_range", o.search.range},
+                  {"search_widen_factor", o.search.widen_factor},
+                  {"search_widen_max_angular", o.search.widen_max_angular},
                   {"proposal_step_linear", o.proposal.step_linear},
                   {"proposal_step_angular", o.proposal.step_angular}};
   for (const auto& f : positive) {
@@ -92,6 +95,10 @@ std::string SignsError(const RbpfOptions& o) {
 
 // Ranges between fields, the grid's fixed point, and the counts.
 std::string ConsistencyError(const RbpfOptions& o) {
+  if (o.search.widen_ratio > 1.0) return Bad("search_widen_ratio", "<= 1", o.search.widen_ratio);
+  if (o.search.widen_factor < 1.0) return Bad("search_widen_factor", ">= 1", o.search.widen_factor);
+  if (o.search.widen_max_angular > M_PI)
+    return Bad("search_widen_max_angular", "<= pi", o.search.widen_max_angular);
   if (o.scan.max_usable_range > o.scan.max_range) {
     return "max_usable_range must be <= max_range (" + std::to_string(o.scan.max_range) +
            "), got " + std::to_string(o.scan.max_usable_range);

@@ -56,6 +56,9 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("search_max_angular", o.search.max_angular);
   visit("search_range", o.search.range);
   visit("search_prior_weight", o.search.prior_weight);
+  visit("search_widen_ratio", o.search.widen_ratio);
+  visit("search_widen_factor", o.search.widen_factor);
+  visit("search_widen_max_angular", o.search.widen_max_angular);
   visit("search_recover_ratio", o.search.recover_ratio);
   visit("search_recover_linear", o.search.recover_linear);
   visit("search_recover_accept", o.search.recover_accept);

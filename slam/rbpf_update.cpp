@@ -18,6 +18,27 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
   const Eigen::Matrix3d cov = motion.RelativeCovariance(u);
   SearchResult r =
       SearchMotionCorrection(ref.map, threshold_q, prior, cov, scan.match_points, options.search);
+  // A poor match whose truth may lie outside the step's window (the motion model too sure of a
+  // step): the same search over a wider window, taken when it explains much more of the scan.
+  // Only where the step's window is its sigmas' (not clamped): a clamped window is a long step's,
+  // whose wider one would only add aliases.
+  const double k = options.search.window_sigmas;
+  const bool unclamped =
+      k * std::sqrt(std::max(cov(0, 0), cov(1, 1))) < options.search.max_linear &&
+      k * std::sqrt(cov(2, 2)) < options.search.max_angular;
+  if (options.search.widen_ratio > 0.0 && unclamped &&
+      r.score_fraction < options.search.widen_ratio * search_average) {
+    SearchOptions wider = options.search;
+    wider.window_sigmas *= options.search.widen_factor;
+    wider.max_angular = std::max(wider.max_angular, options.search.widen_max_angular);
+    const SearchResult w =
+        SearchMotionCorrection(ref.map, threshold_q, prior, cov, scan.match_points, wider);
+    report.widen_searched = true;
+    if (w.score_fraction >= r.score_fraction + 0.5 * (search_average - r.score_fraction)) {
+      r = w;
+      report.widened = true;
+    }
+  }
   report.search_score_fraction = r.score_fraction;
   // Lost: the map explains far less of this scan at the best pose of the step's window than it
   // explained of the scans before. Search every heading and a wider area; take that pose only
