@@ -47,6 +47,10 @@ std::string JoinKey(const std::string& path, const std::string& key) {
   return path.empty() ? key : key.empty() ? path : path + "." + key;
 }
 
+std::string ItemKey(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
 hal::ConfigEntry EntryOf(const std::string& file, const std::string& key, const YAML::Node& node) {
   hal::ConfigEntry e;
   e.key = key;
@@ -64,6 +68,15 @@ std::string WhereOf(const std::string& file, const std::string& path, const YAML
   }
   return EntryOf(file, path, node).Where();
 }
+
+namespace {
+
+// A value as an error message shows it: the scalar quoted, or "a section".
+std::string Shown(const YAML::Node& n) {
+  return n.IsScalar() ? "'" + n.Scalar() + "'" : std::string("a section");
+}
+
+}  // namespace
 
 YamlFields::YamlFields(const YAML::Node& node, std::string file, std::string path)
     : node_(node), file_(std::move(file)), path_(std::move(path)) {
@@ -125,11 +138,8 @@ YAML::Node YamlFields::Get(const std::string& key, bool required) {
 
 void YamlFields::Double(const std::string& key, double* out, bool required) {
   const YAML::Node n = Get(key, required);
-  if (!n) return;
-  std::string why;
-  if (!n.IsScalar() || !hal::ReadDouble(Entry(key, n), out, &why)) {
-    Fail(key, "expected a number, got " + (n.IsScalar() ? "'" + n.Scalar() + "'" : "a section"));
-  }
+  if (n && !(n.IsScalar() && hal::ParseFiniteDouble(n.Scalar(), out)))
+    Fail(key, "expected a number, got " + Shown(n));
 }
 
 void YamlFields::PositiveDouble(const std::string& key, double* out, bool required) {
@@ -149,30 +159,20 @@ void YamlFields::NonNegativeDouble(const std::string& key, double* out, bool req
 
 void YamlFields::Int(const std::string& key, int* out, bool required) {
   const YAML::Node n = Get(key, required);
-  if (!n) return;
-  std::string why;
-  if (!n.IsScalar() || !hal::ReadInt(Entry(key, n), out, &why)) {
-    Fail(key, "expected an integer, got " + (n.IsScalar() ? "'" + n.Scalar() + "'" : "a section"));
-  }
+  if (n && !(n.IsScalar() && hal::ParseInt32(n.Scalar(), out)))
+    Fail(key, "expected an integer, got " + Shown(n));
 }
 
 void YamlFields::Uint64(const std::string& key, unsigned long long* out, bool required) {
   const YAML::Node n = Get(key, required);
-  if (!n) return;
-  if (!n.IsScalar() || !hal::ParseUint64(n.Scalar(), out)) {
-    Fail(key, "expected a non-negative integer, got " +
-                  (n.IsScalar() ? "'" + n.Scalar() + "'" : "a section"));
-  }
+  if (n && !(n.IsScalar() && hal::ParseUint64(n.Scalar(), out)))
+    Fail(key, "expected a non-negative integer, got " + Shown(n));
 }
 
 void YamlFields::Bool(const std::string& key, bool* out, bool required) {
   const YAML::Node n = Get(key, required);
-  if (!n) return;
-  std::string why;
-  if (!n.IsScalar() || !hal::ReadBool(Entry(key, n), out, &why)) {
-    Fail(key,
-         "expected true or false, got " + (n.IsScalar() ? "'" + n.Scalar() + "'" : "a section"));
-  }
+  if (n && !(n.IsScalar() && hal::ParseBool(n.Scalar(), out)))
+    Fail(key, "expected true or false, got " + Shown(n));
 }
 
 void YamlFields::String(const std::string& key, std::string* out, bool required) {

@@ -33,6 +33,9 @@ bool LoadYamlFile(const std::string& path, const std::string& what, YAML::Node* 
 /// `key` joined to `path` with a dot ("route" + "speed": "route.speed"; "" + "seed": "seed").
 std::string JoinKey(const std::string& path, const std::string& key);
 
+/// The key path of item `i` of the list at `path` ("faults" + 2: "faults[2]").
+std::string ItemKey(const std::string& path, std::size_t i);
+
 /// The entry of `node` (a scalar: its text) under the full key `key` of `file`. A node without a
 /// mark (one a `--set` override created) gets origin "--set" and line 0.
 hal::ConfigEntry EntryOf(const std::string& file, const std::string& key, const YAML::Node& node);

@@ -26,8 +26,8 @@ bool ReadNumbers(const YAML::Node& node, const std::string& file, const std::str
   for (std::size_t i = 0; i < n; ++i) {
     const std::string text = node[i].IsScalar() ? node[i].Scalar() : std::string();
     if (!hal::ParseFiniteDouble(text, &out[i])) {
-      *error = WhereOf(file, path + "[" + std::to_string(i) + "]", node[i]) +
-               ": expected a number, got '" + text + "'";
+      *error = WhereOf(file, config::ItemKey(path, i), node[i]) + ": expected a number, got '" +
+               text + "'";
       return false;
     }
   }
@@ -43,8 +43,7 @@ bool ReadPoints(const YAML::Node& node, const std::string& file, const std::stri
   }
   for (std::size_t i = 0; i < node.size(); ++i) {
     double xy[2];
-    const std::string item = path + "[" + std::to_string(i) + "]";
-    if (!ReadNumbers(node[i], file, item, "[x, y]", 2, xy, error)) return false;
+    if (!ReadNumbers(node[i], file, config::ItemKey(path, i), "[x, y]", 2, xy, error)) return false;
     out->push_back({xy[0], xy[1]});
   }
   return true;
@@ -166,8 +165,7 @@ bool ParseList(const YAML::Node& node, const std::string& file, const std::strin
   }
   for (std::size_t i = 0; i < node.size(); ++i) {
     T value;
-    if (!parse_one(node[i], file, what + "[" + std::to_string(i) + "]", &value, error))
-      return false;
+    if (!parse_one(node[i], file, config::ItemKey(what, i), &value, error)) return false;
     out->push_back(value);
   }
   return true;

@@ -24,8 +24,8 @@ namespace testbed::sim {
 ///   encoders: rate_hz, left_radius_scale, right_radius_scale, track_scale, tick_noise_fraction
 ///   gyro:     rate_hz, noise_density, initial_bias, bias_walk, scale_error, integrate_angle
 /// (meanings and units: SimRobotOptions, SimCameraOptions, EncoderOptions, GyroOptions).
-/// Unknown keys and unreadable or impossible values are errors "FILE:LINE: key 'sim.camera.width': ..."
-/// (config/yaml_fields.hpp).
+/// Unknown keys and unreadable or impossible values are errors "FILE:LINE: key 'sim.camera.width':
+/// ..." (config/yaml_fields.hpp).
 bool ParseSimRobotOptions(const YAML::Node& node, const std::string& file,
                           const std::string& base_dir, SimRobotOptions* out, std::string* error);
 

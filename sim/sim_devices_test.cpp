@@ -156,18 +156,21 @@ TEST(SimRobot, SameSeedBitIdenticalDifferentSeedDifferent) {
   EXPECT_NE(sa, sc);
 }
 
+// The restaurant seen by a 320x240 camera, every sensor error of the default preset, seed `seed`.
+std::unique_ptr<SimRobot> SmallRestaurantRobot(std::uint64_t seed) {
+  SimRobotOptions o;
+  o.scene_file = SourcePath("scenes/restaurant.xml");
+  o.camera.width = 320;
+  o.camera.height = 240;
+  o.seed = seed;
+  std::string error;
+  auto robot = MakeSimRobot(o, &error);
+  EXPECT_TRUE(robot) << error;
+  return robot;
+}
+
 TEST(SimRobot, RenderedDepthIsDeterministicUnderASeed) {
-  auto make = [] {
-    SimRobotOptions o;
-    o.scene_file = SourcePath("scenes/restaurant.xml");
-    o.camera.width = 320;
-    o.camera.height = 240;
-    o.seed = 3;
-    std::string error;
-    auto robot = MakeSimRobot(o, &error);
-    EXPECT_TRUE(robot) << error;
-    return robot;
-  };
+  auto make = [] { return SmallRestaurantRobot(3); };
   auto a = make(), b = make();
   ASSERT_TRUE(a && b);
   hal::DepthFrame da, db;
@@ -257,13 +260,7 @@ TEST(SimRobot, DepthBandIsTheFullFramesCentreRows) {
 // it were rendered.
 TEST(SimRobot, RetrievedImagesAreTheFramesOwn) {
   auto make = [] {
-    SimRobotOptions o;
-    o.scene_file = SourcePath("scenes/restaurant.xml");
-    o.camera.width = 320;
-    o.camera.height = 240;
-    std::string error;
-    auto robot = MakeSimRobot(o, &error);
-    EXPECT_TRUE(robot) << error;
+    auto robot = SmallRestaurantRobot(SimRobotOptions{}.seed);
     if (robot) robot->base().SetVelocity({0.4, 0.3});
     return robot;
   };

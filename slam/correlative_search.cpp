@@ -119,6 +119,13 @@ CorrelativeResult SearchLevel(const TiledGrid& map, int threshold_q,
 
 }  // namespace
 
+WindowSigmas StepWindowSigmas(const Eigen::Matrix3d& step_covariance,
+                              const SearchOptions& options) {
+  const double k = options.window_sigmas;
+  return {k * std::sqrt(std::max(step_covariance(0, 0), step_covariance(1, 1))),
+          k * std::sqrt(step_covariance(2, 2))};
+}
+
 SearchResult SearchMotionCorrection(const TiledGrid& map, int threshold_q, const MotionPrior& prior,
                                     const Eigen::Matrix3d& step_covariance,
                                     const std::vector<MatchPoint>& match_points,
@@ -143,15 +150,13 @@ SearchResult SearchMotionCorrection(const TiledGrid& map, int threshold_q, const
   far = std::max(far, 1.0);
   SearchResult result;
   const double resolution = map.resolution();
-  const double k = options.window_sigmas;
   const double sigma_coarse = 2.0 * options.kernel_sigma;
   // Level 1: the step's motion uncertainty (widened to what the climb cannot reach alone) on a
   // field of twice the cell size and twice the kernel; level 2: one coarse step around its best.
   CorrelativeWindow coarse;
-  coarse.linear = std::clamp(k * std::sqrt(std::max(step_covariance(0, 0), step_covariance(1, 1))),
-                             options.min_linear, options.max_linear);
-  coarse.angular =
-      std::clamp(k * std::sqrt(step_covariance(2, 2)), options.min_angular, options.max_angular);
+  const WindowSigmas sigmas = StepWindowSigmas(step_covariance, options);
+  coarse.linear = std::clamp(sigmas.linear, options.min_linear, options.max_linear);
+  coarse.angular = std::clamp(sigmas.angular, options.min_angular, options.max_angular);
   coarse.step_linear = 2.0 * resolution;
   // A heading step that moves the farthest return used by half a kernel width.
   coarse.step_angular = std::min(0.5 * sigma_coarse / far, 0.05);

@@ -94,6 +94,15 @@ struct SearchOptions {
   double widen_max_angular = M_PI;  ///< radians, in (0, pi]
 };
 
+/// Half-widths of the step's window before SearchOptions' bounds clamp them: `window_sigmas`
+/// standard deviations of the step's motion covariance, in x and y (metres, the wider axis) and in
+/// heading (radians).
+struct WindowSigmas {
+  double linear = 0.0;
+  double angular = 0.0;
+};
+WindowSigmas StepWindowSigmas(const Eigen::Matrix3d& step_covariance, const SearchOptions& options);
+
 struct SearchResult {
   Pose2 correction;  ///< the best pose as a motion from prior.Previous() (in its frame)
   /// Fine field score per return searched at that pose, in [0, 1]: how much of the scan the map

@@ -22,10 +22,9 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
   // step): the same search over a wider window, taken when it explains much more of the scan.
   // Only where the step's window is its sigmas' (not clamped): a clamped window is a long step's,
   // whose wider one would only add aliases.
-  const double k = options.search.window_sigmas;
+  const WindowSigmas sigmas = StepWindowSigmas(cov, options.search);
   const bool unclamped =
-      k * std::sqrt(std::max(cov(0, 0), cov(1, 1))) < options.search.max_linear &&
-      k * std::sqrt(cov(2, 2)) < options.search.max_angular;
+      sigmas.linear < options.search.max_linear && sigmas.angular < options.search.max_angular;
   if (options.search.widen_ratio > 0.0 && unclamped &&
       r.score_fraction < options.search.widen_ratio * search_average) {
     SearchOptions wider = options.search;

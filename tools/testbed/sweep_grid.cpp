@@ -102,7 +102,7 @@ bool ReadSweepGrid(const std::string& dir, SweepGrid* grid, std::string* error) 
     return false;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     SweepRun run;
-    if (!ReadRun(runs[i], file, "runs[" + std::to_string(i) + "]", &run, error)) return false;
+    if (!ReadRun(runs[i], file, config::ItemKey("runs", i), &run, error)) return false;
     grid->runs.push_back(std::move(run));
   }
   return true;
