@@ -41,6 +41,7 @@ testbed_add_test(slam_tests
           proposal_test.cpp
           rbpf_test.cpp
           rbpf_widen_test.cpp
+          rbpf_lost_step_test.cpp
           rbpf_loop_test.cpp
           loop_correction_test.cpp
           loop_pose_graph_test.cpp

@@ -144,6 +144,7 @@ bool RbpfSlam::Impl::ResampleIfNeeded(std::uint64_t slot) {
 void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   PreparedScan prepared = PrepareScan(scan, options.scan);
   report = UpdateReport{};
+  lost_step = false;
   const int n = static_cast<int>(particles.size());
   const double sweep = HeadingSweep(u);
   Pose2 correction;
@@ -154,9 +155,11 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
     mapped_reach =
         std::max(FarthestReturn(scan, options.scan.max_usable_range), mapped_reach - u.trans);
   }
+  const Pose2 best_before = particles[static_cast<std::size_t>(best)].pose;
   pool.ParallelFor(n, [&](int i) {
     UpdateParticle(i, prepared, u, sweep, searched ? &correction : nullptr, scan.stamp_ns);
   });
+  last_motion = Between(best_before, particles[static_cast<std::size_t>(best)].pose);
   int fell = 0;
   for (char f : fell_back) fell += f;
   fallbacks += fell;

@@ -41,6 +41,9 @@ struct RbpfSlam::Impl {
   // kept (reachable, or on the map at the search's pose); returns whether the search ran.
   bool SearchAndKeepReachable(const OdometryDelta& u, PreparedScan* prepared, Pose2* correction);
   double HeadingSweep(const OdometryDelta& u) const;
+  // p(x | x_(k-1), u) of a step whose odometry the recovery overruled (a stalled or late
+  // encoder): the step's density, widened by how far u differs from the best particle's last step.
+  MotionPrior LostStepPrior(const Pose2& previous, const OdometryDelta& u) const;
   void NormaliseAndResample();
   void Normalise();                           // eq. (18)-(19), the best particle
   bool ResampleIfNeeded(std::uint64_t slot);  // Algorithm 1 when N_eff is low; slot: its stream
@@ -75,6 +78,8 @@ struct RbpfSlam::Impl {
   std::vector<double> score_fraction;  // per particle, match score per matched return
   UpdateReport report;          // of the last update; SearchCorrection fills its search figures
   double search_average = 0.0;  // moving average of the search's score per return
+  bool lost_step = false;       // this update's recovery search overruled its odometry
+  Pose2 last_motion;            // the best particle's motion in the last update, its frame
   bool initialised = false;
   Pose2 update_odom;  // odometry of the last processed scan
   // Metres: how far ahead of the robot the scans so far can have mapped walls: the last processed

@@ -46,13 +46,18 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
   const double floor = options.search.recover_ratio * search_average;
   if (floor > 0.0 && r.score_fraction < floor) {
     report.recovery_searched = true;
-    const SearchResult wide = SearchMotionCorrection(ref.map, threshold_q, prior, cov,
-                                                     scan.match_points, options.search, true);
+    // The odometry of this step may be wrong (a frozen or late encoder): the search is judged
+    // under LostStepPrior, not the step's own density, which would hold it at the odometry (a
+    // frozen encoder reports no motion, and sigma is then 5 mm).
+    const SearchResult wide =
+        SearchMotionCorrection(ref.map, threshold_q, LostStepPrior(ref.pose, u), cov,
+                               scan.match_points, options.search, true);
     report.recovery_score_fraction = wide.score_fraction;
     if (wide.score_fraction >= options.search.recover_accept * search_average &&
         wide.score_fraction > r.score_fraction) {
       r = wide;
       report.recovered = true;
+      lost_step = true;
     }
   }
   *correction = r.correction;
@@ -93,6 +98,9 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
   Pose2 x = predicted;
   double log_eta = 0.0;
   const MotionPrior prior = motion.Prior(previous, u);
+  // A step whose odometry the recovery search overruled is proposed under the prior the search
+  // used; `prior` (the odometry's own) still measures the disagreement reported.
+  const MotionPrior step_prior = lost_step ? LostStepPrior(previous, u) : prior;
   Pose2 start = predicted;
   if (correction) {
     // The wide search's correction applied to this particle: climb from it when it scores better
@@ -100,12 +108,12 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
     const Pose2 corrected = Compose(previous, *correction);
     auto objective = [&](const Pose2& x) {
       return matcher.Score(p.map, x, scan.match_points) +
-             options.search.prior_weight * prior.LogLikelihood(x);
+             options.search.prior_weight * step_prior.LogLikelihood(x);
     };
     if (objective(corrected) > objective(predicted)) start = corrected;
   }
   const MatchResult match =
-      matcher.Match(p.map, start, scan.match_points, &prior, heading_sweep);  // eq. (11)
+      matcher.Match(p.map, start, scan.match_points, &step_prior, heading_sweep);  // eq. (11)
   if (scan.match_points.empty() || match.score < options.match.min_score) {
     // Poor match: the motion model is the proposal, and the weight is the likelihood at the sample.
     log_eta = matcher.LogLikelihood(p.map, predicted, scan.likelihood_points);
@@ -118,7 +126,7 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
     std::vector<double> log_w(points.size());
     for (std::size_t j = 0; j < points.size(); ++j) {
       log_w[j] = matcher.LogLikelihood(p.map, points[j], scan.likelihood_points) +
-                 prior.LogLikelihood(points[j]);
+                 step_prior.LogLikelihood(points[j]);
     }
     const GaussianProposal g = FitProposal(points, log_w);
     x = SampleProposal(g, options.proposal.min_sigma_linear, options.proposal.min_sigma_angular,
@@ -139,6 +147,22 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
       scan.match_points.empty() ? 0.0 : match.score / static_cast<double>(scan.match_points.size());
   IntegrateScan(p.map, x, scan, options.map.log_odds);  // eq. (21)-(26)
   p.path = std::make_shared<PathNode>(StampedPose{stamp, x}, std::move(p.path));
+}
+
+MotionPrior RbpfSlam::Impl::LostStepPrior(const Pose2& previous, const OdometryDelta& u) const {
+  // A base cannot brake in one update: an odometry step shorter than the filter's last one, by
+  // more than the step's own translation noise explains (window_sigmas of it), is what an encoder
+  // that stalled for part of the interval reports. Stalled for a fraction f, the base made about
+  // f of its last step unseen (translation and turn), and that is the spread added. A longer step
+  // is not widened (its own density grows with it), nor a turn on the spot: a wide heading prior
+  // there lets a symmetric room's half-turn alias through.
+  const double last = std::hypot(last_motion.x, last_motion.y);
+  const double noise = options.search.window_sigmas * motion.Sigmas(u)(1);
+  const double f = last > 0.0 ? std::max(0.0, last - u.trans - noise) / last : 0.0;
+  const double linear = f * last, angular = f * std::abs(last_motion.theta);
+  Eigen::Matrix3d cov = motion.RelativeCovariance(u);
+  cov += Eigen::Vector3d(linear * linear, linear * linear, angular * angular).asDiagonal();
+  return MotionPrior(previous, ApplyMotion(Pose2{}, u), cov);
 }
 
 double RbpfSlam::Impl::HeadingSweep(const OdometryDelta& u) const {
