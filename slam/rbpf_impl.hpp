@@ -41,8 +41,8 @@ struct RbpfSlam::Impl {
   // kept (reachable, or on the map at the search's pose); returns whether the search ran.
   bool SearchAndKeepReachable(const OdometryDelta& u, PreparedScan* prepared, Pose2* correction);
   double HeadingSweep(const OdometryDelta& u) const;
-  // p(x | x_(k-1), u) of a step whose odometry the recovery overruled (a stalled or late
-  // encoder): the step's density, widened by how far u differs from the best particle's last step.
+  // p(x | x_(k-1), u) of a step whose odometry the recovery overruled: the step's density,
+  // widened by the motion a stalled encoder hid (u's shortfall against the best's last step).
   MotionPrior LostStepPrior(const Pose2& previous, const OdometryDelta& u) const;
   void NormaliseAndResample();
   void Normalise();                           // eq. (18)-(19), the best particle
