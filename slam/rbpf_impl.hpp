@@ -79,7 +79,7 @@ struct RbpfSlam::Impl {
   UpdateReport report;          // of the last update; SearchCorrection fills its search figures
   double search_average = 0.0;  // moving average of the search's score per return
   bool lost_step = false;       // this update's recovery search overruled its odometry
-  Pose2 last_motion;            // the best particle's motion in the last update, its frame
+  Pose2 last_motion;            // last update: the motion of the particle best before it
   bool initialised = false;
   Pose2 update_odom;  // odometry of the last processed scan
   // Metres: how far ahead of the robot the scans so far can have mapped walls: the last processed

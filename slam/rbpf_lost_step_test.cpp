@@ -2,9 +2,9 @@
 // odometry says the base stood still while it drove about 0.4 m, as the raw mit-csail log's
 // odometry does for a few scans before it catches up in one jump. The step's own motion density is
 // then a few millimetres wide, so the recovery search and the particles' proposal are judged under
-// the stalled step's prior (RbpfSlam::Impl::LostStepPrior: the density widened by how much the
-// odometry's step differs from the filter's last one), not under that density, which holds every
-// pose at the odometry's.
+// the stalled step's prior (RbpfSlam::Impl::LostStepPrior: the density widened by the odometry's
+// shortfall against the filter's last step), not under that density, which holds every pose at
+// the odometry's.
 #include <gtest/gtest.h>
 
 #include <cmath>
