@@ -91,7 +91,7 @@ struct SearchOptions {
   /// pose when it recovers at least half of the score the first one lacked. 0 = never.
   /// 0.8: on freiburg-079 with the harsh noise family (tuning seeds 1-2), most updates that went
   /// wrong explained 0.5-0.8 of the average, where the true pose, outside the window, explained
-  /// 0.93-0.99 of the scan (docs/ROBUSTNESS.md).
+  /// 0.93-0.99 of the scan (docs/RECOVERY.md).
   double widen_ratio = 0.8;
   double widen_factor = 2.0;        ///< >= 1
   double widen_max_angular = M_PI;  ///< radians, in (0, pi]

@@ -126,11 +126,19 @@ bool EvaluateTrajectory(const std::vector<StampedPose>& ground_truth,
   r.ate_rmse_m = std::sqrt(sum_sq / static_cast<double>(g.size()));
   r.ate_rot_rmse_deg = std::sqrt(sum_rot_sq / static_cast<double>(g.size())) * kRadToDeg;
   std::vector<double> trans, rot;
+  double along = 0.0, travelled = 0.0;
   for (std::size_t i = 0; i + 1 < g.size(); ++i) {
-    const Pose2 err = Between(Between(g[i], g[i + 1]), Between(e[i], e[i + 1]));
+    const Pose2 step_g = Between(g[i], g[i + 1]), step_e = Between(e[i], e[i + 1]);
+    const Pose2 err = Between(step_g, step_e);
     trans.push_back(std::hypot(err.x, err.y));
     rot.push_back(std::fabs(err.theta) * kRadToDeg);
+    const double length = std::hypot(step_g.x, step_g.y);
+    if (length >= kMinAlongTrackStep) {
+      along += (step_e.x * step_g.x + step_e.y * step_g.y) / length - length;
+      travelled += length;
+    }
   }
+  r.along_track_scale_error = travelled > 0.0 ? along / travelled : 0.0;
   MeanStd(trans, &r.rel_trans_mean_m, &r.rel_trans_std_m);
   MeanStd(rot, &r.rel_rot_mean_deg, &r.rel_rot_std_deg);
   *errors = r;

@@ -45,7 +45,16 @@ struct TrajectoryErrors {
   double rel_trans_std_m = 0.0;
   double rel_rot_mean_deg = 0.0;
   double rel_rot_std_deg = 0.0;
+  /// How far the estimate's steps go along the true direction of travel, as a fraction of the
+  /// true distance: sum_i (t_e,i . t_g,i / |t_g,i| - |t_g,i|) / sum_i |t_g,i|, t the translation of
+  /// each step (e_i^-1 e_i+1, g_i^-1 g_i+1), over the steps whose true translation is at least
+  /// kMinAlongTrackStep. Negative: the estimate's steps come out short (a scan matcher pulled back
+  /// onto the mapped part of a scene, wheels reading long); 0 when no step qualifies.
+  double along_track_scale_error = 0.0;
 };
+
+/// Metres: shorter true steps have no direction of travel to measure along_track_scale_error by.
+constexpr double kMinAlongTrackStep = 0.01;
 
 /// Aligns and scores the associated poses. Returns false with `*error` with fewer than 2 pairs.
 bool EvaluateTrajectory(const std::vector<StampedPose>& ground_truth,

@@ -75,6 +75,24 @@ TEST(TrajectoryEval, AteOfAKnownPerturbation) {
   EXPECT_NEAR(e.rel_rot_mean_deg, 0.0, 1e-12);
 }
 
+// An estimate whose every position is the truth's scaled by 0.9 about the start (the same
+// headings), then seen in another frame: every step is 10 % short along the direction of travel,
+// whatever the frame (the figure uses each step's own relative motion, not the alignment).
+TEST(TrajectoryEval, AlongTrackScaleErrorIsTheStepsShortfall) {
+  const auto gt = Square(21);
+  auto scaled = gt;
+  for (auto& p : scaled) p.pose = {0.9 * p.pose.x, 0.9 * p.pose.y, p.pose.theta};
+  const auto est = InFrame({1.5, -2.0, 0.7}, scaled);
+  PoseAssociation pairs;
+  std::string error;
+  ASSERT_TRUE(AssociateByStamp(gt, est, 0, &pairs, &error)) << error;
+  TrajectoryErrors e;
+  ASSERT_TRUE(EvaluateTrajectory(gt, est, pairs, &e, &error)) << error;
+  EXPECT_NEAR(e.along_track_scale_error, -0.1, 1e-12);
+  ASSERT_TRUE(EvaluateTrajectory(gt, gt, pairs, &e, &error)) << error;
+  EXPECT_NEAR(e.along_track_scale_error, 0.0, 1e-12);
+}
+
 TEST(TrajectoryEval, RelativeRotationErrorMeanAndStd) {
   // Heading errors 0, +a, 0, +a, ... on alternate poses: step errors alternate +a and -a, |.| = a.
   const auto gt = Square(21);

@@ -67,20 +67,23 @@ int RunEval(int argc, char** argv) {
               e.rel_trans_std_m);
   std::printf("relative rotation error: mean %.3f deg, std %.3f deg\n", e.rel_rot_mean_deg,
               e.rel_rot_std_deg);
+  std::printf("along-track scale error: %+.2f %% (negative: the estimate's steps fall short)\n",
+              100.0 * e.along_track_scale_error);
   if (args.Has("out")) {
     using hal::FormatDouble;
-    const std::string json = "{\n  \"pairs\": " + std::to_string(e.pairs) +
-                             ",\n  \"association\": \"" + used +
-                             "\",\n  \"ate_rmse_m\": " + FormatDouble(e.ate_rmse_m) +
-                             ",\n  \"ate_max_m\": " + FormatDouble(e.ate_max_m) +
-                             ",\n  \"ate_rot_rmse_deg\": " + FormatDouble(e.ate_rot_rmse_deg) +
-                             ",\n  \"rel_trans_mean_m\": " + FormatDouble(e.rel_trans_mean_m) +
-                             ",\n  \"rel_trans_std_m\": " + FormatDouble(e.rel_trans_std_m) +
-                             ",\n  \"rel_rot_mean_deg\": " + FormatDouble(e.rel_rot_mean_deg) +
-                             ",\n  \"rel_rot_std_deg\": " + FormatDouble(e.rel_rot_std_deg) +
-                             ",\n  \"alignment\": {\"x\": " + FormatDouble(e.alignment.x) +
-                             ", \"y\": " + FormatDouble(e.alignment.y) +
-                             ", \"theta\": " + FormatDouble(e.alignment.theta) + "}\n}\n";
+    const std::string json =
+        "{\n  \"pairs\": " + std::to_string(e.pairs) + ",\n  \"association\": \"" + used +
+        "\",\n  \"ate_rmse_m\": " + FormatDouble(e.ate_rmse_m) +
+        ",\n  \"ate_max_m\": " + FormatDouble(e.ate_max_m) +
+        ",\n  \"ate_rot_rmse_deg\": " + FormatDouble(e.ate_rot_rmse_deg) +
+        ",\n  \"rel_trans_mean_m\": " + FormatDouble(e.rel_trans_mean_m) +
+        ",\n  \"rel_trans_std_m\": " + FormatDouble(e.rel_trans_std_m) +
+        ",\n  \"rel_rot_mean_deg\": " + FormatDouble(e.rel_rot_mean_deg) +
+        ",\n  \"rel_rot_std_deg\": " + FormatDouble(e.rel_rot_std_deg) +
+        ",\n  \"along_track_scale_error\": " + FormatDouble(e.along_track_scale_error) +
+        ",\n  \"alignment\": {\"x\": " + FormatDouble(e.alignment.x) +
+        ", \"y\": " + FormatDouble(e.alignment.y) +
+        ", \"theta\": " + FormatDouble(e.alignment.theta) + "}\n}\n";
     if (!hal::WriteFileAtomically(args.Get("out"), json, &error)) {
       args.PrintError(error);
       return 1;

@@ -26,7 +26,10 @@ std::string TrajectoryMetrics(const MappingRunFigures& f) {
          ",\n  \"odometry_ate_rmse_m\": " + FormatDouble(f.odometry.ate_rmse_m) +
          ",\n  \"odometry_final_error_m\": " + FormatDouble(f.odometry_final_error_m) +
          ",\n  \"rel_trans_mean_m\": " + FormatDouble(f.slam.rel_trans_mean_m) +
-         ",\n  \"rel_rot_mean_deg\": " + FormatDouble(f.slam.rel_rot_mean_deg);
+         ",\n  \"rel_rot_mean_deg\": " + FormatDouble(f.slam.rel_rot_mean_deg) +
+         ",\n  \"along_track_scale_error\": " + FormatDouble(f.slam.along_track_scale_error) +
+         ",\n  \"odometry_along_track_scale_error\": " +
+         FormatDouble(f.odometry.along_track_scale_error);
 }
 
 std::string MapMetrics(const MappingRunFigures& f) {
