@@ -11,7 +11,9 @@ constexpr Command kCommands[] = {
     {"replay", "run the RBPF SLAM on a CARMEN log; write trajectory, map, metrics", RunReplay},
     {"corrupt", "turn a corrected CARMEN log into a benchmark case (noisy odometry + ground truth)",
      RunCorrupt},
-    {"eval", "score a trajectory against ground truth (ATE after SE(2) alignment, relative errors, along-track scale)",
+    {"eval",
+     "score a trajectory against ground truth (ATE after SE(2) alignment, relative errors, "
+     "along-track scale)",
      RunEval},
     {"consistency", "how consistent trajectories are with a log's own scans (no ground truth)",
      RunConsistency},
