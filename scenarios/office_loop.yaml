@@ -19,12 +19,13 @@ people:
     pingpong: true
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24) gave
-# ATE <= 0.163 m, final error <= 0.317 m, map precision >= 0.917 and recall >= 0.841 (within 2
-# cells); the limits leave 50 % on the errors and 0.1 on the map fractions.
+# 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24, returns
+# in seen free space set aside, slam/free_space_returns.hpp) gave ATE <= 0.147 m, final error
+# <= 0.295 m, map precision >= 0.952 and recall >= 0.892 (within 2 cells); the limits leave 50 %
+# on the errors and 0.1 on the map fractions.
 expect:
-  ate_rmse_max_m: 0.24
-  final_error_max_m: 0.48
-  map_precision_min: 0.82
-  map_recall_min: 0.74
+  ate_rmse_max_m: 0.22
+  final_error_max_m: 0.44
+  map_precision_min: 0.85
+  map_recall_min: 0.79
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -40,14 +40,14 @@ faults:
     to_s: 33
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24) gave
-# ATE <= 0.332 m (seed 1; the others <= 0.157 m), final error <= 0.184 m, map precision >= 0.742
-# and recall >= 0.697 (within 2 cells); the limits leave 50 % on the errors and 0.1 on the map
-# fractions. Seed 1 was 0.079 m with the walk before (0.005 deg/s/sqrt(s)), seed 3 0.192 m: the
-# people in front of the 58-degree scan make this run fragile either way.
+# 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24, returns
+# in seen free space set aside, slam/free_space_returns.hpp) gave ATE <= 0.135 m, final error
+# <= 0.172 m, map precision >= 0.893 and recall >= 0.859 (within 2 cells); the limits leave 50 %
+# on the errors and 0.1 on the map fractions. Before the people's returns were set aside, seed 1
+# was 0.332 m (the people in front of the 58-degree scan turned its heading).
 expect:
-  ate_rmse_max_m: 0.50
-  final_error_max_m: 0.28
-  map_precision_min: 0.64
-  map_recall_min: 0.60
+  ate_rmse_max_m: 0.20
+  final_error_max_m: 0.26
+  map_precision_min: 0.79
+  map_recall_min: 0.76
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -17,12 +17,13 @@ route:
     - [0.0, -1.65]
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24) gave
-# ATE <= 0.067 m, final error <= 0.102 m, map precision >= 0.962 and recall >= 0.901 (within 2
+# 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24, returns
+# in seen free space set aside, slam/free_space_returns.hpp) gave ATE <= 0.109 m (seed 1; 0.067 m
+# before that rule), final error <= 0.069 m, map precision >= 0.960 and recall >= 0.885 (within 2
 # cells); the limits leave 50 % on the errors and 0.1 on the map fractions.
 expect:
-  ate_rmse_max_m: 0.10
-  final_error_max_m: 0.15
+  ate_rmse_max_m: 0.16
+  final_error_max_m: 0.10
   map_precision_min: 0.86
-  map_recall_min: 0.80
+  map_recall_min: 0.78
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -30,6 +30,11 @@ class TileWriter {
     UpdateLogOdds(t.cells[CellIndex(cx, cy)], delta_q, clamp_q);
     AddHit(t, CellIndex(cx, cy), x - cx, y - cy);
   }
+  // A return in space the map held as free: l rises, the cell is not marked hit.
+  void RaiseUnmarked(double x, double y, int delta_q, int clamp_q) {
+    const int cx = FloorToInt(x), cy = FloorToInt(y);
+    UpdateLogOdds(Tile(cx, cy).cells[CellIndex(cx, cy)], delta_q, clamp_q, false);
+  }
 
  private:
   TiledGrid& grid_;
@@ -90,7 +95,11 @@ void IntegrateScan(TiledGrid& grid, const Pose2& pose, const PreparedScan& scan,
     if (!beam.hit) continue;
     double eu = 0.0, ev = 0.0;
     to_cells(beam.end, &eu, &ev);
-    writer.AddReturn(eu, ev, occupied_q, clamp_q);
+    if (beam.in_free_space) {
+      writer.RaiseUnmarked(eu, ev, occupied_q, clamp_q);
+    } else {
+      writer.AddReturn(eu, ev, occupied_q, clamp_q);
+    }
   }
 }
 

@@ -29,6 +29,9 @@ struct MatchPoint {
 struct MapBeam {
   BasePoint end;     ///< base frame, metres: the return, or the clipped end of a free-only beam
   bool hit = false;  ///< true: obstacle at `end`; false: free space only (no return or clipped)
+  /// A hit that landed in space the map held as free (slam/free_space_returns.hpp): the cell's l
+  /// rises as for any return, but the cell is not marked hit.
+  bool in_free_space = false;
 };
 
 /// Which beams of a scan the filter uses, and how far (RbpfOptions::scan).

@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include "slam/correlative_search.hpp"
+#include "slam/free_space_returns.hpp"
 #include "slam/grid_render.hpp"
 #include "slam/map_update.hpp"
 #include "slam/motion_model.hpp"
@@ -151,6 +152,15 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   const bool searched = options.match.within_reach
                             ? SearchAndKeepReachable(u, &prepared, &correction)
                             : SearchCorrection(prepared, u, &correction);
+  if (options.match.free_space_log_odds < 0.0 &&
+      report.search_score_fraction >= options.search.widen_ratio * report.search_score_average) {
+    // At the search's pose on the map it searched (the particles' own poses are not known yet).
+    const Particle& ref = particles[static_cast<std::size_t>(best)];
+    const Pose2 reference = searched ? Compose(ref.pose, correction) : ApplyMotion(ref.pose, u);
+    report.free_space_returns = SetAsideFreeSpaceReturns(
+        ref.map, threshold_q, QuantiseLogOdds(options.match.free_space_log_odds), reference,
+        &prepared);
+  }
   if (options.match.within_reach) {
     mapped_reach =
         std::max(FarthestReturn(scan, options.scan.max_usable_range), mapped_reach - u.trans);

@@ -64,6 +64,8 @@ struct UpdateReport {
   /// At every scan, the odometry reported no translation after a step that moved (a frozen
   /// encoder): the step was searched and proposed as a lost one (LostStepPrior).
   bool odometry_frozen = false;
+  /// Returns that landed in seen free space (RbpfOptions::match.free_space_log_odds): not matched.
+  int free_space_returns = 0;
 };
 
 class RbpfSlam {

@@ -112,6 +112,8 @@ std::string ConsistencyError(const RbpfOptions& o) {
     return Bad("log_odds_free", "< 0", o.map.log_odds.free);
   if (!(std::abs(o.map.occupied_log_odds) < kMaxLogOdds))
     return Bad("occupied_log_odds", "in (-15, 15)", o.map.occupied_log_odds);
+  if (!(o.match.free_space_log_odds <= 0.0 && o.match.free_space_log_odds > -kMaxLogOdds))
+    return Bad("match_free_space_log_odds", "in (-15, 0]", o.match.free_space_log_odds);
   if (!(std::isfinite(o.likelihood.temperature) && o.likelihood.temperature >= 1.0))
     return Bad("likelihood_temperature", ">= 1", o.likelihood.temperature);
   if (o.scan.match_beams < 0) return Bad("match_beams", ">= 0", o.scan.match_beams);

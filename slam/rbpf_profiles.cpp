@@ -29,6 +29,12 @@ RbpfOptions DepthCamera() {
   // A 4 m scan reaches little beyond what the updates before mapped: match only what they could
   // have mapped, or what the map holds (slam/reachable_returns.hpp; issue 15's closing note).
   o.match.within_reach = true;
+  // People walk through the restaurant in front of the narrow scan: returns in space the map holds
+  // as free are set aside (slam/free_space_returns.hpp). Busy restaurant, seeds 9-16, which no
+  // choice used: docs/ROBUSTNESS.md. Not for the lidar: at its 30 m and longer steps a small pose
+  // error already puts far returns in free space, and setting them aside loses the correction
+  // (the CARMEN tuning cells, same page).
+  o.match.free_space_log_odds = -2.0;
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
   o.loop.enabled = true;
   return o;

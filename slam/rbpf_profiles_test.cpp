@@ -40,6 +40,7 @@ TEST(RbpfProfile, LidarIsTheDefaultsAndDepthCameraChangesItsOwnOptions) {
                                                           {"match_prior_weight", 1.0},
                                                           {"match_sweep_max", 0.0},
                                                           {"match_within_reach", 1.0},
+                                                          {"match_free_space_log_odds", -2.0},
                                                           {"loop_closure", 1.0}};
   std::map<std::string, double> expected = Values(RbpfOptions{});
   for (const auto& [key, value] : expected_changes) expected.at(key) = value;

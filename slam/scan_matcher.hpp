@@ -63,6 +63,16 @@ struct MatcherOptions {
   /// default (in its first form, with the scan's declared range as the reach, it changed little
   /// either way on the CARMEN lidar logs, docs/METHOD.md). The map still gets every return.
   bool within_reach = false;
+  /// Log-odds (< 0; 0 = off): a return that lands, at the correlative search's pose on the best
+  /// particle's map, in a cell observed as free at least this surely (no obstacle, l at or below
+  /// this) with no obstacle in the matcher's window around it is a body moving through seen space
+  /// (slam/free_space_returns.hpp): left out of the match and the weights, and mapped without
+  /// marking its cell hit. Only when the search's pose explains the scan as well as usual (score
+  /// per return at least search.widen_ratio of the recent average): at a poor match the pose, not
+  /// the world, is what moved. -2: five more crossings than hits (log_odds_free -0.4). On in the
+  /// depth-camera profile (slam/rbpf_profiles.cpp); off for the lidar, whose far returns a small
+  /// pose error already moves into free space.
+  double free_space_log_odds = 0.0;
 };
 
 /// p(z | m, x), eq. (13)-(15), (17) (RbpfOptions::likelihood, keys likelihood_*).

@@ -146,9 +146,10 @@ class TileRef {
 };
 
 /// Eq. (24) with l_0 = 0 (eq. (25)), fixed point: unobserved starts at 0; clamped to +-clamp_q
-/// (<= kMaxLogOddsQ). A positive delta (a return) marks the cell as hit.
-inline void UpdateLogOdds(GridCell& c, int delta_q, int clamp_q) {
-  const bool hit = delta_q > 0 || WasHit(c);
+/// (<= kMaxLogOddsQ). A positive delta (a return) marks the cell as hit, unless `mark_hit` is
+/// false (a return in space the map held as free, slam/free_space_returns.hpp).
+inline void UpdateLogOdds(GridCell& c, int delta_q, int clamp_q, bool mark_hit = true) {
+  const bool hit = (mark_hit && delta_q > 0) || WasHit(c);
   const int v = (c.log_odds == kUnknownQ ? 0 : LogOddsQ(c)) + delta_q;
   const int q = v > clamp_q ? clamp_q : (v < -clamp_q ? -clamp_q : v);
   c.log_odds = static_cast<std::int16_t>(hit ? q : q - kNeverHitOffsetQ);

@@ -11,7 +11,8 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
   std::string out =
       "t,n_eff,resampled,odometry_disagreement_sigma,match_score_fraction,spread_xy_m,"
       "spread_theta_rad,fallbacks,search_score_fraction,search_score_average,recovery_searched,"
-      "recovery_score_fraction,recovered,widen_searched,widened,odometry_frozen\n";
+      "recovery_score_fraction,recovered,widen_searched,widened,odometry_frozen,"
+      "free_space_returns\n";
   for (const slam::UpdateReport& r : reports) {
     out += FormatDouble(static_cast<double>(r.stamp_ns) * 1e-9) + ',' + FormatDouble(r.n_eff) +
            ',' + (r.resampled ? "1" : "0") + ',' + FormatDouble(r.odometry_disagreement_sigma) +
@@ -20,7 +21,8 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
            FormatDouble(r.search_score_fraction) + ',' + FormatDouble(r.search_score_average) +
            ',' + (r.recovery_searched ? "1" : "0") + ',' + FormatDouble(r.recovery_score_fraction) +
            ',' + (r.recovered ? "1" : "0") + ',' + (r.widen_searched ? "1" : "0") + ',' +
-           (r.widened ? "1" : "0") + ',' + (r.odometry_frozen ? "1" : "0") + '\n';
+           (r.widened ? "1" : "0") + ',' + (r.odometry_frozen ? "1" : "0") + ',' +
+           std::to_string(r.free_space_returns) + '\n';
   }
   return out;
 }
@@ -32,6 +34,7 @@ std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports) {
   double disagreement_max = 0.0, spread_xy_max = 0.0, spread_theta_max = 0.0;
   int disagreements = 0, fallback_updates = 0, recovery_searches = 0, recoveries = 0;
   int widen_searches = 0, widenings = 0, frozen = 0;
+  long long free_space = 0;
   for (const slam::UpdateReport& r : reports) {
     n_eff_sum += r.n_eff;
     n_eff_min = std::min(n_eff_min, r.n_eff);
@@ -47,6 +50,7 @@ std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports) {
     widen_searches += r.widen_searched;
     widenings += r.widened;
     frozen += r.odometry_frozen;
+    free_space += r.free_space_returns;
   }
   const double n = reports.empty() ? 1.0 : static_cast<double>(reports.size());
   return "\"updates\": {\"count\": " + std::to_string(reports.size()) +
@@ -64,7 +68,8 @@ std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports) {
          ", \"recoveries\": " + std::to_string(recoveries) +
          ", \"widen_searches\": " + std::to_string(widen_searches) +
          ", \"widenings\": " + std::to_string(widenings) +
-         ", \"odometry_frozen_updates\": " + std::to_string(frozen) + "}";
+         ", \"odometry_frozen_updates\": " + std::to_string(frozen) +
+         ", \"free_space_returns\": " + std::to_string(free_space) + "}";
 }
 
 }  // namespace testbed::cli
