@@ -155,6 +155,9 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   if (options.match.free_space_log_odds < 0.0 &&
       report.search_score_fraction >= options.search.widen_ratio * report.search_score_average) {
     // At the search's pose on the map it searched (the particles' own poses are not known yet).
+    // With no search (none configured, or no returns within reach: both scores are 0 then), at
+    // the odometry's: with the reach rule the returns kept then lie on mapped walls, so only the
+    // map beams can be marked.
     const Particle& ref = particles[static_cast<std::size_t>(best)];
     const Pose2 reference = searched ? Compose(ref.pose, correction) : ApplyMotion(ref.pose, u);
     report.free_space_returns = SetAsideFreeSpaceReturns(

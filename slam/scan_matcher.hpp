@@ -68,10 +68,10 @@ struct MatcherOptions {
   /// this) with no obstacle in the matcher's window around it is a body moving through seen space
   /// (slam/free_space_returns.hpp): left out of the match and the weights, and mapped without
   /// marking its cell hit. Only when the search's pose explains the scan as well as usual (score
-  /// per return at least search.widen_ratio of the recent average): at a poor match the pose, not
-  /// the world, is what moved. -2: five more crossings than hits (log_odds_free -0.4). On in the
-  /// depth-camera profile (slam/rbpf_profiles.cpp); off for the lidar, whose far returns a small
-  /// pose error already moves into free space.
+  /// per return at least search.widen_ratio of the recent average; at the odometry's pose when no
+  /// search ran): at a poor match the pose, not the world, is what moved. -2: five more crossings
+  /// than hits (log_odds_free -0.4). On in the depth-camera profile (slam/rbpf_profiles.cpp); off
+  /// for the lidar, whose far returns a small pose error already moves into free space.
   double free_space_log_odds = 0.0;
 };
 
