@@ -1,8 +1,6 @@
 #include "slam/free_space_returns.hpp"
 
 #include <cmath>
-#include <utility>
-#include <vector>
 
 #include "slam/scan_matcher.hpp"
 
@@ -27,16 +25,7 @@ int SetAsideFreeSpaceReturns(const TiledGrid& map, int obstacle_q, int free_q,
     return InSeenFreeSpace(map, obstacle_q, free_q, reference.x + c * bx - s * by,
                            reference.y + s * bx + c * by);
   };
-  auto filter = [&](std::vector<MatchPoint>* points) {
-    std::vector<MatchPoint> kept;
-    kept.reserve(points->size());
-    for (const MatchPoint& p : *points) {
-      if (!free(p.x, p.y)) kept.push_back(p);
-    }
-    *points = std::move(kept);
-  };
-  filter(&scan->match_points);
-  filter(&scan->likelihood_points);
+  KeepReturnsIf([&](const MatchPoint& p) { return !free(p.x, p.y); }, scan);
   int marked = 0;
   for (MapBeam& beam : scan->map_beams) {
     if (beam.hit && free(beam.end.x, beam.end.y)) {

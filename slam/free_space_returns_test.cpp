@@ -40,11 +40,13 @@ PreparedScan Ahead(const std::vector<double>& ranges) {
 
 TEST(FreeSpaceReturns, OnlyReturnsInSurelyFreeCellsAwayFromWallsAreSetAside) {
   const TiledGrid grid = Corridor();
-  // 1.05 m: cell 10, free at -2.4, no wall within a cell. 1.85 m: cell 18, two cells from the
-  // wall's hit at 2.05 m, still outside the window. 1.95 m: cell 19, next to the wall (its window
-  // holds it). 2.05 m: the wall. 3.05 m: cell 30, crossed only twice (-0.8). 4.05 m: never seen.
+  // 1.05 m: cell 10, free at -2.4, no wall within a cell. 1.75 and 1.85 m: cells 17 and 18, three
+  // and two cells from the wall's hit at 2.05 m, still outside the window. 1.95 m: cell 19, next
+  // to the wall (its window holds it). 2.05 m: the wall. 3.05 m: cell 30, crossed only twice
+  // (-0.8). 4.05 m: never seen.
   EXPECT_TRUE(InSeenFreeSpace(grid, kObstacleQ, kFreeQ, 1.05, 0.05));
   EXPECT_TRUE(InSeenFreeSpace(grid, kObstacleQ, kFreeQ, 1.75, 0.05));
+  EXPECT_TRUE(InSeenFreeSpace(grid, kObstacleQ, kFreeQ, 1.85, 0.05));
   EXPECT_FALSE(InSeenFreeSpace(grid, kObstacleQ, kFreeQ, 1.95, 0.05));
   EXPECT_FALSE(InSeenFreeSpace(grid, kObstacleQ, kFreeQ, 2.05, 0.05));
   EXPECT_FALSE(InSeenFreeSpace(grid, kObstacleQ, kFreeQ, 3.05, 0.05));

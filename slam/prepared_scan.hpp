@@ -2,6 +2,7 @@
 // rules (eq. (26)) and turned into points in the base frame, plus the subsets used for matching.
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "slam/sensor_data.hpp"
@@ -62,5 +63,21 @@ struct PreparedScan {
 ///   finite r >= range_max (a sensor that reports its maximum instead of +inf) counts as +inf;
 ///   -inf, NaN, r < range_min, r > max_range: ignored.
 PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options);
+
+/// Keeps the match and likelihood points of `scan` for which `keep(point)` is true, in order; the
+/// map beams stay.
+template <typename Keep>
+void KeepReturnsIf(Keep&& keep, PreparedScan* scan) {
+  const auto filter = [&](std::vector<MatchPoint>* points) {
+    std::vector<MatchPoint> kept;
+    kept.reserve(points->size());
+    for (const MatchPoint& p : *points) {
+      if (keep(p)) kept.push_back(p);
+    }
+    *points = std::move(kept);
+  };
+  filter(&scan->match_points);
+  filter(&scan->likelihood_points);
+}
 
 }  // namespace testbed::slam

@@ -158,11 +158,10 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
     // With no search (none configured, or no returns within reach: both scores are 0 then), at
     // the odometry's: with the reach rule the returns kept then lie on mapped walls, so only the
     // map beams can be marked.
-    const Particle& ref = particles[static_cast<std::size_t>(best)];
-    const Pose2 reference = searched ? Compose(ref.pose, correction) : ApplyMotion(ref.pose, u);
-    report.free_space_returns = SetAsideFreeSpaceReturns(
-        ref.map, threshold_q, QuantiseLogOdds(options.match.free_space_log_odds), reference,
-        &prepared);
+    report.free_space_returns =
+        SetAsideFreeSpaceReturns(particles[static_cast<std::size_t>(best)].map, threshold_q,
+                                 QuantiseLogOdds(options.match.free_space_log_odds),
+                                 SearchPose(searched, correction, u), &prepared);
   }
   if (options.match.within_reach) {
     mapped_reach =

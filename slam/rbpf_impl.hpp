@@ -41,6 +41,9 @@ struct RbpfSlam::Impl {
   // kept (reachable, or on the map at the search's pose); returns whether the search ran.
   bool SearchAndKeepReachable(const OdometryDelta& u, PreparedScan* prepared, Pose2* correction);
   double HeadingSweep(const OdometryDelta& u) const;
+  // The best particle's pose at this update as the search found it (its correction applied), or
+  // moved by the odometry's step u when no search ran.
+  Pose2 SearchPose(bool searched, const Pose2& correction, const OdometryDelta& u) const;
   // p(x | x_(k-1), u) of a step whose odometry the recovery overruled: the step's density,
   // widened by the motion a stalled encoder hid (u's shortfall against the best's last step).
   MotionPrior LostStepPrior(const Pose2& previous, const OdometryDelta& u) const;

@@ -96,7 +96,7 @@ bool RbpfSlam::Impl::SearchAndKeepReachable(const OdometryDelta& u, PreparedScan
   KeepReturnsWithin(reach, &near);
   const bool searched = SearchCorrection(near, u, correction);
   const Particle& ref = particles[static_cast<std::size_t>(best)];
-  const Pose2 reference = searched ? Compose(ref.pose, *correction) : ApplyMotion(ref.pose, u);
+  const Pose2 reference = SearchPose(searched, *correction, u);
   KeepReachableReturns(ref.map, static_cast<float>(options.map.occupied_log_odds), reference, reach,
                        prepared);
   return searched;
@@ -187,6 +187,12 @@ double RbpfSlam::Impl::LostStepShortfall(const OdometryDelta& u) const {
   const double last = std::hypot(last_motion.x, last_motion.y);
   const double noise = options.search.window_sigmas * motion.Sigmas(u)(1);
   return std::max(0.0, last - u.trans - noise);
+}
+
+Pose2 RbpfSlam::Impl::SearchPose(bool searched, const Pose2& correction,
+                                 const OdometryDelta& u) const {
+  const Pose2& pose = particles[static_cast<std::size_t>(best)].pose;
+  return searched ? Compose(pose, correction) : ApplyMotion(pose, u);
 }
 
 double RbpfSlam::Impl::HeadingSweep(const OdometryDelta& u) const {

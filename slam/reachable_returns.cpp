@@ -10,21 +10,6 @@
 namespace testbed::slam {
 namespace {
 
-// Keeps the match and likelihood points for which `keep(point)` is true; the map beams stay.
-template <typename Keep>
-void KeepReturns(Keep&& keep, PreparedScan* scan) {
-  const auto filter = [&](std::vector<MatchPoint>* points) {
-    std::vector<MatchPoint> kept;
-    kept.reserve(points->size());
-    for (const MatchPoint& p : *points) {
-      if (keep(p)) kept.push_back(p);
-    }
-    *points = std::move(kept);
-  };
-  filter(&scan->match_points);
-  filter(&scan->likelihood_points);
-}
-
 // Whether a return lies within `reach` metres of the scan's sensor (base frame).
 struct WithinReach {
   BasePoint sensor;
@@ -48,14 +33,14 @@ double FarthestReturn(const LaserScan& scan, double usable) {
 }
 
 void KeepReturnsWithin(double reach, PreparedScan* scan) {
-  KeepReturns(WithinReach{scan->sensor, reach}, scan);
+  KeepReturnsIf(WithinReach{scan->sensor, reach}, scan);
 }
 
 void KeepReachableReturns(const TiledGrid& map, float threshold, const Pose2& reference,
                           double reach, PreparedScan* scan) {
   const double c = std::cos(reference.theta), s = std::sin(reference.theta);
   const WithinReach within{scan->sensor, reach};
-  KeepReturns(
+  KeepReturnsIf(
       [&](const MatchPoint& p) {
         if (within(p)) return true;
         const double x = reference.x + c * p.x - s * p.y, y = reference.y + s * p.x + c * p.y;
