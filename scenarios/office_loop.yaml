@@ -28,4 +28,5 @@ expect:
   final_error_max_m: 0.44
   map_precision_min: 0.85
   map_recall_min: 0.79
+  far_occupied_cells_max: 0   # no cell mapped over 0.5 m from every true wall (seeds 1-8: 0)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

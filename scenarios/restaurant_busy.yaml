@@ -50,4 +50,5 @@ expect:
   final_error_max_m: 0.26
   map_precision_min: 0.79
   map_recall_min: 0.76
+  far_occupied_cells_max: 36  # cells mapped over 0.5 m from every true wall (seeds 1-8: 11-24)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

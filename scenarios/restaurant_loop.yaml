@@ -26,4 +26,5 @@ expect:
   final_error_max_m: 0.10
   map_precision_min: 0.86
   map_recall_min: 0.78
+  far_occupied_cells_max: 44  # cells mapped over 0.5 m from every true wall (seeds 1-8: 21-29)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

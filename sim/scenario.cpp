@@ -86,6 +86,7 @@ bool ParseExpectations(const YAML::Node& node, const std::string& file, Expectat
   read("final_error_max_m", &e->has_final_error_max, &e->final_error_max_m, kHuge);
   read("map_precision_min", &e->has_map_precision_min, &e->map_precision_min, 1.0);
   read("map_recall_min", &e->has_map_recall_min, &e->map_recall_min, 1.0);
+  read("far_occupied_cells_max", &e->has_far_occupied_cells_max, &e->far_occupied_cells_max, kHuge);
   read("real_time_factor_min", &e->has_real_time_factor_min, &e->real_time_factor_min, kHuge);
   read("false_loops_max", &e->has_false_loops_max, &e->false_loops_max, kHuge);
   read("true_loops_min", &e->has_true_loops_min, &e->true_loops_min, kHuge);

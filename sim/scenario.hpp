@@ -45,6 +45,10 @@ struct Expectations {
   double map_precision_min = 0.0;  ///< [0, 1], occupied cells within 2 cells of a true wall
   bool has_map_recall_min = false;
   double map_recall_min = 0.0;  ///< [0, 1], seen true walls within 2 cells of a mapped one
+  /// Cells mapped occupied farther than 0.5 m from every true wall (after the ATE alignment): a
+  /// wall mapped twice (a loop not closed, a doubled corridor) or where there is none.
+  bool has_far_occupied_cells_max = false;
+  double far_occupied_cells_max = 0.0;
   bool has_real_time_factor_min = false;
   double real_time_factor_min = 0.0;  ///< sensor seconds per wall second of the whole run
   /// Loop closure (docs/LOOP_CLOSURE.md), scored against the truth: loops the filter used that were

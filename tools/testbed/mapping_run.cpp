@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -24,6 +25,8 @@
 
 namespace testbed::cli {
 namespace {
+
+constexpr double kFarWall_m = 0.5;  // the map's third tolerance (MapMetrics, run_outputs.cpp)
 
 using Clock = std::chrono::steady_clock;
 
@@ -182,7 +185,12 @@ void ScoreRun(Robot* robot, const MappingRunRequest& request, const hal::Mapping
       robot->GroundTruthGrid(config.slam.map.resolution, config.scan.band_min_z,
                              config.scan.band_max_z, truth_grid, &grid_error)) {
     std::string map_error;
-    f->map_scored = slam::EvaluateMapAccuracy(result.map, *truth_grid, f->slam.alignment, {},
+    // Within one and two cells (the scores), and within half a metre: an occupied cell farther
+    // than that from every true wall is a wall mapped twice (a doubled corridor) or a phantom.
+    slam::MapAccuracyOptions accuracy;
+    accuracy.tolerances_cells = {
+        1, 2, std::max(1, static_cast<int>(std::lround(kFarWall_m / config.slam.map.resolution)))};
+    f->map_scored = slam::EvaluateMapAccuracy(result.map, *truth_grid, f->slam.alignment, accuracy,
                                               &f->map, &map_error);
     if (!f->map_scored)
       std::fprintf(stderr, "%scannot score the map: %s\n", tag.c_str(), map_error.c_str());
