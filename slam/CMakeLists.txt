@@ -16,6 +16,7 @@ add_library(testbed_slam
   rbpf_options.cpp
   rbpf_profiles.cpp
   reachable_returns.cpp
+  map_history.cpp
   free_space_returns.cpp
   resampling.cpp
   scan_consistency.cpp
@@ -38,6 +39,7 @@ testbed_add_test(slam_tests
           correlative_search_test.cpp
           map_update_test.cpp
           reachable_returns_test.cpp
+          map_history_test.cpp
           free_space_returns_test.cpp
           motion_model_test.cpp
           proposal_test.cpp
@@ -45,6 +47,7 @@ testbed_add_test(slam_tests
           rbpf_widen_test.cpp
           rbpf_lost_step_test.cpp
           rbpf_free_space_test.cpp
+          rbpf_reach_test.cpp
           rbpf_loop_test.cpp
           loop_correction_test.cpp
           loop_pose_graph_test.cpp

@@ -46,7 +46,11 @@ RbpfSlam::Impl::Impl(const RbpfOptions& o, std::uint64_t s, int threads)
       // eq. (15) approximates an integral over poses by a sum over the lattice: its cell volume.
       log_lattice_volume(
           std::log(o.proposal.step_linear * o.proposal.step_linear * o.proposal.step_angular)),
-      threshold_q(QuantiseLogOdds(o.map.occupied_log_odds)) {}
+      threshold_q(QuantiseLogOdds(o.map.occupied_log_odds)),
+      // A max range of travel: the walls ahead of the robot were not mapped then. Eight maps
+      // along it at most.
+      reach_history(std::max(o.scan.max_usable_range, o.map.resolution),
+                    std::max(o.scan.max_usable_range, o.map.resolution) / 8.0) {}
 
 void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& odom) {
   // Step 1: N particles, equal weights, at the first odometry pose (the map frame is the odometry
@@ -64,10 +68,23 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   n_eff = n;
   if (options.loop.enabled) kept_scans.push_back(scan);
   update_odom = first_odom = odom.pose;
-  if (options.match.within_reach)
+  if (options.match.within_reach) {
     mapped_reach = FarthestReturn(scan, options.scan.max_usable_range);
+    if (options.match.reach_history) {
+      reach_history.Add(travel, first.map);
+      AddRecentView(scan, first.pose);
+    }
+  }
   initialised = true;
   processed = 1;
+}
+
+void RbpfSlam::Impl::AddRecentView(const LaserScan& scan, const Pose2& base) {
+  recent_views.push_back({travel, ViewOf(scan, base, options.scan.max_usable_range)});
+  const double kept = reach_history.lag() + reach_history.spacing();
+  while (recent_views.size() > kMaxRecentViews ||
+         (recent_views.size() > 1 && recent_views.front().travel < travel - kept))
+    recent_views.pop_front();
 }
 
 void RbpfSlam::Impl::CheckExtent(const Pose2& odom) const {
@@ -176,6 +193,11 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   for (char f : fell_back) fell += f;
   fallbacks += fell;
   NormaliseAndResample();
+  if (options.match.within_reach && options.match.reach_history) {
+    travel += u.trans;
+    reach_history.Add(travel, particles[static_cast<std::size_t>(best)].map);
+    AddRecentView(scan, particles[static_cast<std::size_t>(best)].pose);
+  }
   // Report (the search, the best particle's figures and resampling are in already): the weights
   // are normalised now.
   report.stamp_ns = scan.stamp_ns;

@@ -3,16 +3,19 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <vector>
 
 #include "slam/correlative_search.hpp"
 #include "slam/loop_observation.hpp"
+#include "slam/map_history.hpp"
 #include "slam/map_update.hpp"
 #include "slam/motion_model.hpp"
 #include "slam/path_tree.hpp"
 #include "slam/prepared_scan.hpp"
 #include "slam/rbpf.hpp"
+#include "slam/reachable_returns.hpp"
 #include "slam/scan_matcher.hpp"
 #include "slam/thread_pool.hpp"
 #include "slam/tiled_grid.hpp"
@@ -59,6 +62,8 @@ struct RbpfSlam::Impl {
   void CorrectByLoop(const LoopObservation& z, LoopOutcome* out);
   void RestartFromPath(const std::vector<StampedPose>& path);
   Pose2 WeightedMean() const;
+  // RbpfOptions::match.within_reach: records where the scan just processed saw (recent_views).
+  void AddRecentView(const LaserScan& scan, const Pose2& base);
 
   const RbpfOptions options;
   const std::uint64_t seed;
@@ -93,6 +98,19 @@ struct RbpfSlam::Impl {
   // scan that sees little does not forget what the ones before it mapped). Only with
   // RbpfOptions::match.within_reach.
   double mapped_reach = 0.0;
+  // Metres travelled since the first scan (the odometry's steps), and the best particle's maps
+  // along that travel: the returns beyond the reach are judged on the one a max range old
+  // (slam/map_history.hpp). Only with match.within_reach and match.reach_history.
+  double travel = 0.0;
+  MapHistory reach_history;
+  // The views of the scans processed in the last lag + spacing of travel (reach_history's),
+  // oldest first, at most kMaxRecentViews.
+  struct RecentView {
+    double travel;
+    ScanView view;
+  };
+  static constexpr std::size_t kMaxRecentViews = 64;
+  std::deque<RecentView> recent_views;
   Pose2 first_odom;                // odometry of the first scan: the centre of the allowed extent
   std::uint64_t update_index = 0;  // derives the random streams of each update
   int processed = 0;

@@ -135,11 +135,28 @@ void RbpfSlam::Impl::RestartFromPath(const std::vector<StampedPose>& path) {
   // Eq. (L8)'s path with the map rebuilt from the kept scans (eq. (21)-(26) at the new poses); the
   // path holds one pose per processed scan, as kept_scans does.
   assert(path.size() == kept_scans.size());
+  // The reach rule's maps are rebuilt along the new path too (slam/map_history.hpp): the ones of
+  // the last lag + spacing of the path's length, at the travel they were mapped at.
+  std::vector<double> along(path.size(), 0.0);
+  for (std::size_t j = 1; j < path.size(); ++j) {
+    const Pose2& a = path[j - 1].pose;
+    const Pose2& b = path[j].pose;
+    along[j] = along[j - 1] + std::hypot(b.x - a.x, b.y - a.y);
+  }
+  reach_history.Clear();
+  recent_views.clear();
+  const double recent = reach_history.lag() + reach_history.spacing();
   Particle p(options.map.resolution);
   for (std::size_t j = 0; j < path.size(); ++j) {
     IntegrateScan(p.map, path[j].pose, PrepareScan(kept_scans[j], options.scan),
                   options.map.log_odds);
     p.path = std::make_shared<PathNode>(path[j], std::move(p.path));
+    const double behind = along.back() - along[j];
+    if (options.match.within_reach && options.match.reach_history && behind <= recent) {
+      reach_history.Add(travel - behind, p.map);
+      recent_views.push_back(
+          {travel - behind, ViewOf(kept_scans[j], path[j].pose, options.scan.max_usable_range)});
+    }
   }
   p.pose = path.back().pose;
   const double n = static_cast<double>(particles.size());

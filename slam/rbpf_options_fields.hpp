@@ -39,6 +39,7 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("match_sigma", o.match.score_sigma);
   visit("match_front_check", o.match.front_check);
   visit("match_within_reach", o.match.within_reach);
+  visit("match_reach_history", o.match.reach_history);
   visit("match_free_space_log_odds", o.match.free_space_log_odds);
   visit("match_sigma_coarse", o.match.coarse_score_sigma);
   visit("match_coarse_levels", o.match.coarse_levels);

@@ -86,19 +86,39 @@ bool RbpfSlam::Impl::SearchCorrection(const PreparedScan& scan, const OdometryDe
 // RbpfOptions::match.within_reach: the previous update's scan mapped walls up to its farthest
 // return (mapped_reach); since then the robot moved u.trans (a cell more for rounding). The search
 // runs on the returns within that reach, none of which lies past what the map holds, and the
-// farther returns are judged on the best particle's map at the pose it found: at the odometry's
-// pose, a heading error would move the far returns off the walls they see and drop exactly the
-// returns that would correct it. One set for every particle, chosen before any of them is scored.
+// farther returns are judged at the pose it found on the best particle's map; at the end of the
+// sensor's range, besides, on its map as it was a max range of travel ago or where a recent scan
+// saw them well inside its range and field of view (else a return just past the end of a wall
+// the last scans mapped would count and pull the pose back). At the odometry's pose, a heading
+// error would move the far returns off the walls they see and drop exactly the returns that would
+// correct it. One set for every particle, chosen before any of them is scored.
 bool RbpfSlam::Impl::SearchAndKeepReachable(const OdometryDelta& u, PreparedScan* prepared,
                                             Pose2* correction) {
   const double reach = mapped_reach - u.trans - options.map.resolution;
   PreparedScan near = *prepared;
   KeepReturnsWithin(reach, &near);
   const bool searched = SearchCorrection(near, u, correction);
+  // The farther returns count on walls of the live map that the map held a max range of travel
+  // ago (slam/map_history.hpp: a place seen before) or that a scan since saw well inside its
+  // reach: not the end of a wall the last scans mapped.
   const Particle& ref = particles[static_cast<std::size_t>(best)];
-  const Pose2 reference = SearchPose(searched, *correction, u);
-  KeepReachableReturns(ref.map, static_cast<float>(options.map.occupied_log_odds), reference, reach,
-                       prepared);
+  if (!options.match.reach_history) {
+    KeepReachableReturns(ref.map, static_cast<float>(options.map.occupied_log_odds),
+                         SearchPose(searched, *correction, u), reach, prepared);
+    return searched;
+  }
+  const TiledGrid* old_map = reach_history.At(travel + u.trans);
+  std::vector<ScanView> views;
+  views.reserve(recent_views.size());
+  for (const RecentView& v : recent_views) views.push_back(v.view);
+  // The band where the last scans' walls end: beyond the reach the scans would have had, had
+  // they seen to the end of the sensor's range. Nearer, the reach is short only because the last
+  // scans saw little (a turn away from open space), and a wall there is well inside their range.
+  const double edge =
+      std::max(reach, options.scan.max_usable_range - u.trans - options.map.resolution);
+  KeepReachableReturns(old_map, ref.map, views, options.map.resolution,
+                       static_cast<float>(options.map.occupied_log_odds),
+                       SearchPose(searched, *correction, u), reach, edge, prepared);
   return searched;
 }
 

@@ -54,15 +54,27 @@ struct MatcherOptions {
   double sweep_below_trans = 0.1;  ///< metres: below, sweep headings as if rot1 were +-pi
   double sweep_max = 0.6;          ///< radians: widest heading sweep before the climb
   /// Match and weigh with only the returns the scans before could have mapped (within the previous
-  /// scan's farthest return, or an earlier one's, less the distance travelled since) or that land
-  /// on a wall the best particle's map already holds at the pose the correlative search finds on
-  /// the first kind alone (slam/reachable_returns.hpp). A return beyond lands where the map has no
-  /// wall yet, and a pose that pulls it back onto the known part of the wall scores higher, so
-  /// every update pulls the path short: with the 4 m virtual scan along the simulated corridor,
-  /// 3.6 % of the distance with perfect odometry and depth. On in the depth-camera profile; off by
-  /// default (in its first form, with the scan's declared range as the reach, it changed little
-  /// either way on the CARMEN lidar logs, docs/METHOD.md). The map still gets every return.
+  /// scan's farthest return, or an earlier one's, less the distance travelled since) or that land,
+  /// at the pose the correlative search finds on the first kind alone, on a wall the best
+  /// particle's map held a max range of travel ago, or on its live map where a recent scan saw
+  /// them well inside its range and field of view (slam/reachable_returns.hpp,
+  /// slam/map_history.hpp). A return beyond lands where the map has no wall yet, and a pose that
+  /// pulls it back onto the known part of the wall scores higher, so every update pulls the path
+  /// short: with the 4 m virtual scan along the simulated corridor, 3.6 % of the distance with
+  /// perfect odometry and depth. On in the depth-camera profile; off by default (in its first
+  /// form, with the scan's declared range as the reach, it changed little either way on the CARMEN
+  /// lidar logs, docs/METHOD.md). The map still gets every return.
   bool within_reach = false;
+  /// With within_reach: a return beyond the reach, in the band at the end of the sensor's range
+  /// (beyond max_usable_range less the step and a cell, where the last scans' walls end), counts
+  /// only where, besides landing on a wall of the live map, the map as it was a max range of travel
+  /// ago has a wall in the matcher's 3 x 3 window or a scan since saw it well inside its range and
+  /// field of view (slam/map_history.hpp). false: on the live map alone, where a return just past
+  /// the end of a wall the last scans mapped counts too, and pulls the pose back onto it. Off: on
+  /// the simulated corridor it halves the along-track error (mean ATE 0.215 -> 0.153 m, seeds
+  /// 1-8), but the busy restaurant gets worse (0.072 -> 0.094 m), and each variant tried traded
+  /// one scenario for another (docs/ROBUSTNESS.md, the reach rule's far returns).
+  bool reach_history = false;
   /// Log-odds (< 0; 0 = off): a return that lands, at the correlative search's pose on the best
   /// particle's map, in a cell observed as free at least this surely (no obstacle, l at or below
   /// this) with no obstacle in the matcher's window around it is a body moving through seen space

@@ -1,0 +1,82 @@
+// The reach rule along a corridor (RbpfOptions::match.within_reach, slam/map_history.hpp): walls
+// 2 m apart with a pillar on each side every 4 m (what fixes the position along the corridor), the
+// depth camera's 58-degree, 4 m, 160-beam scan every 0.25 m for 15 m, the depth-camera profile,
+// and wheels that read 1 % short (the realistic base of sim/error_presets.hpp): 0.15 m short at the
+// end. The pillars let the scans correct that. A return just past the end of a wall the last scans
+// mapped pulls the pose back onto it, and the path comes out short again. With
+// match.reach_history, at the end of the sensor's range a return beyond the reach counts only on
+// a wall the map held a max range of travel ago, or where a recent scan saw it well inside its
+// range and field of view: no such return counts.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "slam/rbpf.hpp"
+#include "slam/rbpf_profiles.hpp"
+#include "slam/synthetic_room.hpp"
+
+namespace testbed::slam {
+namespace {
+
+constexpr int kSteps = 60;
+constexpr double kStep = 0.2537;  // m: not a multiple of the 5 cm cells
+
+SyntheticRoom PillarCorridor() {
+  constexpr double kHalfWidth = 1.025, kDepth = 0.15, kWidth = 0.2;  // m
+  std::vector<WallSegment> walls{{-2.0, -kHalfWidth, 40.0, -kHalfWidth},
+                                 {-2.0, kHalfWidth, 40.0, kHalfWidth},
+                                 {-2.0, -kHalfWidth, -2.0, kHalfWidth}};
+  auto pillar = [&](double x, double side) {
+    const double wall = side * kHalfWidth, face = side * (kHalfWidth - kDepth);
+    walls.push_back({x, wall, x, face});
+    walls.push_back({x, face, x + kWidth, face});
+    walls.push_back({x + kWidth, face, x + kWidth, wall});
+  };
+  for (double x = 1.3; x < 40.0; x += 4.0) {
+    pillar(x, 1.0);
+    pillar(x + 1.48, -1.0);
+  }
+  return SyntheticRoom(walls);
+}
+
+// The estimate's error along the corridor at the end (m; < 0: short).
+double AlongTrackError(std::uint64_t seed, bool reach_history) {
+  const SyntheticRoom corridor = PillarCorridor();
+  RbpfOptions o;
+  EXPECT_TRUE(RbpfProfile("depth-camera", &o));
+  o.particles = 10;
+  o.loop.enabled = false;
+  o.update.linear = o.update.angular = 0.0;
+  o.match.reach_history = reach_history;
+  RbpfSlam slam(o, seed, 1);
+  for (int k = 0; k <= kSteps; ++k) {
+    const Pose2 truth{k * kStep, 0.0, 0.0};
+    const std::int64_t stamp = k * 100'000'000LL;
+    const LaserScan scan = corridor.Scan(truth, 160, 58.0 * M_PI / 180.0, 4.0, stamp);
+    EXPECT_TRUE(slam.AddScan(scan, {stamp, {0.99 * truth.x, 0.0, 0.0}}));
+  }
+  return slam.Estimate().x - kSteps * kStep;
+}
+
+// The odometry ends 0.152 m short. The filter is asked to remove at least half of that, on the
+// mean of eight seeds: within 0.076 m. Measured: seeds 1-8 +0.006 / -0.022 / +0.019 / -0.037 /
+// -0.064 / +0.016 / -0.053 / -0.034 m (mean -0.021); the rule on the live map
+// (match_reach_history false) gave -0.165 / -0.185 / -0.138 / -0.183 / -0.218 / -0.156 / -0.214 /
+// -0.197 m (mean -0.182, shorter than the odometry).
+TEST(RbpfReach, ACorridorDoesNotComeOutShort) {
+  double sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) sum += AlongTrackError(seed, true);
+  EXPECT_NEAR(sum / 8.0, 0.0, 0.076);
+}
+
+// The same on the live map alone (the profile's default): shorter than the odometry (0.152 m
+// short), as measured above.
+TEST(RbpfReach, OnTheLiveMapAloneTheCorridorComesOutShort) {
+  double sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) sum += AlongTrackError(seed, false);
+  EXPECT_LT(sum / 8.0, -0.152);
+}
+
+}  // namespace
+}  // namespace testbed::slam
