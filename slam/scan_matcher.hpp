@@ -55,10 +55,9 @@ struct MatcherOptions {
   double sweep_max = 0.6;          ///< radians: widest heading sweep before the climb
   /// Match and weigh with only the returns the scans before could have mapped (within the previous
   /// scan's farthest return, or an earlier one's, less the distance travelled since) or that land,
-  /// at the pose the correlative search finds on the first kind alone, on a wall the best
-  /// particle's map held a max range of travel ago, or on its live map where a recent scan saw
-  /// them well inside its range and field of view (slam/reachable_returns.hpp,
-  /// slam/map_history.hpp). A return beyond lands where the map has no wall yet, and a pose that
+  /// at the pose the correlative search finds on the first kind alone, within a cell of a wall the
+  /// best particle's map holds (slam/reachable_returns.hpp; reach_history below tightens that at
+  /// the end of the range). A return beyond lands where the map has no wall yet, and a pose that
   /// pulls it back onto the known part of the wall scores higher, so every update pulls the path
   /// short: with the 4 m virtual scan along the simulated corridor, 3.6 % of the distance with
   /// perfect odometry and depth. On in the depth-camera profile; off by default (in its first
