@@ -41,6 +41,7 @@ constexpr Column kColumns[] = {
     {"recall 1", "map_recall_1"},
     {"recall 2", "map_recall_2"},
     {"free agr.", "map_free_agreement"},
+    {"cells > 0.5 m", "map_occupied_beyond_0.5m"},
     {"ended", "ended", true},
 };
 constexpr Column kTimingColumns[] = {{"wall s", "wall_seconds"}, {"RTF", "real_time_factor"}};

@@ -103,17 +103,10 @@ const char* StatusText(RunStatus status) {
 }
 
 const std::vector<std::string>& SummaryMetricFields() {
-  static const std::vector<std::string> kFields = {"ate_rmse_m",
-                                                   "odometry_ate_rmse_m",
-                                                   "final_error_m",
-                                                   "sensor_seconds",
-                                                   "map_precision_1",
-                                                   "map_precision_2",
-                                                   "map_recall_1",
-                                                   "map_recall_2",
-                                                   "map_free_agreement",
-                                                   "ended",
-                                                   "passed"};
+  static const std::vector<std::string> kFields = {
+      "ate_rmse_m",         "odometry_ate_rmse_m",      "final_error_m", "sensor_seconds",
+      "map_precision_1",    "map_precision_2",          "map_recall_1",  "map_recall_2",
+      "map_free_agreement", "map_occupied_beyond_0.5m", "ended",         "passed"};
   return kFields;
 }
 

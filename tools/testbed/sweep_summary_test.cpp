@@ -54,7 +54,8 @@ FakeSweep MakeFakeSweep(const std::string& name) {
       "  \"odometry_ate_rmse_m\": 0.31,\n  \"final_error_m\": 0.05,\n  \"sensor_seconds\": 90.5,\n"
       "  \"wall_seconds\": 8.25,\n  \"real_time_factor\": 10.97,\n  \"map_precision_1\": 0.9,\n"
       "  \"map_precision_2\": 0.95,\n  \"map_recall_1\": 0.8,\n  \"map_recall_2\": 0.85,\n"
-      "  \"map_free_agreement\": 0.99,\n  \"ended\": \"end of stream\",\n"
+      "  \"map_free_agreement\": 0.99,\n  \"map_occupied_beyond_0.5m\": 3,\n"
+      "  \"ended\": \"end of stream\",\n"
       "  \"expectations\": {\"ate_rmse_max_m\": {\"value\": 0.0412, \"limit\": 0.1, \"pass\": "
       "true}},\n  \"passed\": true\n}\n");
   Put(run(0) + "/exit_code", "0\n");
@@ -122,17 +123,17 @@ TEST(SweepSummary, CsvHasOneRowPerRunInGridOrder) {
   const std::string header =
       "name,scenario,seed,particles,status,exit_code,ate_rmse_m,odometry_ate_rmse_m,"
       "final_error_m,sensor_seconds,map_precision_1,map_precision_2,map_recall_1,map_recall_2,"
-      "map_free_agreement,ended,passed,failed_expectations\n";
+      "map_free_agreement,map_occupied_beyond_0.5m,ended,passed,failed_expectations\n";
   EXPECT_EQ(SummaryCsv(f.grid, o),
             header +
                 "loop__seed1__particles=10,../scenarios/loop.yaml,1,10,passed,0,0.0412,0.31,0.05,"
-                "90.5,0.9,0.95,0.8,0.85,0.99,end of stream,true,\n"
+                "90.5,0.9,0.95,0.8,0.85,0.99,3,end of stream,true,\n"
                 "loop__seed1__particles=20,../scenarios/loop.yaml,1,20,expectation failed,3,0.25,"
-                ",,,,,,,,end of stream,false,ate_rmse_max_m map_recall_min\n"
-                "loop__seed1__particles=30,../scenarios/loop.yaml,1,30,error,1,,,,,,,,,,"
+                ",,,,,,,,,end of stream,false,ate_rmse_max_m map_recall_min\n"
+                "loop__seed1__particles=30,../scenarios/loop.yaml,1,30,error,1,,,,,,,,,,,"
                 "\"error, with a comma\",false,\n"
-                "loop__seed1__particles=40,../scenarios/loop.yaml,1,40,missing,,,,,,,,,,,,,\n"
-                "loop__seed1__particles=50,../scenarios/loop.yaml,1,50,error,0,,,,,,,,,,,,\n");
+                "loop__seed1__particles=40,../scenarios/loop.yaml,1,40,missing,,,,,,,,,,,,,,\n"
+                "loop__seed1__particles=50,../scenarios/loop.yaml,1,50,error,0,,,,,,,,,,,,,\n");
   EXPECT_EQ(TimingCsv(f.grid, o),
             "name,status,wall_seconds,real_time_factor,update_ms_mean,update_ms_p95,peak_rss_mb\n"
             "loop__seed1__particles=10,passed,8.25,10.97,,,\n"
