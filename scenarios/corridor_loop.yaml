@@ -18,7 +18,7 @@ route:
 # in seen free space set aside, slam/free_space_returns.hpp) gave ATE <= 0.273 m, final error
 # <= 0.204 m, map precision >= 0.543 and recall >= 0.732 (within 2 cells); the limits leave 50 %
 # on the errors and 0.1 on the map fractions. No cell was mapped occupied over 0.5 m from every
-# true wall on any of the 8 (2026-12-24; a run whose loop is not closed maps thousands). The loop
+# true wall on any of the 8 (2026-12-24; with loop closure off seeds 1-5 map 0-742). The loop
 # is closed (one corridor, docs/LOOP_CLOSURE.md) and every loop used is true on all 8; the ATE is
 # above issue 15's 0.25 m target on 2 of the 8 seeds (seeds 6 and 7: 0.269, 0.273 m).
 expect:
