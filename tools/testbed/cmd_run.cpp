@@ -49,11 +49,10 @@ std::vector<Verdict> Judge(const sim::Expectations& e, const MappingRunFigures& 
       w.precision, false);
   add(e.has_map_recall_min, "map_recall_min", e.map_recall_min, two && w.recall_valid, w.recall,
       false);
-  // Within half a metre (the third tolerance, tools/testbed/mapping_run.cpp).
-  const bool far = f.map_scored && f.map.within.size() > 2;
+  std::int64_t far_cells = 0;
+  const bool far = FarOccupiedCells(f, &far_cells);
   add(e.has_far_occupied_cells_max, "far_occupied_cells_max", e.far_occupied_cells_max, far,
-      far ? static_cast<double>(f.map.estimated_occupied - f.map.within[2].matched_occupied) : 0.0,
-      true);
+      static_cast<double>(far_cells), true);
   add(e.has_real_time_factor_min, "real_time_factor_min", e.real_time_factor_min, f.ok,
       f.real_time_factor, false);
   add(e.has_false_loops_max, "false_loops_max", e.false_loops_max, f.loops_scored,

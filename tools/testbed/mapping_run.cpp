@@ -26,8 +26,6 @@
 namespace testbed::cli {
 namespace {
 
-constexpr double kFarWall_m = 0.5;  // the map's third tolerance (MapMetrics, run_outputs.cpp)
-
 using Clock = std::chrono::steady_clock;
 
 // Bytes written and deleted before a run, to find a full disk early: more than a run's outputs
@@ -185,11 +183,10 @@ void ScoreRun(Robot* robot, const MappingRunRequest& request, const hal::Mapping
       robot->GroundTruthGrid(config.slam.map.resolution, config.scan.band_min_z,
                              config.scan.band_max_z, truth_grid, &grid_error)) {
     std::string map_error;
-    // Within one and two cells (the scores), and within half a metre: an occupied cell farther
-    // than that from every true wall is a wall mapped twice (a doubled corridor) or a phantom.
+    // Within one and two cells (the scores), and within kFarWallM (FarOccupiedCells).
     slam::MapAccuracyOptions accuracy;
     accuracy.tolerances_cells = {
-        1, 2, std::max(1, static_cast<int>(std::lround(kFarWall_m / config.slam.map.resolution)))};
+        1, 2, std::max(1, static_cast<int>(std::lround(kFarWallM / config.slam.map.resolution)))};
     f->map_scored = slam::EvaluateMapAccuracy(result.map, *truth_grid, f->slam.alignment, accuracy,
                                               &f->map, &map_error);
     if (!f->map_scored)
@@ -368,6 +365,12 @@ int RunMappingAndWrite(const MappingRunRequest& request,
     return 1;
   }
   return f.ok ? 0 : 1;
+}
+
+bool FarOccupiedCells(const MappingRunFigures& f, std::int64_t* cells) {
+  if (!f.map_scored || f.map.within.size() < 3) return false;
+  *cells = f.map.estimated_occupied - f.map.within[2].matched_occupied;
+  return true;
 }
 
 }  // namespace testbed::cli

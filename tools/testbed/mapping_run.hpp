@@ -73,6 +73,14 @@ struct MappingRunFigures {
   std::vector<UsedLoop> used_loops;
 };
 
+/// Metres: the map's third tolerance (after one and two cells). A cell mapped occupied farther
+/// than this from every true wall is a wall mapped twice (a doubled corridor) or a phantom.
+constexpr double kFarWallM = 0.5;
+
+/// Cells mapped occupied farther than kFarWallM from every true wall (`map_occupied_beyond_0.5m`,
+/// the expectation far_occupied_cells_max); false when the map was not scored at that tolerance.
+bool FarOccupiedCells(const MappingRunFigures& f, std::int64_t* cells);
+
 /// One --seed drives the filter and the simulation: the filter's streams take `seed` itself, the
 /// simulation's `sim.seed` a seed derived from it (slam::DeriveStreamSeed), unless the robot file
 /// or a --set gives sim.seed (then that wins, and a note says so). No-op without a sim section.

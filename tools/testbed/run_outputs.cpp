@@ -1,5 +1,6 @@
 #include "tools/testbed/run_outputs.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -42,11 +43,10 @@ std::string MapMetrics(const MappingRunFigures& f) {
     json += ",\n  \"map_precision_" + k + "\": " + FormatDouble(w.precision) +
             ",\n  \"map_recall_" + k + "\": " + FormatDouble(w.recall);
   }
-  if (m.within.size() > 2) {
-    const slam::ToleranceAccuracy& far = m.within[2];
-    json += ",\n  \"map_precision_0.5m\": " + FormatDouble(far.precision) +
-            ",\n  \"map_occupied_beyond_0.5m\": " +
-            std::to_string(m.estimated_occupied - far.matched_occupied);
+  std::int64_t far_cells = 0;
+  if (FarOccupiedCells(f, &far_cells)) {
+    json += ",\n  \"map_precision_0.5m\": " + FormatDouble(m.within[2].precision) +
+            ",\n  \"map_occupied_beyond_0.5m\": " + std::to_string(far_cells);
   }
   return json + ",\n  \"map_free_agreement\": " + FormatDouble(m.free_agreement) +
          ",\n  \"map_cells\": {\"occupied\": " + std::to_string(m.estimated_occupied) +
@@ -173,15 +173,15 @@ void PrintRunSummary(const std::string& tag, const std::string& devices,
                  "%.3f m (final %.3f m)\n",
                  tag.c_str(), f.slam.ate_rmse_m, f.slam.ate_max_m, f.final_error_m,
                  f.odometry.ate_rmse_m, f.odometry_final_error_m);
-  if (f.map_scored && f.map.within.size() == 3)
-    std::fprintf(
-        stderr,
-        "%smap against the true walls: precision %.3f / %.3f, recall %.3f / %.3f "
-        "(within 1 / 2 cells), free space %.3f; occupied cells over 0.5 m from every "
-        "true wall: %lld\n",
-        tag.c_str(), f.map.within[0].precision, f.map.within[1].precision, f.map.within[0].recall,
-        f.map.within[1].recall, f.map.free_agreement,
-        static_cast<long long>(f.map.estimated_occupied - f.map.within[2].matched_occupied));
+  std::int64_t far_cells = 0;
+  if (FarOccupiedCells(f, &far_cells))
+    std::fprintf(stderr,
+                 "%smap against the true walls: precision %.3f / %.3f, recall %.3f / %.3f "
+                 "(within 1 / 2 cells), free space %.3f; occupied cells over 0.5 m from every "
+                 "true wall: %lld\n",
+                 tag.c_str(), f.map.within[0].precision, f.map.within[1].precision,
+                 f.map.within[0].recall, f.map.within[1].recall, f.map.free_agreement,
+                 static_cast<long long>(far_cells));
   std::fprintf(stderr,
                "%swrote %s/{trajectory,odometry%s}.{txt,tum}, map.pgm, map.yaml, updates.csv, "
                "%smetrics.json\n",
