@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -78,15 +79,9 @@ void KeepReturnsWithin(double reach, PreparedScan* scan) {
 
 void KeepReachableReturns(const TiledGrid& map, float threshold, const Pose2& reference,
                           double reach, PreparedScan* scan) {
-  const double c = std::cos(reference.theta), s = std::sin(reference.theta);
-  const WithinReach within{scan->sensor, reach};
-  KeepReturnsIf(
-      [&](const MatchPoint& p) {
-        if (within(p)) return true;
-        const double x = reference.x + c * p.x - s * p.y, y = reference.y + s * p.x + c * p.y;
-        return NearestObstacleDistance2(map, x, y, threshold) <= 1.0f;  // cells^2
-      },
-      scan);
+  // No end-of-range band: every return beyond the reach is judged on the live map alone.
+  KeepReachableReturns(nullptr, map, {}, 0.0, threshold, reference, reach,
+                       std::numeric_limits<double>::infinity(), scan);
 }
 
 }  // namespace testbed::slam

@@ -50,7 +50,8 @@ void KeepReturnsWithin(double reach, PreparedScan* scan);
 /// Keeps the match and likelihood points of `scan` that lie within `reach` metres of its sensor,
 /// or that land, with the base at `reference` (map frame), within one cell of the mean hit
 /// position of an obstacle cell of `map` (IsObstacle with `threshold`, log-odds). The map beams
-/// stay. The same set is then scored at every candidate pose of every particle.
+/// stay. The same set is then scored at every candidate pose of every particle. (The overload
+/// below with no old map, no views and no end-of-range band.)
 void KeepReachableReturns(const TiledGrid& map, float threshold, const Pose2& reference,
                           double reach, PreparedScan* scan);
 
