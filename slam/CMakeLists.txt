@@ -6,6 +6,7 @@ add_library(testbed_slam
   map_update.cpp
   motion_model.cpp
   prepared_scan.cpp
+  scan_normals.cpp
   proposal.cpp
   loop_correction.cpp
   loop_pose_graph.cpp
@@ -54,6 +55,7 @@ testbed_add_test(slam_tests
           resampling_test.cpp
           scan_consistency_test.cpp
           scan_matcher_test.cpp
+          scan_normals_test.cpp
           thread_pool_test.cpp
           tiled_grid_test.cpp
   LIBS testbed::slam testbed_slam_synthetic)

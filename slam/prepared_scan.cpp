@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "slam/scan_normals.hpp"
+
 namespace testbed::slam {
 
 namespace {
@@ -32,8 +34,16 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
   double free_no_return = std::min(options.max_usable_range, scan.range_max);
   if (options.no_return_range > 0.0)
     free_no_return = std::min(free_no_return, options.no_return_range);
+  // Per hit, whether the beam before or after it saw nothing within the usable range (its
+  // surface may run on out of range there: slam/scan_normals.hpp).
+  std::vector<unsigned char> open_ends;
+  open_ends.reserve(scan.ranges.size());
+  bool previous_far = false, previous_hit = false;  // what the beam before this one was
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
+    const bool before_far = previous_far;
+    const bool after_hit = previous_hit;
+    previous_far = previous_hit = false;
     double length = 0.0;
     bool hit = false;
     if (std::isnan(r) || r == -INFINITY) continue;
@@ -47,14 +57,22 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
       length = r;
       hit = true;
     }
+    previous_far = !hit;
+    previous_hit = hit;
+    if (!hit && after_hit) open_ends.back() |= kOpenAfter;
     if (length <= 0.0) continue;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const double ca = std::cos(a), sa = std::sin(a);
     const double lx = length * ca, ly = length * sa;
     const BasePoint end{s.x + cs * lx - sn * ly, s.y + sn * lx + cs * ly};
     out.map_beams.push_back({end, hit});
-    if (hit) hits.push_back({end.x, end.y, cs * ca - sn * sa, sn * ca + cs * sa});
+    if (hit) {
+      hits.push_back({end.x, end.y, cs * ca - sn * sa, sn * ca + cs * sa});
+      open_ends.push_back(before_far ? kOpenBefore : kClosed);
+    }
   }
+  if (options.normal_radius > 0.0)
+    EstimateNormals(options.normal_radius, options.normal_aspect, open_ends, &hits);
   out.match_points = Subsample(hits, options.match_beams);
   out.likelihood_points = Subsample(hits, options.likelihood_beams);
   return out;

@@ -23,6 +23,10 @@ struct MatchPoint {
   double y = 0.0;   ///< metres
   double ux = 1.0;  ///< unit direction of the beam
   double uy = 0.0;
+  /// Unit normal of the straight surface the return lies on (slam/scan_normals.hpp), base frame;
+  /// (0, 0): none (not estimated, or no straight surface around the return).
+  double nx = 0.0;
+  double ny = 0.0;
 };
 
 /// One beam for the map update (eq. (26)): free cells from the sensor to `end`, and the cell at
@@ -46,6 +50,12 @@ struct PrepareOptions {
   double no_return_range = 5.0;
   int match_beams = 180;       ///< returns used for matching, evenly spread (0 = all)
   int likelihood_beams = 180;  ///< returns used for the likelihood, evenly spread (0 = all)
+  /// Metres: each return's surface normal is fitted over its neighbours within this distance along
+  /// the scan (slam/scan_normals.hpp), for MatcherOptions::along_weight; 0 = no normals.
+  double normal_radius = 0.0;
+  /// A stretch counts as straight when its spread across the fitted line is at most this fraction
+  /// of its spread along it.
+  double normal_aspect = 0.2;
 };
 
 struct PreparedScan {

@@ -116,6 +116,16 @@ std::string ConsistencyError(const RbpfOptions& o) {
     return Bad("match_free_space_log_odds", "in (-15, 0]", o.match.free_space_log_odds);
   if (!(std::isfinite(o.likelihood.temperature) && o.likelihood.temperature >= 1.0))
     return Bad("likelihood_temperature", ">= 1", o.likelihood.temperature);
+  if (!(o.match.along_weight >= 0.0 && o.match.along_weight <= 1.0))
+    return Bad("match_along_weight", "in [0, 1]", o.match.along_weight);
+  if (o.match.along_weight < 1.0 && !(o.scan.normal_radius > 0.0))
+    return "match_along_weight below 1 needs normals: normal_radius must be > 0";
+  if (o.match.along_weight < 1.0 && o.match.front_check)
+    return "match_along_weight below 1 and match_front_check cannot be combined";
+  if (!(std::isfinite(o.scan.normal_radius) && o.scan.normal_radius >= 0.0))
+    return Bad("normal_radius", ">= 0", o.scan.normal_radius);
+  if (!(o.scan.normal_aspect > 0.0 && o.scan.normal_aspect <= 1.0))
+    return Bad("normal_aspect", "in (0, 1]", o.scan.normal_aspect);
   if (o.scan.match_beams < 0) return Bad("match_beams", ">= 0", o.scan.match_beams);
   if (o.scan.likelihood_beams < 0) return Bad("likelihood_beams", ">= 0", o.scan.likelihood_beams);
   if (o.match.refinements < 0) return Bad("match_refinements", ">= 0", o.match.refinements);

@@ -38,6 +38,9 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("match_beams", o.scan.match_beams);
   visit("match_sigma", o.match.score_sigma);
   visit("match_front_check", o.match.front_check);
+  visit("match_along_weight", o.match.along_weight);
+  visit("normal_radius", o.scan.normal_radius);
+  visit("normal_aspect", o.scan.normal_aspect);
   visit("match_within_reach", o.match.within_reach);
   visit("match_reach_history", o.match.reach_history);
   visit("match_free_space_log_odds", o.match.free_space_log_odds);

@@ -29,6 +29,13 @@ RbpfOptions DepthCamera() {
   // A 4 m scan reaches little beyond what the updates before mapped: match only what they could
   // have mapped, or what the map holds (slam/reachable_returns.hpp; issue 15's closing note).
   o.match.within_reach = true;
+  // The returns at the end of the range beyond that reach count by their distance across their
+  // wall only (point to line, normals fitted over 0.3 m of the scan): the wall there ends where
+  // the last scans' range ended, and its distance along pulls every step short. Realistic errors,
+  // seeds 49-72 (used for no choice): corridor 0.205 -> 0.150 m, the other scenarios within
+  // +0.004 m (docs/ROBUSTNESS.md, far returns across their wall).
+  o.scan.normal_radius = 0.3;  // m
+  o.match.along_weight = 0.0;
   // People walk through the restaurant in front of the narrow scan: returns in space the map holds
   // as free are set aside (slam/free_space_returns.hpp). Busy restaurant, seeds 9-16, which no
   // choice used: docs/ROBUSTNESS.md. Not for the lidar: at its 30 m and longer steps a small pose

@@ -40,6 +40,8 @@ TEST(RbpfProfile, LidarIsTheDefaultsAndDepthCameraChangesItsOwnOptions) {
                                                           {"match_prior_weight", 1.0},
                                                           {"match_sweep_max", 0.0},
                                                           {"match_within_reach", 1.0},
+                                                          {"normal_radius", 0.3},
+                                                          {"match_along_weight", 0.0},
                                                           {"match_free_space_log_odds", -2.0},
                                                           {"loop_closure", 1.0}};
   std::map<std::string, double> expected = Values(RbpfOptions{});

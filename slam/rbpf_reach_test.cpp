@@ -6,7 +6,9 @@
 // mapped pulls the pose back onto it, and the path comes out short again. With
 // match.reach_history, at the end of the sensor's range a return beyond the reach counts only on
 // a wall the map held a max range of travel ago, or where a recent scan saw it well inside its
-// range and field of view: no such return counts.
+// range and field of view: no such return counts. With match.along_weight 0 (the profile's), such
+// returns count by their distance across their wall only, which a pose moved back along the wall
+// does not shorten.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,15 +42,21 @@ SyntheticRoom PillarCorridor() {
   return SyntheticRoom(walls);
 }
 
+// How the far returns are judged: on the live map by their whole distance, on the map history
+// by their whole distance, or on the live map across their wall (the profile's default).
+enum class FarReturns { kLiveMap, kReachHistory, kAcrossTheWall };
+
 // The estimate's error along the corridor at the end (m; < 0: short).
-double AlongTrackError(std::uint64_t seed, bool reach_history) {
+double AlongTrackError(std::uint64_t seed, FarReturns far) {
   const SyntheticRoom corridor = PillarCorridor();
   RbpfOptions o;
   EXPECT_TRUE(RbpfProfile("depth-camera", &o));
   o.particles = 10;
   o.loop.enabled = false;
   o.update.linear = o.update.angular = 0.0;
-  o.match.reach_history = reach_history;
+  o.match.reach_history = far == FarReturns::kReachHistory;
+  // The profile scores the far returns across their wall; the other two, by their whole distance.
+  if (far != FarReturns::kAcrossTheWall) o.match.along_weight = 1.0;
   RbpfSlam slam(o, seed, 1);
   for (int k = 0; k <= kSteps; ++k) {
     const Pose2 truth{k * kStep, 0.0, 0.0};
@@ -66,16 +74,36 @@ double AlongTrackError(std::uint64_t seed, bool reach_history) {
 // -0.197 m (mean -0.182, shorter than the odometry).
 TEST(RbpfReach, ACorridorDoesNotComeOutShort) {
   double sum = 0.0;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) sum += AlongTrackError(seed, true);
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    sum += AlongTrackError(seed, FarReturns::kReachHistory);
+  }
   EXPECT_NEAR(sum / 8.0, 0.0, 0.076);
 }
 
-// The same on the live map alone (the profile's default): shorter than the odometry (0.152 m
+// The same on the live map alone, by their whole distance: shorter than the odometry (0.152 m
 // short), as measured above.
 TEST(RbpfReach, OnTheLiveMapAloneTheCorridorComesOutShort) {
   double sum = 0.0;
-  for (std::uint64_t seed = 1; seed <= 8; ++seed) sum += AlongTrackError(seed, false);
+  for (std::uint64_t seed = 1; seed <= 8; ++seed)
+    sum += AlongTrackError(seed, FarReturns::kLiveMap);
   EXPECT_LT(sum / 8.0, -0.152);
+}
+
+// The far returns at the end of the range scored across their wall only (the profile's default,
+// match.along_weight 0): on every seed less short
+// than on the live map alone, and on the mean less short than the odometry (it adds no pull of
+// its own). Measured: seeds 1-8 -0.096 / -0.105 / -0.076 / -0.114 / -0.159 / -0.092 / -0.136 /
+// -0.106 m (mean -0.111, standard deviation 0.026: the odometry's -0.152 m is 4.5 standard errors
+// of the mean away), each 0.03-0.06 m above the live map's figure above.
+TEST(RbpfReach, FarReturnsAcrossTheirWallDoNotPullTheCorridorShort) {
+  double sum = 0.0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    SCOPED_TRACE(seed);
+    const double across = AlongTrackError(seed, FarReturns::kAcrossTheWall);
+    EXPECT_GT(across, AlongTrackError(seed, FarReturns::kLiveMap));
+    sum += across;
+  }
+  EXPECT_GT(sum / 8.0, -0.152);
 }
 
 }  // namespace

@@ -143,6 +143,18 @@ TEST(RbpfSlam, RejectsImpossibleOptions) {
   EXPECT_THROW(RbpfSlam(o, 1, 1), std::invalid_argument);
   EXPECT_EQ(RbpfOptionsError(RbpfOptions{}), "");
   EXPECT_THROW(RbpfSlam(RbpfOptions{}, 1, 0), std::invalid_argument);
+  // Scoring across the surface needs the surfaces' normals, and not the free-cell check.
+  o = RbpfOptions{};
+  o.match.along_weight = 0.0;
+  EXPECT_EQ(RbpfOptionsError(o),
+            "match_along_weight below 1 needs normals: normal_radius must be > 0");
+  o.scan.normal_radius = 0.3;
+  EXPECT_EQ(RbpfOptionsError(o), "");
+  o.match.front_check = true;
+  EXPECT_NE(RbpfOptionsError(o).find("cannot be combined"), std::string::npos);
+  o.match.front_check = false;
+  o.match.along_weight = 1.5;
+  EXPECT_EQ(RbpfOptionsError(o), "match_along_weight must be in [0, 1], got 1.5");
 }
 
 }  // namespace

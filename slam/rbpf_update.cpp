@@ -98,24 +98,28 @@ bool RbpfSlam::Impl::SearchAndKeepReachable(const OdometryDelta& u, PreparedScan
   PreparedScan near = *prepared;
   KeepReturnsWithin(reach, &near);
   const bool searched = SearchCorrection(near, u, correction);
-  // The farther returns count on walls of the live map that the map held a max range of travel
-  // ago (slam/map_history.hpp: a place seen before) or that a scan since saw well inside its
-  // reach: not the end of a wall the last scans mapped.
   const Particle& ref = particles[static_cast<std::size_t>(best)];
-  if (!options.match.reach_history) {
-    KeepReachableReturns(ref.map, static_cast<float>(options.map.occupied_log_odds),
-                         SearchPose(searched, *correction, u), reach, prepared);
-    return searched;
-  }
-  const TiledGrid* old_map = reach_history.At(travel + u.trans);
-  std::vector<ScanView> views;
-  views.reserve(recent_views.size());
-  for (const RecentView& v : recent_views) views.push_back(v.view);
   // The band where the last scans' walls end: beyond the reach the scans would have had, had
   // they seen to the end of the sensor's range. Nearer, the reach is short only because the last
   // scans saw little (a turn away from open space), and a wall there is well inside their range.
   const double edge =
       std::max(reach, options.scan.max_usable_range - u.trans - options.map.resolution);
+  // Scored across their wall only (match.along_weight): the returns in that band, whose wall the
+  // map holds only to where the last scans' range ended. Nearer, the wall runs on past them, and
+  // the distance along it is as true as the one across.
+  if (options.match.along_weight < 1.0) ForgetNormalsWithin(edge, prepared);
+  if (!options.match.reach_history) {
+    KeepReachableReturns(ref.map, static_cast<float>(options.map.occupied_log_odds),
+                         SearchPose(searched, *correction, u), reach, prepared);
+    return searched;
+  }
+  // The farther returns count on walls of the live map that the map held a max range of travel
+  // ago (slam/map_history.hpp: a place seen before) or that a scan since saw well inside its
+  // reach: not the end of a wall the last scans mapped.
+  const TiledGrid* old_map = reach_history.At(travel + u.trans);
+  std::vector<ScanView> views;
+  views.reserve(recent_views.size());
+  for (const RecentView& v : recent_views) views.push_back(v.view);
   KeepReachableReturns(old_map, ref.map, views, options.map.resolution,
                        static_cast<float>(options.map.occupied_log_odds),
                        SearchPose(searched, *correction, u), reach, edge, prepared);

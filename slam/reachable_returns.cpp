@@ -77,6 +77,15 @@ void KeepReturnsWithin(double reach, PreparedScan* scan) {
   KeepReturnsIf(WithinReach{scan->sensor, reach}, scan);
 }
 
+void ForgetNormalsWithin(double reach, PreparedScan* scan) {
+  const WithinReach within{scan->sensor, reach};
+  for (std::vector<MatchPoint>* points : {&scan->match_points, &scan->likelihood_points}) {
+    for (MatchPoint& p : *points) {
+      if (within(p)) p.nx = p.ny = 0.0;
+    }
+  }
+}
+
 void KeepReachableReturns(const TiledGrid& map, float threshold, const Pose2& reference,
                           double reach, PreparedScan* scan) {
   // No end-of-range band: every return beyond the reach is judged on the live map alone.

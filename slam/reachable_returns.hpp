@@ -47,6 +47,10 @@ bool Sees(const ScanView& view, double x, double y, double margin);
 /// Keeps the match and likelihood points of `scan` within `reach` metres of its sensor.
 void KeepReturnsWithin(double reach, PreparedScan* scan);
 
+/// Clears the surface normal (MatchPoint::nx, ny) of the match and likelihood points of `scan`
+/// within `reach` metres of its sensor: they are scored by their whole distance.
+void ForgetNormalsWithin(double reach, PreparedScan* scan);
+
 /// Keeps the match and likelihood points of `scan` that lie within `reach` metres of its sensor,
 /// or that land, with the base at `reference` (map frame), within one cell of the mean hit
 /// position of an obstacle cell of `map` (IsObstacle with `threshold`, log-odds). The map beams

@@ -35,11 +35,24 @@ class TileReader {
 // `counts` (the free-cell check passed). Branch-free (the distance is computed for every cell and
 // selected): which cells of a window are obstacles is unpredictable, and mispredicted branches cost
 // more than the arithmetic.
+// With kAcross, the part (1 - along_weight) of the squared distance along the surface normal
+// (nu, nv) (a unit vector; (0, 0) for none) is taken off: across times 1, along times the weight.
+struct Across {
+  float nu = 0.0f, nv = 0.0f;  // the return's surface normal, cell frame
+  float drop = 0.0f;           // 1 - along_weight
+};
+
+template <bool kAcross>
 inline void Consider(const GridCell& cell, bool counts, int threshold_q, float fu, float fv,
-                     float* best) {
+                     const Across& across, float* best) {
   constexpr float kHit = 1.0f / 256.0f;
   const float du = fu - cell.hit_x * kHit, dv = fv - cell.hit_y * kHit;
-  const float d2 = du * du + dv * dv;
+  float d2 = du * du + dv * dv;
+  if constexpr (kAcross) {
+    // Along the normal (across the surface) d.n; the rest of d2 lies along the surface.
+    const float a = du * across.nu + dv * across.nv;
+    d2 = a * a + (1.0f - across.drop) * (d2 - a * a);
+  }
   const bool obstacle = counts & IsObstacle(cell, threshold_q);
   *best = obstacle && d2 < *best ? d2 : *best;
 }
@@ -48,15 +61,16 @@ inline void Consider(const GridCell& cell, bool counts, int threshold_q, float f
 // With kFrontCheck (GMapping's free-cell check) a cell of the window counts only when the cell at
 // offset (ox, oy) from it, the one the beam crosses just before it (each offset in [-2, 2]), is not
 // an obstacle; without, ox and oy are 0 and unused.
-template <bool kFrontCheck>
-inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int threshold_q) {
+template <bool kFrontCheck, bool kAcross = false>
+inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int threshold_q,
+                     const Across& across = {}) {
   const int cx = FloorToInt(u), cy = FloorToInt(v);
   const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
   float best = kNoMatch;
   auto consider = [&](const GridCell& cell, const GridCell* front, int i, int j) {
     const bool counts = !kFrontCheck || !IsObstacle(*front, threshold_q);
-    Consider(cell, counts, threshold_q, fu - static_cast<float>(i), fv - static_cast<float>(j),
-             &best);
+    Consider<kAcross>(cell, counts, threshold_q, fu - static_cast<float>(i),
+                      fv - static_cast<float>(j), across, &best);
   };
   const int lx = cx & kTileMask, ly = cy & kTileMask;
   const int mx = 1 + std::abs(ox), my = 1 + std::abs(oy);
@@ -93,10 +107,13 @@ inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int
 // GMapping's freeCellRatio). With f <= max_f, the sum stops early, returning the partial sum, once
 // even max_f for every point left (plus a margin for float rounding) stays below `stop_below`: the
 // caller only needs to know that the pose loses.
+// With along_weight below 1, each point's distance along its surface (the normal's tangent) counts
+// that much (Consider<true>); 1: the plain distance, the only form without normals.
 template <class F>
 float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
                        const std::vector<MatchPoint>& points, int threshold_q, bool front_check,
-                       F&& f, float stop_below = -std::numeric_limits<float>::infinity(),
+                       double along_weight, F&& f,
+                       float stop_below = -std::numeric_limits<float>::infinity(),
                        float max_f = 0.0f) {
   constexpr float kRoundingMargin = 0.01f;  // far above the rounding of a few hundred additions
   float sum = 0.0f;
@@ -112,6 +129,15 @@ float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
     }
     const MatchPoint& p = points[k];
     const double u = px + c * p.x - s * p.y, v = py + s * p.x + c * p.y;
+    if (along_weight < 1.0) {
+      const bool normal = p.nx != 0.0 || p.ny != 0.0;
+      const Across across{static_cast<float>(cr * p.nx - sr * p.ny),
+                          static_cast<float>(sr * p.nx + cr * p.ny),
+                          normal ? static_cast<float>(1.0 - along_weight) : 0.0f};
+      assert(!front_check);  // RbpfOptionsError: not both
+      sum += f(Nearest<false, true>(reader, u, v, 0, 0, threshold_q, across));
+      continue;
+    }
     if (!front_check) {
       sum += f(Nearest<false>(reader, u, v, 0, 0, threshold_q));
       continue;
@@ -172,7 +198,7 @@ double ScanMatcher::ScoreWith(const ScoreTable& table, const TiledGrid& grid, co
                          ? -std::numeric_limits<float>::infinity()
                          : static_cast<float>(stop_below);
   return SumOverDistances(
-      grid, pose, points, threshold_q_, options_.front_check,
+      grid, pose, points, threshold_q_, options_.front_check, options_.along_weight,
       [&](float d2) {
         return d2 < kNoMatch ? table[static_cast<std::size_t>(d2 * kToIndex)] : 0.0f;
       },
@@ -182,7 +208,7 @@ double ScanMatcher::ScoreWith(const ScoreTable& table, const TiledGrid& grid, co
 double ScanMatcher::LogLikelihood(const TiledGrid& grid, const Pose2& pose,
                                   const std::vector<MatchPoint>& points) const {
   const float sum = SumOverDistances(grid, pose, points, threshold_q_, options_.front_check,
-                                     [](float d2) { return d2; });
+                                     options_.along_weight, [](float d2) { return d2; });
   return likelihood_factor_ * grid.resolution() * grid.resolution() * sum;
 }
 

@@ -41,6 +41,18 @@ struct MatcherOptions {
   /// GMapping's free-cell check: a cell near a return counts as its obstacle only when the cell the
   /// beam crosses just before it is not an obstacle too (walls seen from behind, clutter).
   bool front_check = false;
+  /// In [0, 1]: how much of a return's distance along its surface counts, in the climb and in
+  /// p(z | m, x) (the proposal and the weights), where the scan is straight around it (a normal
+  /// from PrepareOptions::normal_radius; elsewhere the whole distance counts). A return just past
+  /// the end of a wall the map holds so far lands a cell or two along from that end, and a pose
+  /// moved back along the wall puts it on the wall: summed over a scan, a pull that shortens every
+  /// step along a corridor. Across the wall the same return still fixes the heading and the
+  /// distance to the wall; corners, door frames and pillars (no normal) fix the position along
+  /// it. With within_reach, only the returns in the band at the end of the range (as for
+  /// reach_history) are scored so: nearer, the wall runs on past them and the distance along it is
+  /// as true as the one across. 1 = the plain distance (point to point); 0 = across only (point
+  /// to line). Not with front_check.
+  double along_weight = 1.0;
   /// Coarse-to-fine: the heading sweep and the first `coarse_levels` step sizes of the climb score
   /// with this wider sigma (metres), the rest with score_sigma. A wide kernel reaches a wall
   /// further off (loop closures, large odometry errors); a narrow one places the scan precisely.
@@ -113,7 +125,7 @@ class ScanMatcher {
 
   /// log p(z | m, x), up to a constant that is the same for every pose and particle: the sum over
   /// `points` of -d^2 / (2 sigma^2), d capped at the search window (a return with no obstacle near
-  /// it costs the cap).
+  /// it costs the cap); d is the distance Score uses (along_weight).
   double LogLikelihood(const TiledGrid& grid, const Pose2& pose,
                        const std::vector<MatchPoint>& points) const;
 

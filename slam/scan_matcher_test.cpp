@@ -163,3 +163,46 @@ TEST(ScanMatcher, NearestObstacleDistanceByHand) {
 
 }  // namespace
 }  // namespace testbed::slam
+
+namespace testbed::slam {
+namespace {
+
+// A wall along x = 2 (0.05 m cells) from y = -0.62 to 0.62, mapped by one fan from the origin.
+TiledGrid ShortWall() {
+  LaserScan fan;
+  fan.angle_min = -0.3;
+  fan.angle_increment = 0.02;
+  fan.range_min = 0.1;
+  fan.range_max = 10.0;
+  for (int k = 0; k <= 30; ++k) {
+    fan.ranges.push_back(static_cast<float>(2.0 / std::cos(fan.angle_min + k * 0.02)));
+  }
+  TiledGrid grid(kResolution);
+  IntegrateScan(grid, Pose2{}, PrepareScan(fan, PrepareOptions{}), {0.85, -0.4, 5.0});
+  return grid;
+}
+
+// With along_weight 0 a return on the wall's line, 6 cm past its mapped end (the last hit, at
+// y = 2 tan 0.3 = 0.62, lies in the 3 x 3 window of its cell), scores as one on the wall: its
+// nearest hit lies along the wall, not across it. With the plain distance it scores
+// exp(-d^2 / (2 sigma^2)) of that along-wall distance: 0.7 at d = 6 cm, sigma 7.5 cm. A return
+// 4 cm behind the middle of the wall scores the same either way: its distance is all across.
+TEST(ScanMatcher, AlongWeightZeroScoresAReturnByItsDistanceAcrossTheWall) {
+  const TiledGrid grid = ShortWall();
+  MatcherOptions across;
+  across.along_weight = 0.0;
+  const ScanMatcher plain{MatcherOptions{}}, sliding{across};
+  const std::vector<MatchPoint> past_the_end = {{2.0, 0.68, 1.0, 0.0, -1.0, 0.0}};
+  const std::vector<MatchPoint> behind = {{2.04, 0.0, 1.0, 0.0, -1.0, 0.0}};
+  const double on_wall = plain.Score(grid, Pose2{}, {{2.0, 0.0, 1.0, 0.0, -1.0, 0.0}});
+  EXPECT_GT(on_wall, 0.9);
+  EXPECT_NEAR(sliding.Score(grid, Pose2{}, past_the_end), on_wall, 0.02);
+  EXPECT_LT(plain.Score(grid, Pose2{}, past_the_end), on_wall - 0.2);
+  EXPECT_NEAR(sliding.Score(grid, Pose2{}, behind), plain.Score(grid, Pose2{}, behind), 0.05);
+  // A return with no normal keeps its full distance.
+  const std::vector<MatchPoint> no_normal = {{2.0, 0.68, 1.0, 0.0}};
+  EXPECT_DOUBLE_EQ(sliding.Score(grid, Pose2{}, no_normal), plain.Score(grid, Pose2{}, no_normal));
+}
+
+}  // namespace
+}  // namespace testbed::slam
