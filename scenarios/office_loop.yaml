@@ -20,13 +20,14 @@ people:
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
 # 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24, returns
-# in seen free space set aside, slam/free_space_returns.hpp) gave ATE <= 0.147 m, final error
-# <= 0.295 m, map precision >= 0.952 and recall >= 0.892 (within 2 cells); the limits leave 50 %
-# on the errors and 0.1 on the map fractions.
+# in seen free space set aside, slam/free_space_returns.hpp, far returns scored across their wall,
+# docs/ROBUSTNESS.md) gave ATE <= 0.108 m, final error <= 0.304 m, map precision >= 0.881 and
+# recall >= 0.852 (within 2 cells); the limits leave 50 % on the errors and 0.1 on the map
+# fractions.
 expect:
-  ate_rmse_max_m: 0.22
-  final_error_max_m: 0.44
-  map_precision_min: 0.85
-  map_recall_min: 0.79
+  ate_rmse_max_m: 0.16
+  final_error_max_m: 0.46
+  map_precision_min: 0.78
+  map_recall_min: 0.75
   far_occupied_cells_max: 0   # no cell mapped over 0.5 m from every true wall (seeds 1-8: 0)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -41,14 +41,15 @@ faults:
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
 # 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24, returns
-# in seen free space set aside, slam/free_space_returns.hpp) gave ATE <= 0.135 m, final error
-# <= 0.172 m, map precision >= 0.893 and recall >= 0.859 (within 2 cells); the limits leave 50 %
-# on the errors and 0.1 on the map fractions. Before the people's returns were set aside, seed 1
+# in seen free space set aside, slam/free_space_returns.hpp, far returns scored across their wall,
+# docs/ROBUSTNESS.md) gave ATE <= 0.090 m, final error <= 0.125 m, map precision >= 0.903 and
+# recall >= 0.868 (within 2 cells); the limits leave 50 % on the errors and 0.1 on the map
+# fractions. Before the people's returns were set aside, seed 1
 # was 0.332 m (the people in front of the 58-degree scan turned its heading).
 expect:
-  ate_rmse_max_m: 0.20
-  final_error_max_m: 0.26
-  map_precision_min: 0.79
-  map_recall_min: 0.76
-  far_occupied_cells_max: 36  # cells mapped over 0.5 m from every true wall (seeds 1-8: 11-24)
+  ate_rmse_max_m: 0.14
+  final_error_max_m: 0.19
+  map_precision_min: 0.80
+  map_recall_min: 0.77
+  far_occupied_cells_max: 36  # cells mapped over 0.5 m from every true wall (seeds 1-8: 15-24)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

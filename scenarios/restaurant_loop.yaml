@@ -18,13 +18,14 @@ route:
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
 # 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24, returns
-# in seen free space set aside, slam/free_space_returns.hpp) gave ATE <= 0.109 m (seed 1; 0.067 m
-# before that rule), final error <= 0.069 m, map precision >= 0.960 and recall >= 0.885 (within 2
-# cells); the limits leave 50 % on the errors and 0.1 on the map fractions.
+# in seen free space set aside, slam/free_space_returns.hpp, far returns scored across their wall,
+# docs/ROBUSTNESS.md) gave ATE <= 0.066 m, final error <= 0.064 m, map precision >= 0.964 and
+# recall >= 0.909 (within 2 cells); the limits leave 50 % on the errors and 0.1 on the map
+# fractions.
 expect:
-  ate_rmse_max_m: 0.16
+  ate_rmse_max_m: 0.10
   final_error_max_m: 0.10
   map_precision_min: 0.86
-  map_recall_min: 0.78
-  far_occupied_cells_max: 44  # cells mapped over 0.5 m from every true wall (seeds 1-8: 21-29)
+  map_recall_min: 0.81
+  far_occupied_cells_max: 45  # cells mapped over 0.5 m from every true wall (seeds 1-8: 22-30)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

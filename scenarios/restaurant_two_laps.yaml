@@ -24,4 +24,4 @@ route:
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth).
 expect:
   false_loops_max: 0   # the identical table sets must not close a false loop (docs/LOOP_CLOSURE.md)
-  far_occupied_cells_max: 54  # cells mapped over 0.5 m from every true wall (seeds 1-8: 22-36)
+  far_occupied_cells_max: 50  # cells mapped over 0.5 m from every true wall (seeds 1-8: 24-33)
