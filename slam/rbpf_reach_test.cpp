@@ -90,11 +90,11 @@ TEST(RbpfReach, OnTheLiveMapAloneTheCorridorComesOutShort) {
 }
 
 // The far returns at the end of the range scored across their wall only (the profile's default,
-// match.along_weight 0): on every seed less short
-// than on the live map alone, and on the mean less short than the odometry (it adds no pull of
-// its own). Measured: seeds 1-8 -0.096 / -0.105 / -0.076 / -0.114 / -0.159 / -0.092 / -0.136 /
-// -0.106 m (mean -0.111, standard deviation 0.026: the odometry's -0.152 m is 4.5 standard errors
-// of the mean away), each 0.03-0.06 m above the live map's figure above.
+// match.along_weight 0): on every seed less short than on the live map alone, and on the mean less
+// short than the odometry (it adds no pull of its own). Measured: seeds 1-8 -0.096 / -0.105 /
+// -0.076 / -0.114 / -0.159 / -0.092 / -0.136 / -0.106 m (mean -0.111, standard deviation 0.026: the
+// odometry's -0.152 m is 4.5 standard errors of the mean away), each 0.03-0.06 m above the live
+// map's figure above.
 TEST(RbpfReach, FarReturnsAcrossTheirWallDoNotPullTheCorridorShort) {
   double sum = 0.0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {

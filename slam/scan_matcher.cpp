@@ -35,8 +35,9 @@ class TileReader {
 // `counts` (the free-cell check passed). Branch-free (the distance is computed for every cell and
 // selected): which cells of a window are obstacles is unpredictable, and mispredicted branches cost
 // more than the arithmetic.
-// With kAcross, the part (1 - along_weight) of the squared distance along the surface normal
-// (nu, nv) (a unit vector; (0, 0) for none) is taken off: across times 1, along times the weight.
+// With kAcross, the squared distance splits into its part along the return's surface normal
+// (nu, nv) (a unit vector), which counts whole, and the rest, along the surface, which counts
+// times along_weight: drop = 1 - along_weight (0 for a return without a normal).
 struct Across {
   float nu = 0.0f, nv = 0.0f;  // the return's surface normal, cell frame
   float drop = 0.0f;           // 1 - along_weight
