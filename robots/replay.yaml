@@ -22,11 +22,13 @@ slam:
   # The depth-camera profile (slam/rbpf_profiles.cpp, with the reasons and where it was chosen):
   # the virtual 58-degree, 4 m scan, gyro-fused odometry noise, matching that keeps the odometry
   # prior and does not sweep headings, returns matched only where the last scan or the map
-  # reaches (slam/reachable_returns.hpp), returns in seen free space (people walking by) set aside
+  # reaches (slam/reachable_returns.hpp), those at the end of the range scored across their wall
+  # (slam/scan_normals.hpp), returns in seen free space (people walking by) set aside
   # (slam/free_space_returns.hpp), loop closure from the color images (docs/LOOP_CLOSURE.md;
   # `--set slam.loop_closure=false` to compare). One place for the four Xtion + Kobuki robot
   # files; keys given here go on top of it. On the simulated restaurant with the realistic sensor
-  # errors it scores ATE 0.031-0.109 m against 0.17-0.20 m for odometry alone on restaurant_loop,
-  # 0.056-0.135 m against 0.23-0.26 m with the people of restaurant_busy (`testbed run`, seeds 1-5).
+  # errors it scores ATE 0.039-0.066 m against 0.16-0.19 m for odometry alone on restaurant_loop,
+  # 0.056-0.081 m against 0.23-0.26 m with the people of restaurant_busy (`testbed run`, seeds 1-5,
+  # 2026-12-24).
   # Re-measure the motion noise on a recording of your own base.
   profile: depth-camera
