@@ -32,14 +32,14 @@ void EstimateNormals(double radius, double aspect, const std::vector<unsigned ch
                      std::vector<MatchPoint>* points) {
   std::vector<MatchPoint>& p = *points;
   const double radius2 = radius * radius, gap2 = 0.25 * radius2;
+  // An end where the surface runs out of range counts as a side.
+  const auto open = [&](std::size_t k, unsigned char side) {
+    return !open_ends.empty() && (open_ends[k] & side) != 0;
+  };
   std::vector<MatchPoint> normals = p;  // read neighbours from the unmodified points
   for (std::size_t i = 0; i < p.size(); ++i) {
     normals[i].nx = normals[i].ny = 0.0;
     const std::size_t lo = Reach(p, i, -1, radius2, gap2), hi = Reach(p, i, +1, radius2, gap2);
-    // An end where the surface runs out of range counts as a side.
-    const auto open = [&](std::size_t k, unsigned char side) {
-      return !open_ends.empty() && (open_ends[k] & side) != 0;
-    };
     const bool before = i - lo >= 2 || open(lo, kOpenBefore);
     const bool after = hi - i >= 2 || open(hi, kOpenAfter);
     if (!before || !after || hi - lo < 3) continue;
