@@ -38,12 +38,13 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
   // surface may run on out of range there: slam/scan_normals.hpp).
   std::vector<unsigned char> open_ends;
   open_ends.reserve(scan.ranges.size());
-  bool previous_far = false, previous_hit = false;  // what the beam before this one was
+  // What the beam before this one was: ignored, free space only (nothing within range), a hit.
+  enum class Beam { kIgnored, kFree, kHit };
+  Beam previous = Beam::kIgnored;
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const double r = scan.ranges[i];
-    const bool before_far = previous_far;
-    const bool after_hit = previous_hit;
-    previous_far = previous_hit = false;
+    const Beam before = previous;
+    previous = Beam::kIgnored;
     double length = 0.0;
     bool hit = false;
     if (std::isnan(r) || r == -INFINITY) continue;
@@ -57,9 +58,8 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
       length = r;
       hit = true;
     }
-    previous_far = !hit;
-    previous_hit = hit;
-    if (!hit && after_hit) open_ends.back() |= kOpenAfter;
+    previous = hit ? Beam::kHit : Beam::kFree;
+    if (!hit && before == Beam::kHit) open_ends.back() |= kOpenAfter;
     if (length <= 0.0) continue;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const double ca = std::cos(a), sa = std::sin(a);
@@ -68,7 +68,7 @@ PreparedScan PrepareScan(const LaserScan& scan, const PrepareOptions& options) {
     out.map_beams.push_back({end, hit});
     if (hit) {
       hits.push_back({end.x, end.y, cs * ca - sn * sa, sn * ca + cs * sa});
-      open_ends.push_back(before_far ? kOpenBefore : kClosed);
+      open_ends.push_back(before == Beam::kFree ? kOpenBefore : kClosed);
     }
   }
   if (options.normal_radius > 0.0)

@@ -30,19 +30,19 @@ class TileReader {
   bool valid_ = false;
 };
 
+// A return's surface normal (nu, nv), a unit vector in the cell frame, and the weight of the part
+// of its squared distance along that surface (the part along the normal, across the surface,
+// counts whole): MatcherOptions::along_weight, or 1 for a return without a normal.
+struct Across {
+  float nu = 0.0f, nv = 0.0f;
+  float along = 1.0f;
+};
+
 // Squared distance (cells^2) from (fu, fv), relative to the lower-left corner of the cell at window
 // offset (i, j), to that cell's mean hit, kept in *best if smaller and the cell is an obstacle that
 // `counts` (the free-cell check passed). Branch-free (the distance is computed for every cell and
 // selected): which cells of a window are obstacles is unpredictable, and mispredicted branches cost
-// more than the arithmetic.
-// With kAcross, the squared distance splits into its part along the return's surface normal
-// (nu, nv) (a unit vector), which counts whole, and the rest, along the surface, which counts
-// times along_weight: drop = 1 - along_weight (0 for a return without a normal).
-struct Across {
-  float nu = 0.0f, nv = 0.0f;  // the return's surface normal, cell frame
-  float drop = 0.0f;           // 1 - along_weight
-};
-
+// more than the arithmetic. With kAcross, the distance is weighted as `across` says.
 template <bool kAcross>
 inline void Consider(const GridCell& cell, bool counts, int threshold_q, float fu, float fv,
                      const Across& across, float* best) {
@@ -52,7 +52,7 @@ inline void Consider(const GridCell& cell, bool counts, int threshold_q, float f
   if constexpr (kAcross) {
     // Along the normal (across the surface) d.n; the rest of d2 lies along the surface.
     const float a = du * across.nu + dv * across.nv;
-    d2 = a * a + (1.0f - across.drop) * (d2 - a * a);
+    d2 = a * a + across.along * (d2 - a * a);
   }
   const bool obstacle = counts & IsObstacle(cell, threshold_q);
   *best = obstacle && d2 < *best ? d2 : *best;
@@ -134,7 +134,7 @@ float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
       const bool normal = p.nx != 0.0 || p.ny != 0.0;
       const Across across{static_cast<float>(cr * p.nx - sr * p.ny),
                           static_cast<float>(sr * p.nx + cr * p.ny),
-                          normal ? static_cast<float>(1.0 - along_weight) : 0.0f};
+                          normal ? static_cast<float>(along_weight) : 1.0f};
       assert(!front_check);  // RbpfOptionsError: not both
       sum += f(Nearest<false, true>(reader, u, v, 0, 0, threshold_q, across));
       continue;

@@ -36,9 +36,9 @@ void EstimateNormals(double radius, double aspect, const std::vector<unsigned ch
   const auto open = [&](std::size_t k, unsigned char side) {
     return !open_ends.empty() && (open_ends[k] & side) != 0;
   };
-  std::vector<MatchPoint> normals = p;  // read neighbours from the unmodified points
+  // Only x and y are read, so each normal is written in place.
   for (std::size_t i = 0; i < p.size(); ++i) {
-    normals[i].nx = normals[i].ny = 0.0;
+    p[i].nx = p[i].ny = 0.0;
     const std::size_t lo = Reach(p, i, -1, radius2, gap2), hi = Reach(p, i, +1, radius2, gap2);
     const bool before = i - lo >= 2 || open(lo, kOpenBefore);
     const bool after = hi - i >= 2 || open(hi, kOpenAfter);
@@ -67,10 +67,9 @@ void EstimateNormals(double radius, double aspect, const std::vector<unsigned ch
     // The normal is the eigenvector of the smaller eigenvalue; the line's direction is at angle
     // 0.5 atan2(2 sxy, sxx - syy).
     const double line = 0.5 * std::atan2(2.0 * sxy, sxx - syy);
-    normals[i].nx = -std::sin(line);
-    normals[i].ny = std::cos(line);
+    p[i].nx = -std::sin(line);
+    p[i].ny = std::cos(line);
   }
-  p = std::move(normals);
 }
 
 }  // namespace testbed::slam
