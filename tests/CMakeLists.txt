@@ -16,6 +16,12 @@ add_dependencies(cli_tests testbed)
 target_compile_definitions(cli_tests PRIVATE TESTBED_CLI="$<TARGET_FILE:testbed>"
                                              TESTBED_SOURCE_DIR_DEFAULT="${PROJECT_SOURCE_DIR}")
 
+# tools/bench-robustness end to end on tests/data (a variant paired against the defaults, --against).
+add_test(NAME bench_robustness
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_robustness_test.sh $<TARGET_FILE:testbed>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_robustness PROPERTIES TIMEOUT 120)
+
 # the HAL over the simulation (gyro fusion on a slipping run, record/replay of a simulated run).
 if(TESTBED_BUILD_SIM)
   testbed_add_test(hal_sim_tests
