@@ -28,7 +28,8 @@ slam:
   # prior and does not sweep headings, returns matched only where the last scan or the map
   # reaches (slam/reachable_returns.hpp), those at the end of the range scored across their wall
   # (slam/scan_normals.hpp), returns in seen free space (people walking by) set aside
-  # (slam/free_space_returns.hpp), loop closure from the color images (docs/LOOP_CLOSURE.md;
+  # (slam/free_space_returns.hpp), the odometry's scale learnt from the scan
+  # (slam/odometry_calibration.hpp), loop closure from the color images (docs/LOOP_CLOSURE.md;
   # `--set slam.loop_closure=false` to compare). One place for the four Xtion + Kobuki robot
   # files; keys given here go on top of it. On the simulated restaurant with the realistic sensor
   # errors it scores ATE 0.039-0.066 m against 0.16-0.19 m for odometry alone on restaurant_loop,

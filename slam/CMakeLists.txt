@@ -5,6 +5,7 @@ add_library(testbed_slam
   grid_render.cpp
   map_update.cpp
   motion_model.cpp
+  odometry_calibration.cpp
   prepared_scan.cpp
   scan_normals.cpp
   proposal.cpp
@@ -43,12 +44,14 @@ testbed_add_test(slam_tests
           map_history_test.cpp
           free_space_returns_test.cpp
           motion_model_test.cpp
+          odometry_calibration_test.cpp
           proposal_test.cpp
           rbpf_test.cpp
           rbpf_widen_test.cpp
           rbpf_lost_step_test.cpp
           rbpf_free_space_test.cpp
           rbpf_reach_test.cpp
+          rbpf_calibration_test.cpp
           rbpf_loop_test.cpp
           loop_correction_test.cpp
           loop_pose_graph_test.cpp

@@ -47,6 +47,7 @@ RbpfSlam::Impl::Impl(const RbpfOptions& o, std::uint64_t s, int threads)
       log_lattice_volume(
           std::log(o.proposal.step_linear * o.proposal.step_linear * o.proposal.step_angular)),
       threshold_q(QuantiseLogOdds(o.map.occupied_log_odds)),
+      calibration(o.calibration),
       // A max range of travel: the walls ahead of the robot were not mapped then. Eight maps
       // along it at most.
       reach_history(std::max(o.scan.max_usable_range, o.map.resolution),
@@ -65,6 +66,8 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   fell_back.assign(static_cast<std::size_t>(n), 0);
   disagreement.assign(static_cast<std::size_t>(n), 0.0);
   score_fraction.assign(static_cast<std::size_t>(n), 0.0);
+  scan_along.assign(static_cast<std::size_t>(n), ScanStepEstimate{});
+  scan_turn.assign(static_cast<std::size_t>(n), ScanStepEstimate{});
   n_eff = n;
   if (options.loop.enabled) kept_scans.push_back(scan);
   update_odom = first_odom = odom.pose;
@@ -119,8 +122,35 @@ void RbpfSlam::Impl::Normalise() {
   }
 }
 
-void RbpfSlam::Impl::NormaliseAndResample() {
+void RbpfSlam::Impl::ObserveCalibration(const OdometryDelta& raw) {
+  if (!options.calibration.enabled) return;
+  // Not from a step the match may have got wrong: a recovery or widened search, a lost or frozen
+  // step, most particles on the motion model. Not by the match's disagreement with the odometry:
+  // that keeps the updates whose odometry erred the way its noise model allows, and biases k.
+  const int n = static_cast<int>(particles.size());
+  int fell = 0;
+  for (char f : fell_back) fell += f;
+  if (lost_step || report.recovered || report.widened || 2 * fell > n) return;
+  // The particles' estimates, each weighted by its weight (eq. (18)) and its information.
+  auto combine = [&](const std::vector<ScanStepEstimate>& e) {
+    ScanStepEstimate c;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+      c.information += weights[i] * e[i].information;
+      sum += weights[i] * e[i].information * e[i].value;
+    }
+    if (c.information > 0.0) c.value = sum / c.information;
+    return c;
+  };
+  calibration.Observe(raw, combine(scan_along), combine(scan_turn));
+}
+
+void RbpfSlam::Impl::NormaliseAndResample(const OdometryDelta& raw) {
   Normalise();
+  // The calibration weighs the particles by this update's weights, before resampling copies them.
+  ObserveCalibration(raw);
+  report.translation_scale = calibration.translation_scale();
+  report.rotation_scale = calibration.rotation_scale();
   // Report: the best particle's own figures, before resampling moves it.
   report.odometry_disagreement_sigma = disagreement[static_cast<std::size_t>(best)];
   report.match_score_fraction = score_fraction[static_cast<std::size_t>(best)];
@@ -159,7 +189,8 @@ bool RbpfSlam::Impl::ResampleIfNeeded(std::uint64_t slot) {
   return true;
 }
 
-void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
+void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u,
+                            const OdometryDelta& raw) {
   PreparedScan prepared = PrepareScan(scan, options.scan);
   report = UpdateReport{};
   lost_step = false;
@@ -184,6 +215,17 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
     mapped_reach =
         std::max(FarthestReturn(scan, options.scan.max_usable_range), mapped_reach - u.trans);
   }
+  if (options.calibration.enabled) {
+    // A return farther out lands on a wall first mapped at the end of a recent scan's range,
+    // whose likelihood pulls the pose back along it (the reach rule's far returns): a bias, not
+    // evidence, for the odometry's scale.
+    const double near = options.scan.max_usable_range - options.calibration.established_travel;
+    calibration_points.clear();
+    for (const MatchPoint& q : prepared.likelihood_points) {
+      if (std::hypot(q.x - prepared.sensor.x, q.y - prepared.sensor.y) < near)
+        calibration_points.push_back(q);
+    }
+  }
   const Pose2 best_before = particles[static_cast<std::size_t>(best)].pose;
   pool.ParallelFor(n, [&](int i) {
     UpdateParticle(i, prepared, u, sweep, searched ? &correction : nullptr, scan.stamp_ns);
@@ -192,7 +234,7 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u) {
   int fell = 0;
   for (char f : fell_back) fell += f;
   fallbacks += fell;
-  NormaliseAndResample();
+  NormaliseAndResample(raw);
   if (options.match.within_reach && options.match.reach_history) {
     travel += u.trans;
     reach_history.Add(travel, particles[static_cast<std::size_t>(best)].map);
@@ -230,9 +272,9 @@ bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
     m.Initialise(scan, odom);
     return true;
   }
-  const OdometryDelta u = DecomposeMotion(m.update_odom, odom.pose);
+  const OdometryDelta raw = DecomposeMotion(m.update_odom, odom.pose);
   m.update_odom = odom.pose;
-  m.Update(scan, u);
+  m.Update(scan, m.calibration.Apply(raw), raw);
   if (m.options.loop.enabled) m.kept_scans.push_back(scan);  // for a loop's map rebuild
   return true;
 }

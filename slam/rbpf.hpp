@@ -66,6 +66,10 @@ struct UpdateReport {
   bool odometry_frozen = false;
   /// Returns that landed in seen free space (RbpfOptions::match.free_space_log_odds): not matched.
   int free_space_returns = 0;
+  /// The odometry's scales as learnt so far (slam/odometry_calibration.hpp): the distance and turn
+  /// the scan measures per unit the odometry reports, applied to its steps; 1 with calibration off.
+  double translation_scale = 1.0;
+  double rotation_scale = 1.0;
 };
 
 class RbpfSlam {

@@ -12,6 +12,7 @@
 #include "slam/map_history.hpp"
 #include "slam/map_update.hpp"
 #include "slam/motion_model.hpp"
+#include "slam/odometry_calibration.hpp"
 #include "slam/path_tree.hpp"
 #include "slam/prepared_scan.hpp"
 #include "slam/rbpf.hpp"
@@ -36,7 +37,8 @@ struct RbpfSlam::Impl {
 
   void Initialise(const LaserScan& scan, const OdometryReading& odom);
   void CheckExtent(const Pose2& odom) const;
-  void Update(const LaserScan& scan, const OdometryDelta& u);
+  // `u` is the calibrated step the filter uses; `raw` the odometry's own, for the calibration.
+  void Update(const LaserScan& scan, const OdometryDelta& u, const OdometryDelta& raw);
   void UpdateParticle(int i, const PreparedScan& scan, const OdometryDelta& u, double heading_sweep,
                       const Pose2* correction, std::int64_t stamp);
   bool SearchCorrection(const PreparedScan& scan, const OdometryDelta& u, Pose2* correction);
@@ -53,7 +55,13 @@ struct RbpfSlam::Impl {
   Eigen::Matrix3d LostStepCovariance(const OdometryDelta& u) const;  // LostStepPrior's
   // Metres: how much shorter u is than the best particle's last step, beyond u's own noise.
   double LostStepShortfall(const OdometryDelta& u) const;
-  void NormaliseAndResample();
+  // Feeds `calibration` this update's evidence (the particles' scan-only estimates, weighted by
+  // their weights and information) when the update is one whose match can be trusted.
+  void ObserveCalibration(const OdometryDelta& raw);
+  // scan_along[i], scan_turn[i] from particle i's matched pose and its map.
+  void EstimateScanStep(int i, const Pose2& previous, const Pose2& matched, const OdometryDelta& u);
+  // Eq. (18)-(19), the calibration's evidence (`raw`: the odometry's own step), Algorithm 1.
+  void NormaliseAndResample(const OdometryDelta& raw);
   void Normalise();                           // eq. (18)-(19), the best particle
   bool ResampleIfNeeded(std::uint64_t slot);  // Algorithm 1 when N_eff is low; slot: its stream
   // slam/rbpf_loop.cpp: eq. (L1)-(L8).
@@ -87,10 +95,17 @@ struct RbpfSlam::Impl {
   std::vector<char> fell_back;         // per particle, last update used the motion model
   std::vector<double> disagreement;    // per particle, Mahalanobis distance to the prediction
   std::vector<double> score_fraction;  // per particle, match score per matched return
-  UpdateReport report;          // of the last update; SearchCorrection fills its search figures
-  double search_average = 0.0;  // moving average of the search's score per return
-  bool lost_step = false;       // this update's recovery search overruled its odometry
-  Pose2 last_motion;            // last update: the motion of the particle best before it
+  // Per particle, the scan's own estimates of this update's motion along the direction of travel
+  // and of its turn (only with options.calibration.enabled; information 0 on a fallback).
+  std::vector<ScanStepEstimate> scan_along, scan_turn;
+  // This update's likelihood returns nearer than max_usable_range less the calibration's
+  // established_travel (only with options.calibration.enabled).
+  std::vector<MatchPoint> calibration_points;
+  OdometryCalibration calibration;  // the odometry's scales, learnt from the scan's estimates
+  UpdateReport report;              // of the last update; SearchCorrection fills its search figures
+  double search_average = 0.0;      // moving average of the search's score per return
+  bool lost_step = false;           // this update's recovery search overruled its odometry
+  Pose2 last_motion;                // last update: the motion of the particle best before it
   bool initialised = false;
   Pose2 update_odom;  // odometry of the last processed scan
   // Metres: how far ahead of the robot the scans so far can have mapped walls: the last processed

@@ -61,7 +61,9 @@ std::string SignsError(const RbpfOptions& o) {
                       {"search_recover_accept", o.search.recover_accept},
                       {"search_widen_ratio", o.search.widen_ratio},
                       {"proposal_min_sigma_linear", o.proposal.min_sigma_linear},
-                      {"proposal_min_sigma_angular", o.proposal.min_sigma_angular}};
+                      {"proposal_min_sigma_angular", o.proposal.min_sigma_angular},
+                      {"calibration_max_error", o.calibration.max_error},
+                      {"calibration_established_travel", o.calibration.established_travel}};
   for (const auto& f : non_negative) {
     if (!FiniteNonNegative(f.value)) return Bad(f.name, ">= 0", f.value);
   }
@@ -86,7 +88,9 @@ std::string SignsError(const RbpfOptions& o) {
                   {"search_widen_factor", o.search.widen_factor},
                   {"search_widen_max_angular", o.search.widen_max_angular},
                   {"proposal_step_linear", o.proposal.step_linear},
-                  {"proposal_step_angular", o.proposal.step_angular}};
+                  {"proposal_step_angular", o.proposal.step_angular},
+                  {"calibration_min_scale_sigma", o.calibration.min_scale_sigma},
+                  {"calibration_scale_sigma", o.calibration.scale_sigma}};
   for (const auto& f : positive) {
     if (!(std::isfinite(f.value) && f.value > 0.0)) return Bad(f.name, "> 0", f.value);
   }
@@ -95,6 +99,8 @@ std::string SignsError(const RbpfOptions& o) {
 
 // Ranges between fields, the grid's fixed point, and the counts.
 std::string ConsistencyError(const RbpfOptions& o) {
+  if (o.calibration.max_error >= 1.0)
+    return Bad("calibration_max_error", "< 1", o.calibration.max_error);
   if (o.search.widen_ratio > 1.0) return Bad("search_widen_ratio", "<= 1", o.search.widen_ratio);
   if (o.search.widen_factor < 1.0) return Bad("search_widen_factor", ">= 1", o.search.widen_factor);
   if (o.search.widen_max_angular > M_PI)

@@ -11,6 +11,7 @@
 #include "slam/loop_observation.hpp"
 #include "slam/map_update.hpp"
 #include "slam/motion_model.hpp"
+#include "slam/odometry_calibration.hpp"
 #include "slam/prepared_scan.hpp"
 #include "slam/proposal.hpp"
 #include "slam/scan_matcher.hpp"
@@ -28,8 +29,10 @@ struct RbpfOptions {
   /// a few hundred metres.
   double max_map_extent = 1000.0;
   // --- its components ---
-  UpdateOptions update;          ///< when a scan is processed (slam/update_gate.hpp)
-  MotionNoise motion;            ///< odometry motion model, eq. (1)-(4) (slam/motion_model.hpp)
+  UpdateOptions update;  ///< when a scan is processed (slam/update_gate.hpp)
+  MotionNoise motion;    ///< odometry motion model, eq. (1)-(4) (slam/motion_model.hpp)
+  /// The odometry's scale errors, learnt online (slam/odometry_calibration.hpp).
+  OdometryCalibrationOptions calibration;
   PrepareOptions scan;           ///< the beams used and their ranges (slam/prepared_scan.hpp)
   MapOptions map;                ///< the per-particle grid, eq. (21)-(26) (slam/map_update.hpp)
   SearchOptions search;          ///< the wide-basin search (slam/correlative_search.hpp)

@@ -24,6 +24,11 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("alpha_rot_from_trans", o.motion.rot_from_trans);
   visit("alpha_trans_from_trans", o.motion.trans_from_trans);
   visit("alpha_trans_from_rot", o.motion.trans_from_rot);
+  visit("odometry_calibration", o.calibration.enabled);
+  visit("calibration_min_scale_sigma", o.calibration.min_scale_sigma);
+  visit("calibration_established_travel", o.calibration.established_travel);
+  visit("calibration_scale_sigma", o.calibration.scale_sigma);
+  visit("calibration_max_error", o.calibration.max_error);
   visit("motion_min_sigma_rot", o.motion.min_sigma_rot);
   visit("motion_min_sigma_trans", o.motion.min_sigma_trans);
   visit("resolution", o.map.resolution);

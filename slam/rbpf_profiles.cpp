@@ -42,6 +42,10 @@ RbpfOptions DepthCamera() {
   // error already puts far returns in free space, and setting them aside loses the correction
   // (the CARMEN tuning cells, same page).
   o.match.free_space_log_odds = -2.0;
+  // The narrow scan fixes the distance travelled only where a pillar, a door frame or a corner is
+  // in view; between them the wheels' scale error passes into the path. Learn that scale from the
+  // stretches the scan fixed (slam/odometry_calibration.hpp).
+  o.calibration.enabled = true;
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
   o.loop.enabled = true;
   return o;

@@ -43,6 +43,7 @@ TEST(RbpfProfile, LidarIsTheDefaultsAndDepthCameraChangesItsOwnOptions) {
                                                           {"normal_radius", 0.3},
                                                           {"match_along_weight", 0.0},
                                                           {"match_free_space_log_odds", -2.0},
+                                                          {"odometry_calibration", 1.0},
                                                           {"loop_closure", 1.0}};
   std::map<std::string, double> expected = Values(RbpfOptions{});
   for (const auto& [key, value] : expected_changes) expected.at(key) = value;

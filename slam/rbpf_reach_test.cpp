@@ -24,24 +24,6 @@ namespace {
 constexpr int kSteps = 60;
 constexpr double kStep = 0.2537;  // m: not a multiple of the 5 cm cells
 
-SyntheticRoom PillarCorridor() {
-  constexpr double kHalfWidth = 1.025, kDepth = 0.15, kWidth = 0.2;  // m
-  std::vector<WallSegment> walls{{-2.0, -kHalfWidth, 40.0, -kHalfWidth},
-                                 {-2.0, kHalfWidth, 40.0, kHalfWidth},
-                                 {-2.0, -kHalfWidth, -2.0, kHalfWidth}};
-  auto pillar = [&](double x, double side) {
-    const double wall = side * kHalfWidth, face = side * (kHalfWidth - kDepth);
-    walls.push_back({x, wall, x, face});
-    walls.push_back({x, face, x + kWidth, face});
-    walls.push_back({x + kWidth, face, x + kWidth, wall});
-  };
-  for (double x = 1.3; x < 40.0; x += 4.0) {
-    pillar(x, 1.0);
-    pillar(x + 1.48, -1.0);
-  }
-  return SyntheticRoom(walls);
-}
-
 // How the far returns are judged: on the live map by their whole distance, on the map history
 // by their whole distance, or on the live map across their wall (the profile's default).
 enum class FarReturns { kLiveMap, kReachHistory, kAcrossTheWall };

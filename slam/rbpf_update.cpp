@@ -157,6 +157,9 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
     // Poor match: the motion model is the proposal, and the weight is the likelihood at the sample.
     log_eta = matcher.LogLikelihood(p.map, predicted, scan.likelihood_points);
     fell_back[static_cast<std::size_t>(i)] = 1;
+    if (options.calibration.enabled) {
+      scan_along[static_cast<std::size_t>(i)] = scan_turn[static_cast<std::size_t>(i)] = {};
+    }
   } else {
     // Eq. (13)-(15) over K poses around the matched pose, then eq. (16).
     const std::vector<Pose2> points =
@@ -167,6 +170,7 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
       log_w[j] = matcher.LogLikelihood(p.map, points[j], scan.likelihood_points) +
                  step_prior.LogLikelihood(points[j]);
     }
+    if (options.calibration.enabled) EstimateScanStep(i, previous, match.pose, u);
     const GaussianProposal g = FitProposal(points, log_w);
     x = SampleProposal(g, options.proposal.min_sigma_linear, options.proposal.min_sigma_angular,
                        rng);
@@ -186,6 +190,42 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
       scan.match_points.empty() ? 0.0 : match.score / static_cast<double>(scan.match_points.size());
   IntegrateScan(p.map, x, scan, options.map.log_odds);  // eq. (21)-(26)
   p.path = std::make_shared<PathNode>(StampedPose{stamp, x}, std::move(p.path));
+}
+
+void RbpfSlam::Impl::EstimateScanStep(int i, const Pose2& previous, const Pose2& matched,
+                                      const OdometryDelta& u) {
+  // The scan's own estimate of the motion, without the prior the climb and the proposal use: a
+  // Newton step on the tempered log-likelihood (eq. (13)'s p(z | m, x)^(1/T), T the weights'
+  // temperature: the returns are not independent) from the matched pose, along the direction of
+  // travel and in heading, by central differences over the proposal's lattice steps. The
+  // curvature is its information; a flat or convex likelihood (a corridor's length) gives 0.
+  // Only calibration_points: returns on walls the scans of the last established_travel saw too.
+  const Particle& p = particles[static_cast<std::size_t>(i)];
+  const double t = options.likelihood.temperature;
+  const std::vector<MatchPoint>& near = calibration_points;
+  const double l0 = matcher.LogLikelihood(p.map, matched, near) / t;
+  auto newton = [&](const Pose2& plus, const Pose2& minus, double h) {
+    const double lp = matcher.LogLikelihood(p.map, plus, near) / t;
+    const double lm = matcher.LogLikelihood(p.map, minus, near) / t;
+    const double curvature = -(lp - 2.0 * l0 + lm) / (h * h);
+    ScanStepEstimate e;
+    if (curvature > 0.0) {
+      e.information = curvature;
+      e.value = (lp - lm) / (2.0 * h) / curvature;  // offset from the matched pose
+    }
+    return e;
+  };
+  const double heading = previous.theta + u.rot1;  // the direction of travel, map frame
+  const double ex = std::cos(heading), ey = std::sin(heading);
+  const double h = options.proposal.step_linear, a = options.proposal.step_angular;
+  ScanStepEstimate along = newton({matched.x + h * ex, matched.y + h * ey, matched.theta},
+                                  {matched.x - h * ex, matched.y - h * ey, matched.theta}, h);
+  along.value += (matched.x - previous.x) * ex + (matched.y - previous.y) * ey;
+  ScanStepEstimate turn = newton({matched.x, matched.y, NormalizeAngle(matched.theta + a)},
+                                 {matched.x, matched.y, NormalizeAngle(matched.theta - a)}, a);
+  turn.value += NormalizeAngle(matched.theta - previous.theta);
+  scan_along[static_cast<std::size_t>(i)] = along;
+  scan_turn[static_cast<std::size_t>(i)] = turn;
 }
 
 MotionPrior RbpfSlam::Impl::LostStepPrior(const Pose2& previous, const OdometryDelta& u) const {

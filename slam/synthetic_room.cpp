@@ -107,4 +107,22 @@ SyntheticRun MakeSyntheticRun(int steps, std::uint64_t seed, int beams, double f
   return run;
 }
 
+SyntheticRoom PillarCorridor() {
+  constexpr double kHalfWidth = 1.025, kDepth = 0.15, kWidth = 0.2;  // m
+  std::vector<WallSegment> walls{{-2.0, -kHalfWidth, 40.0, -kHalfWidth},
+                                 {-2.0, kHalfWidth, 40.0, kHalfWidth},
+                                 {-2.0, -kHalfWidth, -2.0, kHalfWidth}};
+  auto pillar = [&](double x, double side) {
+    const double wall = side * kHalfWidth, face = side * (kHalfWidth - kDepth);
+    walls.push_back({x, wall, x, face});
+    walls.push_back({x, face, x + kWidth, face});
+    walls.push_back({x + kWidth, face, x + kWidth, wall});
+  };
+  for (double x = 1.3; x < 40.0; x += 4.0) {
+    pillar(x, 1.0);
+    pillar(x + 1.48, -1.0);
+  }
+  return SyntheticRoom(walls);
+}
+
 }  // namespace testbed::slam

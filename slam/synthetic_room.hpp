@@ -37,6 +37,11 @@ class SyntheticRoom {
   std::vector<WallSegment> walls_;
 };
 
+/// A corridor 2.05 m wide and 42 m long from x = -2 (a wall closes that end), along +x, with a
+/// pillar 0.2 m wide and 0.15 m deep on each side every 4 m (left at x = 1.3 + 4 n, right 1.48 m
+/// further): what fixes the position along it for a narrow scan.
+SyntheticRoom PillarCorridor();
+
 /// A recorded run through SyntheticRoom::Default(): true poses, exact scans at them, and odometry
 /// corrupted like the real-log benchmark (../shared/datasets/README.md): Gaussian noise on
 /// (rot1, trans, rot2) with the four coefficients, then trans x 1.01 and rotations x 0.99.

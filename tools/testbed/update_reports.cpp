@@ -12,7 +12,7 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
       "t,n_eff,resampled,odometry_disagreement_sigma,match_score_fraction,spread_xy_m,"
       "spread_theta_rad,fallbacks,search_score_fraction,search_score_average,recovery_searched,"
       "recovery_score_fraction,recovered,widen_searched,widened,odometry_frozen,"
-      "free_space_returns\n";
+      "free_space_returns,translation_scale,rotation_scale\n";
   for (const slam::UpdateReport& r : reports) {
     out += FormatDouble(static_cast<double>(r.stamp_ns) * 1e-9) + ',' + FormatDouble(r.n_eff) +
            ',' + (r.resampled ? "1" : "0") + ',' + FormatDouble(r.odometry_disagreement_sigma) +
@@ -22,7 +22,8 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
            ',' + (r.recovery_searched ? "1" : "0") + ',' + FormatDouble(r.recovery_score_fraction) +
            ',' + (r.recovered ? "1" : "0") + ',' + (r.widen_searched ? "1" : "0") + ',' +
            (r.widened ? "1" : "0") + ',' + (r.odometry_frozen ? "1" : "0") + ',' +
-           std::to_string(r.free_space_returns) + '\n';
+           std::to_string(r.free_space_returns) + ',' + FormatDouble(r.translation_scale) + ',' +
+           FormatDouble(r.rotation_scale) + '\n';
   }
   return out;
 }
@@ -69,7 +70,12 @@ std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports) {
          ", \"widen_searches\": " + std::to_string(widen_searches) +
          ", \"widenings\": " + std::to_string(widenings) +
          ", \"odometry_frozen_updates\": " + std::to_string(frozen) +
-         ", \"free_space_returns\": " + std::to_string(free_space) + "}";
+         ", \"free_space_returns\": " + std::to_string(free_space) +
+         // The odometry's scales as the filter learnt them by the last update.
+         ", \"odometry_translation_scale\": " +
+         FormatDouble(reports.empty() ? 1.0 : reports.back().translation_scale) +
+         ", \"odometry_rotation_scale\": " +
+         FormatDouble(reports.empty() ? 1.0 : reports.back().rotation_scale) + "}";
 }
 
 }  // namespace testbed::cli

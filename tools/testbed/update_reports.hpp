@@ -15,13 +15,16 @@ constexpr double kDisagreementSigma = 4.0;
 
 /// CSV text: header, then `t,n_eff,resampled,odometry_disagreement_sigma,match_score_fraction,
 /// spread_xy_m,spread_theta_rad,fallbacks,search_score_fraction,search_score_average,
-/// recovery_searched,recovery_score_fraction,recovered` per report (t in seconds).
+/// recovery_searched,recovery_score_fraction,recovered,widen_searched,widened,odometry_frozen,
+/// free_space_returns,translation_scale,rotation_scale` per report (t in seconds; the scales are
+/// the odometry calibration's after the update, slam/odometry_calibration.hpp).
 std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports);
 
 /// `"updates": {...}` for metrics.json (no trailing comma): the number of updates, N_eff mean and
 /// minimum, how many updates disagreed with the odometry by more than kDisagreementSigma and the
 /// largest disagreement, the mean match score fraction and the lowest, the largest spreads, and the
-/// updates with motion-model fallbacks, whole-circle recovery searches and recoveries taken.
+/// updates with motion-model fallbacks, whole-circle recovery searches and recoveries taken, and
+/// the odometry's scales learnt by the last update.
 std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports);
 
 }  // namespace testbed::cli
