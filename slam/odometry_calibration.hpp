@@ -24,8 +24,9 @@ namespace testbed::slam {
 /// RbpfOptions::calibration (keys odometry_calibration, calibration_*).
 struct OdometryCalibrationOptions {
   /// On in the depth-camera profile (slam/rbpf_profiles.cpp). Off for the lidar: a 180-degree,
-  /// 30 m scan fixes the distance along a corridor by itself, and the CARMEN cells are decided by
-  /// which long-step runs get lost (docs/ROBUSTNESS.md, the odometry's scale).
+  /// 30 m scan fixes the distance along a corridor by itself, and the fit assumes the odometry's
+  /// step noise small against the step, which the CARMEN benchmark's noise at every scan is not:
+  /// there both scales went to their 5 % bound (docs/ROBUSTNESS.md, the odometry's scale).
   bool enabled = false;
   /// The prior's standard deviation of a scale error (dimensionless): wheels calibrated once read
   /// within a per cent or two; a gyro's scale, or a wheelbase's, errs by as much.
