@@ -128,9 +128,7 @@ void RbpfSlam::Impl::ObserveCalibration(const OdometryDelta& raw) {
   // step, most particles on the motion model. Not by the match's disagreement with the odometry:
   // that keeps the updates whose odometry erred the way its noise model allows, and biases k.
   const int n = static_cast<int>(particles.size());
-  int fell = 0;
-  for (char f : fell_back) fell += f;
-  if (lost_step || report.recovered || report.widened || 2 * fell > n) return;
+  if (lost_step || report.recovered || report.widened || 2 * report.fallbacks > n) return;
   // The particles' estimates, each weighted by its weight (eq. (18)) and its information.
   auto combine = [&](const std::vector<ScanStepEstimate>& e) {
     ScanStepEstimate c;
@@ -219,12 +217,9 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u,
     // A return farther out lands on a wall first mapped at the end of a recent scan's range,
     // whose likelihood pulls the pose back along it (the reach rule's far returns): a bias, not
     // evidence, for the odometry's scale.
-    const double near = options.scan.max_usable_range - options.calibration.established_travel;
-    calibration_points.clear();
-    for (const MatchPoint& q : prepared.likelihood_points) {
-      if (std::hypot(q.x - prepared.sensor.x, q.y - prepared.sensor.y) < near)
-        calibration_points.push_back(q);
-    }
+    calibration_points =
+        ReturnsWithin(prepared.likelihood_points, prepared.sensor,
+                      options.scan.max_usable_range - options.calibration.established_travel);
   }
   const Pose2 best_before = particles[static_cast<std::size_t>(best)].pose;
   pool.ParallelFor(n, [&](int i) {
@@ -234,6 +229,7 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u,
   int fell = 0;
   for (char f : fell_back) fell += f;
   fallbacks += fell;
+  report.fallbacks = fell;
   NormaliseAndResample(raw);
   if (options.match.within_reach && options.match.reach_history) {
     travel += u.trans;
@@ -244,7 +240,6 @@ void RbpfSlam::Impl::Update(const LaserScan& scan, const OdometryDelta& u,
   // are normalised now.
   report.stamp_ns = scan.stamp_ns;
   report.n_eff = n_eff;
-  report.fallbacks = fell;
   const Pose2 mean = WeightedMean();
   double var_xy = 0.0, var_theta = 0.0;
   for (std::size_t k = 0; k < particles.size(); ++k) {

@@ -77,6 +77,16 @@ void KeepReturnsWithin(double reach, PreparedScan* scan) {
   KeepReturnsIf(WithinReach{scan->sensor, reach}, scan);
 }
 
+std::vector<MatchPoint> ReturnsWithin(const std::vector<MatchPoint>& points,
+                                      const BasePoint& sensor, double reach) {
+  const WithinReach within{sensor, reach};
+  std::vector<MatchPoint> kept;
+  for (const MatchPoint& p : points) {
+    if (within(p)) kept.push_back(p);
+  }
+  return kept;
+}
+
 void ForgetNormalsWithin(double reach, PreparedScan* scan) {
   const WithinReach within{scan->sensor, reach};
   for (std::vector<MatchPoint>* points : {&scan->match_points, &scan->likelihood_points}) {

@@ -47,6 +47,10 @@ bool Sees(const ScanView& view, double x, double y, double margin);
 /// Keeps the match and likelihood points of `scan` within `reach` metres of its sensor.
 void KeepReturnsWithin(double reach, PreparedScan* scan);
 
+/// The returns of `points` within `reach` metres of `sensor` (base frame), in their order.
+std::vector<MatchPoint> ReturnsWithin(const std::vector<MatchPoint>& points,
+                                      const BasePoint& sensor, double reach);
+
 /// Clears the surface normal (MatchPoint::nx, ny) of the match and likelihood points of `scan`
 /// within `reach` metres of its sensor: they are scored by their whole distance.
 void ForgetNormalsWithin(double reach, PreparedScan* scan);
