@@ -14,19 +14,19 @@ route:
     - [0.0, -8.75]
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24, returns
-# in seen free space set aside, slam/free_space_returns.hpp, far returns scored across their wall,
-# docs/ROBUSTNESS.md) gave ATE <= 0.230 m, final error <= 0.159 m, map precision >= 0.688 and
-# recall >= 0.839 (within 2 cells); the limits leave 50 % on the errors and 0.1 on the map
-# fractions. No cell was mapped occupied over 0.5 m from every true wall on any of the 8
-# (2026-12-24; with loop closure off seeds 1-5 map 0-742, before the far returns' rule). The
-# loop is closed (one corridor, docs/LOOP_CLOSURE.md) and every loop used is true on all 8 (6-10
-# a run); the ATE is under issue 15's 0.25 m target on all 8.
+# 1-8 with robots/sim-restaurant.yaml (realistic errors; the depth-camera defaults of 2026-12-24,
+# the odometry's scale learnt online included, slam/odometry_calibration.hpp) gave ATE <= 0.211 m,
+# final error <= 0.255 m, map precision >= 0.745 and recall >= 0.820 (within 2 cells); the limits
+# leave 50 % on the errors and 0.1 on the map fractions. No cell was mapped occupied over 0.5 m
+# from every true wall on any of the 8. The loop is closed (one corridor, docs/LOOP_CLOSURE.md)
+# and every loop used is true on all 8 (7-10 a run); the ATE is under issue 15's 0.25 m target
+# on all 8. With the calibration off (`--set slam.odometry_calibration=false`) the same seeds gave
+# ATE <= 0.230 m, final error <= 0.159 m, map precision >= 0.688.
 expect:
-  ate_rmse_max_m: 0.35
-  final_error_max_m: 0.24
-  map_precision_min: 0.59
-  map_recall_min: 0.74
+  ate_rmse_max_m: 0.32
+  final_error_max_m: 0.39
+  map_precision_min: 0.64
+  map_recall_min: 0.72
   far_occupied_cells_max: 0   # one corridor: no cell mapped over 0.5 m from every true wall
   false_loops_max: 0
   true_loops_min: 1
