@@ -51,5 +51,5 @@ expect:
   final_error_max_m: 0.34
   map_precision_min: 0.75
   map_recall_min: 0.70
-  far_occupied_cells_max: 36  # cells mapped over 0.5 m from every true wall (seeds 1-8: 13-24)  # cells mapped over 0.5 m from every true wall (seeds 1-8: 15-24)
+  far_occupied_cells_max: 36  # cells mapped over 0.5 m from every true wall (seeds 1-8: 13-24)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -29,5 +29,5 @@ expect:
   final_error_max_m: 0.16
   map_precision_min: 0.83
   map_recall_min: 0.79
-  far_occupied_cells_max: 48  # cells mapped over 0.5 m from every true wall (seeds 1-8: 21-32)  # cells mapped over 0.5 m from every true wall (seeds 1-8: 22-30)
+  far_occupied_cells_max: 48  # cells mapped over 0.5 m from every true wall (seeds 1-8: 21-32)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)
