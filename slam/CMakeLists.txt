@@ -58,6 +58,7 @@ testbed_add_test(slam_tests
           resampling_test.cpp
           scan_consistency_test.cpp
           scan_matcher_test.cpp
+          window_nearest_test.cpp
           scan_normals_test.cpp
           thread_pool_test.cpp
           tiled_grid_test.cpp

@@ -9,7 +9,7 @@ namespace testbed::slam {
 
 LikelihoodField BuildLikelihoodField(const TiledGrid& grid, int threshold_q, double min_x,
                                      double min_y, double max_x, double max_y, double sigma,
-                                     int factor) {
+                                     int factor, ThreadPool* pool) {
   assert(factor >= 1);
   LikelihoodField f;
   f.resolution = grid.resolution() * factor;
@@ -32,30 +32,41 @@ LikelihoodField BuildLikelihoodField(const TiledGrid& grid, int threshold_q, dou
     }
   }
   // Obstacles up to r field cells outside the rectangle still shape it (bounds in map cells).
-  const int x0 = (f.min_cx - r) * factor, y0 = (f.min_cy - r) * factor;
-  const int x1 = (f.min_cx + f.width + r) * factor, y1 = (f.min_cy + f.height + r) * factor;
-  for (int ty = TileOf(y0); ty <= TileOf(y1 - 1); ++ty) {
-    for (int tx = TileOf(x0); tx <= TileOf(x1 - 1); ++tx) {
-      const GridTile* t = grid.FindTile(tx, ty);
-      if (!t) continue;
-      for (int ly = 0; ly < kTileSize; ++ly) {
-        for (int lx = 0; lx < kTileSize; ++lx) {
-          if (!IsObstacle(t->cells[ly * kTileSize + lx], threshold_q)) continue;
-          // Field cell of the map cell (floor division: map cells may be negative).
-          const int mx = tx * kTileSize + lx, my = ty * kTileSize + ly;
-          const int cx = (mx >= 0 ? mx / factor : -((-mx + factor - 1) / factor)) - f.min_cx;
-          const int cy = (my >= 0 ? my / factor : -((-my + factor - 1) / factor)) - f.min_cy;
-          if (cx < -r || cy < -r || cx >= f.width + r || cy >= f.height + r) continue;
-          const int i0 = std::max(-r, -cx), i1 = std::min(r, f.width - 1 - cx);
-          const int j0 = std::max(-r, -cy), j1 = std::min(r, f.height - 1 - cy);
-          for (int j = j0; j <= j1; ++j) {
-            float* row = &f.value[static_cast<std::size_t>(cy + j) * f.width + cx];
-            const float* kr = &kernel[static_cast<std::size_t>(j + r) * side + r];
-            for (int i = i0; i <= i1; ++i) row[i] = std::max(row[i], kr[i]);
+  // With a pool, bands of field rows are raised on its threads, each from the obstacles within r
+  // of its band: a max does not depend on the order, so the field is the same.
+  const int bands = pool ? std::min(f.height, pool->threads()) : 1;
+  auto raise_band = [&](int band) {
+    const int row0 = band * f.height / bands, row1 = (band + 1) * f.height / bands;  // [row0, row1)
+    const int x0 = (f.min_cx - r) * factor, x1 = (f.min_cx + f.width + r) * factor;
+    const int y0 = (f.min_cy + row0 - r) * factor, y1 = (f.min_cy + row1 + r) * factor;
+    for (int ty = TileOf(y0); ty <= TileOf(y1 - 1); ++ty) {
+      for (int tx = TileOf(x0); tx <= TileOf(x1 - 1); ++tx) {
+        const GridTile* t = grid.FindTile(tx, ty);
+        if (!t) continue;
+        for (int ly = 0; ly < kTileSize; ++ly) {
+          for (int lx = 0; lx < kTileSize; ++lx) {
+            if (!IsObstacle(t->cells[ly * kTileSize + lx], threshold_q)) continue;
+            // Field cell of the map cell (floor division: map cells may be negative).
+            const int mx = tx * kTileSize + lx, my = ty * kTileSize + ly;
+            const int cx = (mx >= 0 ? mx / factor : -((-mx + factor - 1) / factor)) - f.min_cx;
+            const int cy = (my >= 0 ? my / factor : -((-my + factor - 1) / factor)) - f.min_cy;
+            if (cx < -r || cy < row0 - r || cx >= f.width + r || cy >= row1 + r) continue;
+            const int i0 = std::max(-r, -cx), i1 = std::min(r, f.width - 1 - cx);
+            const int j0 = std::max(-r, row0 - cy), j1 = std::min(r, row1 - 1 - cy);
+            for (int j = j0; j <= j1; ++j) {
+              float* row = &f.value[static_cast<std::size_t>(cy + j) * f.width + cx];
+              const float* kr = &kernel[static_cast<std::size_t>(j + r) * side + r];
+              for (int i = i0; i <= i1; ++i) row[i] = std::max(row[i], kr[i]);
+            }
           }
         }
       }
     }
+  };
+  if (bands > 1) {
+    pool->ParallelFor(bands, raise_band);
+  } else {
+    raise_band(0);
   }
   return f;
 }
@@ -223,7 +234,7 @@ CorrelativeResult SearchLevel(const TiledGrid& map, int threshold_q,
   const double reach = far + window.linear + 3.0 * sigma;
   const LikelihoodField field =
       BuildLikelihoodField(map, threshold_q, centre.x - reach, centre.y - reach, centre.x + reach,
-                           centre.y + reach, sigma, factor);
+                           centre.y + reach, sigma, factor, pool);
   return CorrelativeSearch(field, points, centre, window, prior, prior_weight, pool);
 }
 

@@ -31,10 +31,11 @@ struct LikelihoodField {
 
 /// The field of `grid`'s obstacles (log-odds above `threshold_q`) within the world rectangle
 /// [min_x, max_x] x [min_y, max_y] (metres), kernel width `sigma` (metres), field cells of
-/// `factor` map cells (>= 1).
+/// `factor` map cells (>= 1). With a `pool`, bands of rows are built on its threads; the field is
+/// the same.
 LikelihoodField BuildLikelihoodField(const TiledGrid& grid, int threshold_q, double min_x,
                                      double min_y, double max_x, double max_y, double sigma,
-                                     int factor = 1);
+                                     int factor = 1, ThreadPool* pool = nullptr);
 
 struct CorrelativeWindow {
   double linear = 0.3;         ///< metres: x and y searched within +-linear of the centre

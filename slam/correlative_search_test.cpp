@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "slam/map_update.hpp"
@@ -40,6 +41,24 @@ TEST(LikelihoodField, CoarseCellsCoverFactorSquaredMapCells) {
   EXPECT_DOUBLE_EQ(f.resolution, 2 * kResolution);
   EXPECT_FLOAT_EQ(f.value[static_cast<std::size_t>(10 - f.min_cy) * f.width + (5 - f.min_cx)],
                   1.0f);
+}
+
+// Bands of rows built on a pool's threads give the field built in one piece, to the bit: scattered
+// obstacles, negative cells among them, at field cells of one and of two map cells.
+TEST(LikelihoodField, BuiltInBandsIsTheSame) {
+  TiledGrid grid(kResolution);
+  for (int k = 0; k < 60; ++k) grid.AddReturn((k * 37) % 71 - 30, (k * 53) % 67 - 25, 0.85, 5.0);
+  ThreadPool pool(3);
+  for (int factor : {1, 2}) {
+    const LikelihoodField one =
+        BuildLikelihoodField(grid, QuantiseLogOdds(-2.5), -1.2, -1.0, 2.1, 2.3, 0.1, factor);
+    const LikelihoodField bands =
+        BuildLikelihoodField(grid, QuantiseLogOdds(-2.5), -1.2, -1.0, 2.1, 2.3, 0.1, factor, &pool);
+    ASSERT_EQ(one.width, bands.width);
+    ASSERT_EQ(one.height, bands.height);
+    EXPECT_EQ(one.value, bands.value) << "factor " << factor;
+    EXPECT_GT(*std::max_element(one.value.begin(), one.value.end()), 0.9f);
+  }
 }
 
 // A 10 x 10 field of 0.1 m cells whose value at cell (u, v) is u + 100 v, so that a pose's sum says

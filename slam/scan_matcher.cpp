@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace testbed::slam {
@@ -30,48 +31,22 @@ class TileReader {
   bool valid_ = false;
 };
 
-// A return's surface normal (nu, nv), a unit vector in the cell frame, and the weight of the part
-// of its squared distance along that surface (the part along the normal, across the surface,
-// counts whole): MatcherOptions::along_weight, or 1 for a return without a normal.
-struct Across {
-  float nu = 0.0f, nv = 0.0f;
-  float along = 1.0f;
-};
-
-// Squared distance (cells^2) from (fu, fv), relative to the lower-left corner of the cell at window
-// offset (i, j), to that cell's mean hit, kept in *best if smaller and the cell is an obstacle that
-// `counts` (the free-cell check passed). Branch-free (the distance is computed for every cell and
-// selected): which cells of a window are obstacles is unpredictable, and mispredicted branches cost
-// more than the arithmetic. With kAcross, the distance is weighted as `across` says.
-template <bool kAcross>
-inline void Consider(const GridCell& cell, bool counts, int threshold_q, float fu, float fv,
-                     const Across& across, float* best) {
+// GMapping's free-cell check (MatcherOptions::front_check): the nearest obstacle among the 3 x 3
+// cells around cell coordinates (u, v) (cells, continuous) that count, a cell counting only when
+// the cell at offset (ox, oy) from it, the one the beam crosses just before it (each offset in
+// [-2, 2]), is not an obstacle. Per cell, branch-free where the window lies in one tile.
+inline float NearestFrontChecked(TileReader& reader, double u, double v, int ox, int oy,
+                                 int threshold_q) {
   constexpr float kHit = 1.0f / 256.0f;
-  const float du = fu - cell.hit_x * kHit, dv = fv - cell.hit_y * kHit;
-  float d2 = du * du + dv * dv;
-  if constexpr (kAcross) {
-    // Along the normal (across the surface) d.n; the rest of d2 lies along the surface.
-    const float a = du * across.nu + dv * across.nv;
-    d2 = a * a + across.along * (d2 - a * a);
-  }
-  const bool obstacle = counts & IsObstacle(cell, threshold_q);
-  *best = obstacle && d2 < *best ? d2 : *best;
-}
-
-// The nearest obstacle among the 3 x 3 cells around cell coordinates (u, v) (cells, continuous).
-// With kFrontCheck (GMapping's free-cell check) a cell of the window counts only when the cell at
-// offset (ox, oy) from it, the one the beam crosses just before it (each offset in [-2, 2]), is not
-// an obstacle; without, ox and oy are 0 and unused.
-template <bool kFrontCheck, bool kAcross = false>
-inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int threshold_q,
-                     const Across& across = {}) {
   const int cx = FloorToInt(u), cy = FloorToInt(v);
   const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
   float best = kNoMatch;
-  auto consider = [&](const GridCell& cell, const GridCell* front, int i, int j) {
-    const bool counts = !kFrontCheck || !IsObstacle(*front, threshold_q);
-    Consider<kAcross>(cell, counts, threshold_q, fu - static_cast<float>(i),
-                      fv - static_cast<float>(j), across, &best);
+  auto consider = [&](const GridCell& cell, const GridCell& front, int i, int j) {
+    const float du = (fu - static_cast<float>(i)) - static_cast<float>(cell.hit_x) * kHit;
+    const float dv = (fv - static_cast<float>(j)) - static_cast<float>(cell.hit_y) * kHit;
+    const float d2 = du * du + dv * dv;
+    const bool obstacle = !IsObstacle(front, threshold_q) & IsObstacle(cell, threshold_q);
+    best = obstacle && d2 < best ? d2 : best;
   };
   const int lx = cx & kTileMask, ly = cy & kTileMask;
   const int mx = 1 + std::abs(ox), my = 1 + std::abs(oy);
@@ -82,7 +57,7 @@ inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int
     const int front = oy * kTileSize + ox;
     const GridCell* row = &t->cells[(ly - 1) * kTileSize + lx];
     for (int j = -1; j <= 1; ++j, row += kTileSize) {
-      for (int i = -1; i <= 1; ++i) consider(row[i], &row[i + front], i, j);
+      for (int i = -1; i <= 1; ++i) consider(row[i], row[i + front], i, j);
     }
     return best;
   }
@@ -96,10 +71,43 @@ inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int
       const int x = cx + i, y = cy + j;
       const GridCell& cell = cell_at(x, y);
       if (!IsObstacle(cell, threshold_q)) continue;  // before looking up its front cell
-      consider(cell, kFrontCheck ? &cell_at(x + ox, y + oy) : nullptr, i, j);
+      consider(cell, cell_at(x + ox, y + oy), i, j);
     }
   }
   return best;
+}
+
+// The nearest obstacle among the 3 x 3 cells around cell coordinates (u, v) (cells, continuous),
+// WindowNearest's distance (with kAcross, weighted as `across` says).
+template <bool kAcross = false>
+[[gnu::always_inline]] inline float Nearest(TileReader& reader, double u, double v, int threshold_q,
+                                            const Across& across = {}) {
+  const int cx = FloorToInt(u), cy = FloorToInt(v);
+  const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
+  const int lx = cx & kTileMask, ly = cy & kTileMask;
+  if (lx >= 1 && lx <= kTileSize - 2 && ly >= 1 && ly <= kTileSize - 2) {
+    // The whole window lies inside one tile: its rows are read in place. The fourth cell the
+    // vector form loads after the last row's third is the tile's next cell, or, at the tile's
+    // last cell, the first bytes of GridTile::hits: inside the tile either way.
+    static_assert(offsetof(GridTile, hits) >= sizeof(GridTile::cells) &&
+                  sizeof(GridTile::hits) >= sizeof(GridCell));
+    const GridTile* t = reader.Tile(TileOf(cx), TileOf(cy));
+    if (!t) return kNoMatch;
+    const GridCell* row = &t->cells[(ly - 1) * kTileSize + lx - 1];
+    return WindowNearest<kAcross>({{row, row + kTileSize, row + 2 * kTileSize}}, fu, fv,
+                                  threshold_q, across);
+  }
+  // The window crosses a tile's edge: its cells copied, a never-allocated tile's as unknown.
+  GridCell cells[3][4];
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      const int x = cx + i - 1, y = cy + j - 1;
+      const GridTile* t = reader.Tile(TileOf(x), TileOf(y));
+      cells[j][i] = t ? t->cells[CellIndex(x, y)] : GridCell{};
+    }
+    cells[j][3] = GridCell{};
+  }
+  return WindowNearest<kAcross>({{cells[0], cells[1], cells[2]}}, fu, fv, threshold_q, across);
 }
 
 // The sum over the points at `pose` of f(d2), d2 the squared nearest-obstacle distance (cells^2),
@@ -109,7 +117,7 @@ inline float Nearest(TileReader& reader, double u, double v, int ox, int oy, int
 // even max_f for every point left (plus a margin for float rounding) stays below `stop_below`: the
 // caller only needs to know that the pose loses.
 // With along_weight below 1, each point's distance along its surface (the normal's tangent) counts
-// that much (Consider<true>); 1: the plain distance, the only form without normals.
+// that much (WindowNearest<true>); 1: the plain distance, the only form without normals.
 template <class F>
 float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
                        const std::vector<MatchPoint>& points, int threshold_q, bool front_check,
@@ -136,18 +144,18 @@ float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
                           static_cast<float>(sr * p.nx + cr * p.ny),
                           normal ? static_cast<float>(along_weight) : 1.0f};
       assert(!front_check);  // RbpfOptionsError: not both
-      sum += f(Nearest<false, true>(reader, u, v, 0, 0, threshold_q, across));
+      sum += f(Nearest<true>(reader, u, v, threshold_q, across));
       continue;
     }
     if (!front_check) {
-      sum += f(Nearest<false>(reader, u, v, 0, 0, threshold_q));
+      sum += f(Nearest(reader, u, v, threshold_q));
       continue;
     }
     const double back = std::sqrt(2.0);  // cells
     const double fu = u - back * (cr * p.ux - sr * p.uy), fv = v - back * (sr * p.ux + cr * p.uy);
     const int ox = FloorToInt(fu) - FloorToInt(u), oy = FloorToInt(fv) - FloorToInt(v);
     assert(ox >= -2 && ox <= 2 && oy >= -2 && oy <= 2);
-    sum += f(Nearest<true>(reader, u, v, ox, oy, threshold_q));
+    sum += f(NearestFrontChecked(reader, u, v, ox, oy, threshold_q));
   }
   return sum;
 }
@@ -156,8 +164,8 @@ float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
 
 float NearestObstacleDistance2(const TiledGrid& grid, double x, double y, float threshold) {
   TileReader reader(grid);
-  return Nearest<false>(reader, x * grid.inv_resolution(), y * grid.inv_resolution(), 0, 0,
-                        QuantiseLogOdds(threshold));
+  return Nearest(reader, x * grid.inv_resolution(), y * grid.inv_resolution(),
+                 QuantiseLogOdds(threshold));
 }
 
 namespace {

@@ -13,11 +13,9 @@
 #include "slam/pose2.hpp"
 #include "slam/prepared_scan.hpp"
 #include "slam/tiled_grid.hpp"
+#include "slam/window_nearest.hpp"
 
 namespace testbed::slam {
-
-/// What NearestObstacleDistance2 returns when no obstacle lies in the window (cells^2).
-constexpr float kNoMatch = 8.0f;  // (2 cells)^2 * 2: the farthest point of the window
 
 /// Eq. (11)'s match (RbpfOptions::match; keys match_* but match_beams, which is scan's, and
 /// min_score): the climb, its heading sweep, and which returns the filter matches.

@@ -1,0 +1,117 @@
+// The matcher's per-return look-up (eq. (11), and p(z | m, x) in eq. (13)-(15), (17)): the squared
+// distance from a return's end point to the mean hit of the nearest obstacle among the 3 x 3 cells
+// around it. Two forms of one computation: a scalar one, and, where the compiler targets SSE2
+// (every x86-64 build), one that does a row of the window in four lanes. The vector form computes
+// the same single-precision operations in the same order as the scalar one (no fused multiply-add:
+// neither form is built with FMA), so the two give bit-identical results (window_nearest_test.cpp
+// checks it), and so does a replay with either.
+#pragma once
+
+#include <cstring>
+
+#include "slam/tiled_grid.hpp"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
+namespace testbed::slam {
+
+/// What the look-up returns when no obstacle lies in the window (cells^2).
+constexpr float kNoMatch = 8.0f;  // (2 cells)^2 * 2: the farthest point of the window
+
+/// A return's surface normal (nu, nv), a unit vector in the cell frame, and the weight of the part
+/// of its squared distance along that surface (the part along the normal, across the surface,
+/// counts whole): MatcherOptions::along_weight, or 1 for a return without a normal.
+struct Across {
+  float nu = 0.0f, nv = 0.0f;
+  float along = 1.0f;
+};
+
+/// The window's three rows of cells, j = -1, 0, 1 (row[0] is j = -1), each pointing at its cell
+/// i = -1; the cells i = -1, 0, 1 follow it. Each pointer must have 16 readable bytes (four
+/// cells): the vector form loads the fourth cell and ignores it.
+struct WindowRows {
+  const GridCell* row[3];
+};
+static_assert(sizeof(GridCell) == 4, "the vector form reads a cell as one 32-bit lane");
+
+/// Squared distance (cells^2) from (fu, fv), the end point's position in the centre cell (cells,
+/// from its lower-left corner), to the mean hit of the nearest cell of `w` that is an obstacle
+/// (IsObstacle with `threshold_q`); kNoMatch if none is. With kAcross, the part of the squared
+/// distance along the surface counts `across.along` of itself (Across).
+template <bool kAcross>
+inline float WindowNearestScalar(const WindowRows& w, float fu, float fv, int threshold_q,
+                                 const Across& across = {}) {
+  constexpr float kHit = 1.0f / 256.0f;  // GridCell::hit_x, hit_y are in 1/256 of a cell
+  float best = kNoMatch;
+  for (int j = -1; j <= 1; ++j) {
+    const GridCell* row = w.row[j + 1] + 1;
+    for (int i = -1; i <= 1; ++i) {
+      const GridCell& cell = row[i];
+      const float du = (fu - static_cast<float>(i)) - static_cast<float>(cell.hit_x) * kHit;
+      const float dv = (fv - static_cast<float>(j)) - static_cast<float>(cell.hit_y) * kHit;
+      float d2 = du * du + dv * dv;
+      if constexpr (kAcross) {
+        const float a = du * across.nu + dv * across.nv;  // across the surface: d.n
+        d2 = a * a + across.along * (d2 - a * a);
+      }
+      // Branch-free: which cells are obstacles is unpredictable, and a mispredicted branch costs
+      // more than the arithmetic.
+      const bool obstacle = IsObstacle(cell, threshold_q);
+      best = obstacle && d2 < best ? d2 : best;
+    }
+  }
+  return best;
+}
+
+#if defined(__SSE2__)
+/// WindowNearestScalar, a row at a time in four lanes (i = -1, 0, 1 and an unused fourth).
+template <bool kAcross>
+inline float WindowNearestSse2(const WindowRows& w, float fu, float fv, int threshold_q,
+                               const Across& across = {}) {
+  const __m128 hit = _mm_set1_ps(1.0f / 256.0f);
+  const __m128 no_match = _mm_set1_ps(kNoMatch);
+  const __m128 fu4 = _mm_sub_ps(_mm_set1_ps(fu), _mm_set_ps(2.0f, 1.0f, 0.0f, -1.0f));
+  const __m128i threshold = _mm_set1_epi32(threshold_q);
+  const __m128i three_lanes = _mm_set_epi32(0, -1, -1, -1);
+  const __m128i byte = _mm_set1_epi32(0xff);
+  __m128 best = no_match;
+  for (int r = 0; r < 3; ++r) {
+    __m128i c;
+    std::memcpy(&c, w.row[r], sizeof(c));  // four cells; little-endian lanes (x86)
+    // GridCell as a 32-bit lane: bits 0-15 log_odds (signed), 16-23 hit_x, 24-31 hit_y.
+    const __m128i q = _mm_srai_epi32(_mm_slli_epi32(c, 16), 16);
+    const __m128 hx = _mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(c, 16), byte));
+    const __m128 hy = _mm_cvtepi32_ps(_mm_srli_epi32(c, 24));
+    const __m128 du = _mm_sub_ps(fu4, _mm_mul_ps(hx, hit));
+    const __m128 dv = _mm_sub_ps(_mm_set1_ps(fv - static_cast<float>(r - 1)), _mm_mul_ps(hy, hit));
+    __m128 d2 = _mm_add_ps(_mm_mul_ps(du, du), _mm_mul_ps(dv, dv));
+    if constexpr (kAcross) {
+      const __m128 a = _mm_add_ps(_mm_mul_ps(du, _mm_set1_ps(across.nu)),
+                                  _mm_mul_ps(dv, _mm_set1_ps(across.nv)));
+      const __m128 aa = _mm_mul_ps(a, a);
+      d2 = _mm_add_ps(aa, _mm_mul_ps(_mm_set1_ps(across.along), _mm_sub_ps(d2, aa)));
+    }
+    const __m128 obstacle =
+        _mm_castsi128_ps(_mm_and_si128(_mm_cmpgt_epi32(q, threshold), three_lanes));
+    best = _mm_min_ps(best, _mm_or_ps(_mm_and_ps(obstacle, d2), _mm_andnot_ps(obstacle, no_match)));
+  }
+  best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(1, 0, 3, 2)));
+  best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(2, 3, 0, 1)));
+  return _mm_cvtss_f32(best);
+}
+#endif
+
+/// The form the matcher uses: the vector one where available.
+template <bool kAcross>
+inline float WindowNearest(const WindowRows& w, float fu, float fv, int threshold_q,
+                           const Across& across = {}) {
+#if defined(__SSE2__)
+  return WindowNearestSse2<kAcross>(w, fu, fv, threshold_q, across);
+#else
+  return WindowNearestScalar<kAcross>(w, fu, fv, threshold_q, across);
+#endif
+}
+
+}  // namespace testbed::slam
