@@ -39,6 +39,7 @@ add_library(testbed_hal
   carmen_log.cpp
   carmen_stream.cpp
   grid_map_io.cpp
+  png_image.cpp
   trajectory_io.cpp
   options_text.cpp
   output_set.cpp
@@ -46,7 +47,7 @@ add_library(testbed_hal
 )
 add_library(testbed::hal ALIAS testbed_hal)
 target_include_directories(testbed_hal PUBLIC ${PROJECT_SOURCE_DIR})
-find_package(ZLIB REQUIRED)  # recordings' color frames (deflate)
+find_package(ZLIB REQUIRED)  # recordings' color frames (deflate), PNG images
 target_link_libraries(testbed_hal PUBLIC testbed::hal_device
                       PRIVATE testbed::config yaml-cpp ZLIB::ZLIB testbed::flags)
 # hal_core_tests: the mapping loop (also under ThreadSanitizer, slam/CMakeLists.txt), recordings,
@@ -56,5 +57,5 @@ testbed_add_test(hal_core_tests
   LIBS testbed::hal)
 testbed_add_test(hal_io_tests
   SOURCES carmen_log_test.cpp carmen_stream_test.cpp grid_map_io_test.cpp options_text_test.cpp
-          trajectory_io_test.cpp output_set_test.cpp
-  LIBS testbed::hal)
+          trajectory_io_test.cpp output_set_test.cpp png_image_test.cpp
+  LIBS testbed::hal ZLIB::ZLIB)

@@ -2,7 +2,7 @@
 find_package(mujoco REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 add_library(testbed_sim)
 add_library(testbed::sim ALIAS testbed_sim)

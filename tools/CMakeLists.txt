@@ -38,16 +38,20 @@ if(TESTBED_BUILD_SIM)
   target_sources(testbed PRIVATE testbed/sim_kobuki_loop.cpp)  # robots/sim-kobuki.yaml
   target_compile_definitions(testbed PRIVATE TESTBED_HAVE_SIM)
   target_link_libraries(testbed PRIVATE testbed::sim)
-  # report.png (OpenCV, which only the simulation requires).
+  # report.png (drawn with OpenCV, which only the simulation requires; encoded by hal/png_image:
+  # OpenCV's codecs library would load about 140 shared libraries at every start of the program).
+  # Only the tests decode with OpenCV's codecs, a decoder independent of ours.
   find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
   target_sources(testbed PRIVATE testbed/report_image.cpp)
-  target_link_libraries(testbed PRIVATE ${OpenCV_LIBS})
+  target_link_libraries(testbed PRIVATE opencv_core opencv_imgproc)
   # Loop closure from color images (loop/, OpenCV).
   target_sources(testbed PRIVATE testbed/loop_closure.cpp)
   target_compile_definitions(testbed PRIVATE TESTBED_HAVE_LOOP)
   target_link_libraries(testbed PRIVATE testbed::loop)
-  testbed_add_test(report_image_tests SOURCES testbed/report_image_test.cpp testbed/report_image.cpp
-                   LIBS testbed::slam testbed::hal ${OpenCV_LIBS})
+  testbed_add_test(report_image_tests
+                   SOURCES testbed/report_image_test.cpp testbed/report_image.cpp
+                           testbed/png_image_opencv_test.cpp
+                   LIBS testbed::slam testbed::hal opencv_core opencv_imgproc opencv_imgcodecs)
   target_include_directories(report_image_tests PRIVATE ${PROJECT_SOURCE_DIR})
 endif()
 

@@ -30,4 +30,4 @@ testbed_add_test(sim_render_row_band_test
 
 testbed_add_test(sim_render_depth_images_test
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/depth_images_test.cpp
-  LIBS testbed::sim ${OpenCV_LIBS})
+  LIBS testbed::sim)

@@ -3,12 +3,15 @@
 // depth) and optionally the scene's ground-truth occupancy grid (DIR/ground_truth.pgm + .yaml).
 // Every file is written atomically.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "hal/atomic_file.hpp"
 #include "hal/grid_map_io.hpp"
+#include "hal/png_image.hpp"
 #include "sim/render/depth_images.hpp"
 #include "sim/render/depth_noise.hpp"
 #include "sim/render/ground_truth_grid.hpp"
@@ -89,10 +92,17 @@ bool WriteImages(const Args& args, const RenderRequest& r, const hal::DepthFrame
     return WriteOutput(args, path, png);
   };
   const double color_max = r.noise_on ? r.noise.max_range_m : 8.0;
-  return write(sim::EncodeDepthPng16(depth, &png, &error), out + "/depth.png") &&
-         write(sim::EncodeDepthColorizedPng(depth, color_max, &png, &error),
+  const hal::CameraIntrinsics& k = depth.intrinsics;
+  std::vector<std::uint16_t> mm;
+  std::vector<std::uint8_t> colorised;
+  return write(sim::DepthMillimetres(depth, &mm, &error) &&
+                   hal::EncodePng16(k.width, k.height, mm, &png, &error),
+               out + "/depth.png") &&
+         write(sim::ColorizeDepth(depth, color_max, &colorised, &error) &&
+                   hal::EncodePng8(k.width, k.height, 3, colorised, &png, &error),
                out + "/depth_color.png") &&
-         write(sim::EncodeColorPng(color, &png, &error), out + "/color.png");
+         write(hal::EncodePng8(color.width, color.height, 3, color.rgb, &png, &error),
+               out + "/color.png");
 }
 
 // ground_truth.pgm + .yaml in `out`: the scene's occupancy in the height band.

@@ -5,11 +5,12 @@
 #include <cstdint>
 #include <cstdio>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <utility>
+#include <vector>
 
 #include "hal/atomic_file.hpp"
+#include "hal/png_image.hpp"
 #include "hal/pose_interpolation.hpp"
 
 namespace testbed::cli {
@@ -310,20 +311,11 @@ ReportImage RenderReportImage(const ReportImageInputs& in) {
 }
 
 bool EncodeReportImage(const ReportImageInputs& in, std::string* png, std::string* error) {
-  std::vector<uchar> bytes;
-  bool encoded = false;
-  try {
-    encoded = cv::imencode(".png", RenderReportImage(in).image, bytes);
-  } catch (const cv::Exception& e) {
-    *error = std::string("PNG encoding failed: ") + e.what();
-    return false;
-  }
-  if (!encoded) {
-    *error = "PNG encoding failed";
-    return false;
-  }
-  png->assign(bytes.begin(), bytes.end());
-  return true;
+  const cv::Mat bgr = RenderReportImage(in).image;
+  cv::Mat rgb;
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  const std::vector<std::uint8_t> samples(rgb.data, rgb.data + rgb.total() * rgb.elemSize());
+  return hal::EncodePng8(rgb.cols, rgb.rows, 3, samples, png, error);
 }
 
 bool WriteReportImage(const std::string& path, const ReportImageInputs& in, std::string* error) {
