@@ -26,6 +26,11 @@ std::int64_t NowNs() {
       .count();
 }
 
+// The signal the destructor sends the watcher's thread so that it ends at once rather than at
+// its next tick (up to 200 ms, at the end of every run). Blocked in the constructing thread, so
+// in every thread started after it: only the watcher, which waits for it, takes it.
+int WakeSignal() { return SIGRTMIN; }
+
 }  // namespace
 
 void BlockStopSignals() {
@@ -47,21 +52,28 @@ StopWatcher::StopWatcher(double watchdog_s, OnHang on_hang, double stop_grace_s)
       on_hang_(std::move(on_hang)),
       alive_ns_(NowNs()) {
   BlockStopSignals();
+  sigset_t wake;
+  sigemptyset(&wake);
+  sigaddset(&wake, WakeSignal());
+  pthread_sigmask(SIG_BLOCK, &wake, nullptr);
   thread_ = std::thread([this] { Watch(); });
 }
 
 StopWatcher::~StopWatcher() {
   quit_ = true;
+  pthread_kill(thread_.native_handle(), WakeSignal());
   thread_.join();
 }
 
 void StopWatcher::Alive() { alive_ns_ = NowNs(); }
 
 void StopWatcher::Watch() {
-  const sigset_t set = StopSignalSet();
+  sigset_t set = StopSignalSet();
+  sigaddset(&set, WakeSignal());
   const timespec tick{0, 200'000'000};  // how often the watchdog looks, and quit_ is checked
   while (!quit_) {
     const int s = sigtimedwait(&set, nullptr, &tick);
+    if (s == WakeSignal()) continue;  // the destructor's: quit_ is set
     if (s > 0) {
       if (signal_.load() == 0) {
         signal_ns_ = NowNs();
