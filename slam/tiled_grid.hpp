@@ -22,7 +22,7 @@
 
 namespace testbed::slam {
 
-constexpr int kTileBits = 4;                       ///< tiles of 2^4 = 16 x 16 cells
+constexpr int kTileBits = 5;                       ///< tiles of 2^5 = 32 x 32 cells
 constexpr int kTileSize = 1 << kTileBits;          ///< cells along a tile side
 constexpr int kTileCells = kTileSize * kTileSize;  ///< cells in a tile
 constexpr int kTileMask = kTileSize - 1;
@@ -82,8 +82,12 @@ inline int LogOddsQ(const GridCell& c) {
 /// implied.
 inline bool IsObstacle(const GridCell& c, int threshold_q) { return c.log_odds > threshold_q; }
 
-/// 16 x 16 cells, row-major (index = local_y * kTileSize + local_x), 1.25 KB: small tiles keep the
-/// copy made by the first write after a resampling small.
+/// 32 x 32 cells, row-major (index = local_y * kTileSize + local_x), 5 KB. Larger tiles make the
+/// first write after a resampling copy more, smaller ones put more of the matcher's 3 x 3 windows
+/// across a tile's edge (the slow path) and more tile changes under a beam. Measured (a lidar
+/// replay, 1 thread, paired runs; the trajectory bit-identical): 16 -> 32 cells took aces' CPU
+/// time 9.00 -> 7.11 s and intel's 14.4 -> 12.5 s, peak memory 152 -> 155 and 131 -> 140 MiB;
+/// 64 took aces a further 6 % lower at 167 MiB.
 struct GridTile {
   std::array<GridCell, kTileCells> cells{};
   /// Returns averaged into hit_x / hit_y, saturating at kMaxHitCount (then a moving average).
