@@ -5,6 +5,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 namespace testbed::slam {
 
 LikelihoodField BuildLikelihoodField(const TiledGrid& grid, int threshold_q, double min_x,
@@ -140,6 +144,23 @@ CorrelativeResult SearchHeading(const LikelihoodField& field, const std::vector<
     // overlap instead of waiting on one another.
     int i = 0;
     if (inside) {
+#if defined(__SSE2__)
+      if (step == 1) {
+        // Eight neighbouring poses: their cells of a point are eight consecutive floats, summed
+        // in two four-lane registers, each lane in point order (the same floats as one by one).
+        for (; i + 8 <= side; i += 8) {
+          const int o = dy * field.width + (i - n_lin);
+          __m128 a = _mm_setzero_ps(), b = _mm_setzero_ps();
+          for (std::size_t k = 0; k < n; ++k) {
+            const float* f = value + (cell[k] + o);
+            a = _mm_add_ps(a, _mm_loadu_ps(f));
+            b = _mm_add_ps(b, _mm_loadu_ps(f + 4));
+          }
+          _mm_storeu_ps(&row_sums[static_cast<std::size_t>(i)], a);
+          _mm_storeu_ps(&row_sums[static_cast<std::size_t>(i) + 4], b);
+        }
+      }
+#endif
       for (; i + 4 <= side; i += 4) {
         // Indices stay within the field (inside), so no pointer leaves the array.
         const int o = dy * field.width + (i - n_lin) * step;
