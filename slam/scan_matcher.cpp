@@ -31,50 +31,46 @@ class TileReader {
   bool valid_ = false;
 };
 
-// GMapping's free-cell check (MatcherOptions::front_check): the nearest obstacle among the 3 x 3
-// cells around cell coordinates (u, v) (cells, continuous) that count, a cell counting only when
-// the cell at offset (ox, oy) from it, the one the beam crosses just before it (each offset in
-// [-2, 2]), is not an obstacle. Per cell, branch-free where the window lies in one tile.
+// GMapping's free-cell check (MatcherOptions::front_check): WindowNearest over the 3 x 3 cells
+// around cell coordinates (u, v) (cells, continuous), where a cell counts only when the cell at
+// offset (ox, oy) from it, the one the beam crosses just before it (each offset in [-2, 2]), is not
+// an obstacle: a cell that does not count is passed to it as unknown.
 inline float NearestFrontChecked(TileReader& reader, double u, double v, int ox, int oy,
                                  int threshold_q) {
-  constexpr float kHit = 1.0f / 256.0f;
   const int cx = FloorToInt(u), cy = FloorToInt(v);
   const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
-  float best = kNoMatch;
-  auto consider = [&](const GridCell& cell, const GridCell& front, int i, int j) {
-    const float du = (fu - static_cast<float>(i)) - static_cast<float>(cell.hit_x) * kHit;
-    const float dv = (fv - static_cast<float>(j)) - static_cast<float>(cell.hit_y) * kHit;
-    const float d2 = du * du + dv * dv;
-    const bool obstacle = !IsObstacle(front, threshold_q) & IsObstacle(cell, threshold_q);
-    best = obstacle && d2 < best ? d2 : best;
-  };
+  GridCell cells[3][4] = {};  // unknown
   const int lx = cx & kTileMask, ly = cy & kTileMask;
   const int mx = 1 + std::abs(ox), my = 1 + std::abs(oy);
   if (lx >= mx && lx <= kTileSize - 1 - mx && ly >= my && ly <= kTileSize - 1 - my) {
     // The whole window (and its front cells) lies inside one tile: index it directly.
     const GridTile* t = reader.Tile(TileOf(cx), TileOf(cy));
-    if (!t) return best;
+    if (!t) return kNoMatch;
     const int front = oy * kTileSize + ox;
     const GridCell* row = &t->cells[(ly - 1) * kTileSize + lx];
-    for (int j = -1; j <= 1; ++j, row += kTileSize) {
-      for (int i = -1; i <= 1; ++i) consider(row[i], row[i + front], i, j);
+    for (int j = 0; j < 3; ++j, row += kTileSize) {
+      for (int i = -1; i <= 1; ++i) {
+        if (!IsObstacle(row[i + front], threshold_q)) cells[j][i + 1] = row[i];
+      }
     }
-    return best;
-  }
-  const GridCell unknown{};
-  auto cell_at = [&](int x, int y) -> const GridCell& {
-    const GridTile* t = reader.Tile(TileOf(x), TileOf(y));
-    return t ? t->cells[CellIndex(x, y)] : unknown;
-  };
-  for (int j = -1; j <= 1; ++j) {
-    for (int i = -1; i <= 1; ++i) {
-      const int x = cx + i, y = cy + j;
-      const GridCell& cell = cell_at(x, y);
-      if (!IsObstacle(cell, threshold_q)) continue;  // before looking up its front cell
-      consider(cell, cell_at(x + ox, y + oy), i, j);
+  } else {
+    const GridCell unknown{};
+    auto cell_at = [&](int x, int y) -> const GridCell& {
+      const GridTile* t = reader.Tile(TileOf(x), TileOf(y));
+      return t ? t->cells[CellIndex(x, y)] : unknown;
+    };
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i < 3; ++i) {
+        const int x = cx + i - 1, y = cy + j - 1;
+        const GridCell& cell = cell_at(x, y);
+        // The front cell is looked up only for an obstacle.
+        if (IsObstacle(cell, threshold_q) && !IsObstacle(cell_at(x + ox, y + oy), threshold_q)) {
+          cells[j][i] = cell;
+        }
+      }
     }
   }
-  return best;
+  return WindowNearest<false>({{cells[0], cells[1], cells[2]}}, fu, fv, threshold_q);
 }
 
 // The nearest obstacle among the 3 x 3 cells around cell coordinates (u, v) (cells, continuous),
