@@ -2,6 +2,8 @@
 
 #include <zlib.h>
 
+#include "hal/deflate.hpp"
+
 namespace testbed::hal {
 
 namespace {
@@ -39,16 +41,11 @@ bool CheckSize(int width, int height, std::size_t samples, std::size_t per_pixel
 // type, 0), IEND. `rows` holds the filtered rows already.
 bool Assemble(int width, int height, int bit_depth, int color_type, const std::string& rows,
               std::string* png, std::string* error) {
-  uLongf size = compressBound(static_cast<uLong>(rows.size()));
-  std::string deflated(size, '\0');
-  // Level 1: the images are maps and plots with large flat areas, and this keeps encoding cheap.
-  if (compress2(reinterpret_cast<Bytef*>(deflated.data()), &size,
-                reinterpret_cast<const Bytef*>(rows.data()), static_cast<uLong>(rows.size()),
-                1) != Z_OK) {
+  std::string deflated;
+  if (!AppendDeflated(rows.data(), rows.size(), &deflated)) {
     *error = "PNG: zlib could not compress the image";
     return false;
   }
-  deflated.resize(size);
   std::string header;
   PutBigEndian32(static_cast<std::uint32_t>(width), &header);
   PutBigEndian32(static_cast<std::uint32_t>(height), &header);

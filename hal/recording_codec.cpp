@@ -2,6 +2,8 @@
 
 #include <zlib.h>
 
+#include "hal/deflate.hpp"
+
 namespace testbed::hal::codec {
 
 // Depth rows, delta coded (docs/RECORDING.md): per row the prediction starts at 0 and is the last
@@ -76,15 +78,7 @@ bool DeflateColor(const std::vector<std::uint8_t>& rgb, int width,
     for (std::size_t i = 0; i < row; ++i)
       (*scratch)[r + i] = static_cast<std::uint8_t>(rgb[r + i] - (i >= 3 ? rgb[r + i - 3] : 0));
   }
-  uLongf size = compressBound(static_cast<uLong>(scratch->size()));
-  const std::size_t start = out->size();
-  out->resize(start + size);
-  if (compress2(reinterpret_cast<Bytef*>(&(*out)[start]), &size, scratch->data(),
-                static_cast<uLong>(scratch->size()), 1) != Z_OK) {
-    return false;
-  }
-  out->resize(start + size);
-  return true;
+  return AppendDeflated(scratch->data(), scratch->size(), out);
 }
 
 bool InflateColor(const unsigned char* data, std::size_t size, int width, int height,
