@@ -83,10 +83,10 @@ bool CheckInputs(const ProbabilityGrid& estimate, const ProbabilityGrid& truth,
 
 // The estimate's cells in the truth's raster: which truth cells are occupied, which an estimated
 // cell (known, occupied) falls in, and the truth cell of each estimated occupied cell (-1
-// outside, for precision); the counts go into `out`.
+// outside, for precision) beside the estimate cell it is; the counts go into `out`.
 struct Projection {
   Raster truth_occupied, known_hit, occupied_hit;
-  std::vector<std::int64_t> occupied_at;
+  std::vector<std::int64_t> occupied_at, occupied_cell;
 };
 
 Projection Project(const ProbabilityGrid& estimate, const ProbabilityGrid& truth,
@@ -94,7 +94,7 @@ Projection Project(const ProbabilityGrid& estimate, const ProbabilityGrid& truth
                    MapAccuracy* out) {
   const int tw = truth.width, th = truth.height;
   const std::size_t truth_cells = static_cast<std::size_t>(tw) * th;
-  Projection r{Raster(truth_cells, 0), Raster(truth_cells, 0), Raster(truth_cells, 0), {}};
+  Projection r{Raster(truth_cells, 0), Raster(truth_cells, 0), Raster(truth_cells, 0), {}, {}};
   for (std::size_t i = 0; i < truth_cells; ++i) {
     r.truth_occupied[i] = truth.probability[i] >= 0.5f;
     out->truth_occupied += r.truth_occupied[i];
@@ -124,6 +124,7 @@ Projection Project(const ProbabilityGrid& estimate, const ProbabilityGrid& truth
         if (index < 0) ++out->estimated_occupied_outside;
         if (index >= 0) r.occupied_hit[index] = 1;
         r.occupied_at.push_back(index);
+        r.occupied_cell.push_back(static_cast<std::int64_t>(row) * estimate.width + col);
       } else {
         ++out->estimated_free;
         if (index >= 0 && truth.probability[index] >= 0.0f) {
@@ -142,8 +143,12 @@ ToleranceAccuracy WithinCells(const Projection& r, int tw, int th, int k,
   ToleranceAccuracy t;
   t.tolerance_cells = k;
   const Raster near_truth = Dilate(r.truth_occupied, tw, th, k);
-  for (const std::int64_t index : r.occupied_at)
-    t.matched_occupied += index >= 0 && near_truth[index];
+  for (std::size_t i = 0; i < r.occupied_at.size(); ++i) {
+    const std::int64_t index = r.occupied_at[i];
+    const bool matched = index >= 0 && near_truth[index];
+    t.matched_occupied += matched;
+    if (!matched) t.unmatched_cells.push_back(r.occupied_cell[i]);
+  }
   t.precision = Fraction(t.matched_occupied, estimated_occupied, &t.precision_valid);
   const Raster near_known = Dilate(r.known_hit, tw, th, k);
   const Raster near_occupied = Dilate(r.occupied_hit, tw, th, k);

@@ -47,6 +47,9 @@ struct ToleranceAccuracy {
   std::int64_t truth_recalled = 0;    ///< those also within k of an estimated occupied cell
   double recall = 0.0;                ///< truth_recalled / truth_observed
   bool recall_valid = false;          ///< truth_observed > 0
+  /// The estimated occupied cells that are not matched (what precision(k) counts against, those
+  /// outside the truth grid included), as row-major indices into the estimate grid, ascending.
+  std::vector<std::int64_t> unmatched_cells;
 };
 
 struct MapAccuracy {

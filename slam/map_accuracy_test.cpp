@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -86,6 +87,24 @@ TEST(MapAccuracy, OneCellOffMatchesWithinOneButNotZero) {
   EXPECT_EQ(a.estimated_free_compared, 30);
   EXPECT_EQ(a.free_on_truth_free, 24);
   EXPECT_DOUBLE_EQ(a.free_agreement, 0.8);
+}
+
+TEST(MapAccuracy, ListsTheOccupiedCellsPrecisionCountsAgainst) {
+  // True wall in column 0. Estimated: the wall (column 0), a phantom cell at (2, 4), 2 cells off,
+  // and one at (5, 1), 5 cells off; a cell estimated occupied beyond the truth grid's right edge
+  // (the estimate is wider) is never matched.
+  ProbabilityGrid estimate = Grid(7, 6, 0.0f);
+  Column(&estimate, 0, 0, 5, 1.0f);
+  Set(&estimate, 2, 4, 1.0f);
+  Set(&estimate, 5, 1, 1.0f);
+  Set(&estimate, 6, 3, 1.0f);  // x = 6.5: outside the 6-wide truth
+  const MapAccuracy a = Evaluate(estimate, WallAt(0), Pose2{}, {0, 1, 2});
+  const auto index = [](int col, int row) { return static_cast<std::int64_t>(row) * 7 + col; };
+  EXPECT_EQ(a.within[0].unmatched_cells,
+            (std::vector<std::int64_t>{index(5, 1), index(6, 3), index(2, 4)}));
+  EXPECT_EQ(a.within[1].unmatched_cells, a.within[0].unmatched_cells);
+  EXPECT_EQ(a.within[2].unmatched_cells, (std::vector<std::int64_t>{index(5, 1), index(6, 3)}));
+  EXPECT_EQ(a.within[2].matched_occupied + 2, a.estimated_occupied);
 }
 
 TEST(MapAccuracy, AlignmentShiftIsApplied) {

@@ -24,6 +24,7 @@ const cv::Scalar kEstimateBlue(230, 60, 0);
 const cv::Scalar kOdometryOrange(0, 140, 255);
 const cv::Scalar kGridGrey(215, 215, 215);
 const cv::Scalar kLoopMagenta(200, 0, 200);
+const cv::Scalar kOffWallCyan(230, 200, 0);
 
 constexpr double kMaxMapPixels = 1600.0;
 constexpr double kMaxPixelsPerCell = 16.0;
@@ -60,11 +61,17 @@ void AddGrid(const slam::ProbabilityGrid& g, const slam::Pose2& to_frame, Box* b
   }
 }
 
+// Row-major index of the cell containing grid-frame point (x, y); -1 outside the grid.
+std::int64_t CellIndex(const slam::ProbabilityGrid& g, double x, double y) {
+  const double u = (x - g.origin_x) / g.resolution, v = (y - g.origin_y) / g.resolution;
+  if (!(u >= 0.0 && u < g.width && v >= 0.0 && v < g.height)) return -1;
+  return static_cast<std::int64_t>(v) * g.width + static_cast<std::int64_t>(u);
+}
+
 // Probability of the cell containing grid-frame point (x, y); -1 outside the grid.
 float CellAt(const slam::ProbabilityGrid& g, double x, double y) {
-  const double u = (x - g.origin_x) / g.resolution, v = (y - g.origin_y) / g.resolution;
-  if (!(u >= 0.0 && u < g.width && v >= 0.0 && v < g.height)) return -1.0f;
-  return g.probability[static_cast<std::size_t>(v) * g.width + static_cast<std::size_t>(u)];
+  const std::int64_t i = CellIndex(g, x, y);
+  return i < 0 ? -1.0f : g.probability[static_cast<std::size_t>(i)];
 }
 
 void DrawMap(const ReportImageInputs& in, const slam::Pose2& estimate_to_frame,
@@ -72,17 +79,29 @@ void DrawMap(const ReportImageInputs& in, const slam::Pose2& estimate_to_frame,
   const slam::Pose2 inv = slam::Inverse(estimate_to_frame);
   const double c = std::cos(inv.theta), s = std::sin(inv.theta);
   const bool walls = in.has_ground_truth && !Empty(in.truth_map);
+  std::vector<std::uint8_t> off_wall;  // per estimate cell
+  if (walls && !Empty(in.estimate_map)) {
+    off_wall.assign(in.estimate_map.probability.size(), 0);
+    for (const std::int64_t i : in.off_wall_cells) {
+      if (i >= 0 && static_cast<std::size_t>(i) < off_wall.size()) off_wall[i] = 1;
+    }
+  }
   const cv::Rect& a = L.map_area;
   for (int row = a.y; row < a.y + a.height; ++row) {
     auto* px = image->ptr<cv::Vec3b>(row);
     const double y = L.max_y - (row - a.y + 0.5) / L.pixels_per_metre;
     for (int col = a.x; col < a.x + a.width; ++col) {
       const double x = L.min_x + (col - a.x + 0.5) / L.pixels_per_metre;
-      const float p = Empty(in.estimate_map)
-                          ? -1.0f
-                          : CellAt(in.estimate_map, inv.x + c * x - s * y, inv.y + s * x + c * y);
+      const std::int64_t cell =
+          Empty(in.estimate_map)
+              ? -1
+              : CellIndex(in.estimate_map, inv.x + c * x - s * y, inv.y + s * x + c * y);
+      const float p = cell < 0 ? -1.0f : in.estimate_map.probability[cell];
       const double grey = p < 0.0f ? 128.0 : 255.0 * (1.0 - std::min(p, 1.0f));
       cv::Vec3d bgr(grey, grey, grey);
+      if (cell >= 0 && !off_wall.empty() && off_wall[cell]) {
+        bgr = cv::Vec3d(kOffWallCyan[0], kOffWallCyan[1], kOffWallCyan[2]);
+      }
       if (walls && CellAt(in.truth_map, x, y) >= 0.5f) {
         bgr = (1.0 - kWallAlpha) * bgr +
               kWallAlpha * cv::Vec3d(kWallRed[0], kWallRed[1], kWallRed[2]);
@@ -205,6 +224,9 @@ void DrawLegend(const ReportImageInputs& in, int top, cv::Mat* image) {
   };
   std::vector<Item> items;
   if (in.has_ground_truth) items.push_back({"true walls", kWallRed, true});
+  if (in.has_ground_truth && !in.off_wall_cells.empty()) {
+    items.push_back({"mapped > 2 cells off them", kOffWallCyan, true});
+  }
   if (in.has_ground_truth) items.push_back({"ground truth", kTruthGreen, false});
   items.push_back({"estimate", kEstimateBlue, false});
   if (in.has_ground_truth && !in.odometry.empty()) {

@@ -18,9 +18,13 @@ namespace testbed::cli {
 /// against the ground truth). Without, only the map and the estimated path are drawn, in the SLAM
 /// frame, and the title says "no ground truth".
 struct ReportImageInputs {
-  slam::ProbabilityGrid estimate_map;           ///< SLAM frame; may be empty (0 x 0)
-  bool has_ground_truth = false;                ///< the members down to `ground_truth` are used
-  slam::ProbabilityGrid truth_map;              ///< truth frame, p >= 0.5 is a wall; may be empty
+  slam::ProbabilityGrid estimate_map;  ///< SLAM frame; may be empty (0 x 0)
+  bool has_ground_truth = false;       ///< the members down to `ground_truth` are used
+  slam::ProbabilityGrid truth_map;     ///< truth frame, p >= 0.5 is a wall; may be empty
+  /// Cells of `estimate_map` (row-major indices) mapped occupied but more than 2 cells from every
+  /// true wall: what map precision within 2 cells counts against
+  /// (slam::ToleranceAccuracy::unmatched_cells). Drawn cyan instead of the map's black.
+  std::vector<std::int64_t> off_wall_cells;
   slam::Pose2 estimate_to_truth;                ///< maps SLAM-frame points into the truth frame
   slam::Pose2 odometry_to_truth;                ///< maps odometry-frame points into the truth frame
   std::vector<slam::StampedPose> estimate;      ///< SLAM frame
@@ -64,11 +68,11 @@ struct ReportImage {
 };
 
 /// Draws the report. Colours: estimated map grey levels 255 (1 - p) (unknown and outside the map
-/// mid grey 128), true walls red blended at 60 % over it, true path green, estimated path blue,
-/// odometry orange. The error plot shows |T p - p_gt| against time for the estimate and the
-/// odometry, the ground truth interpolated at each pose's stamp (hal::InterpolatePose; a pose
-/// outside the ground truth's time span, or between two ground-truth poses more than 1 s apart, is
-/// left out), t in s since the first ground-truth stamp.
+/// mid grey 128), its off-wall cells cyan, true walls red blended at 60 % over it, true path green,
+/// estimated path blue, odometry orange. The error plot shows |T p - p_gt| against time for the
+/// estimate and the odometry, the ground truth interpolated at each pose's stamp
+/// (hal::InterpolatePose; a pose outside the ground truth's time span, or between two ground-truth
+/// poses more than 1 s apart, is left out), t in s since the first ground-truth stamp.
 ReportImage RenderReportImage(const ReportImageInputs& in);
 
 /// The PNG bytes of RenderReportImage(in); false with `*error` when encoding fails.

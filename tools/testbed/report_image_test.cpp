@@ -107,6 +107,24 @@ TEST(ReportImage, DrawsMapWallsPathsAndErrorPlot) {
   EXPECT_FALSE(IsBlue(plot(5.0, 0.3)));
 }
 
+TEST(ReportImage, DrawsTheOccupiedCellsOffTheWallsInCyan) {
+  ReportImageInputs in = Inputs();
+  // Cell (2, 4), 12 cells from the true wall, as map accuracy lists it; an index past the grid is
+  // ignored.
+  in.off_wall_cells = {4 * 20 + 2, 200, -1};
+  const ReportImage r = RenderReportImage(in);
+  const auto at = [&](double x, double y) { return At(r, 160.0, 0.0, 1.0, x, y); };
+  EXPECT_EQ(at(0.25, 0.45), cv::Vec3b(230, 200, 0));
+  EXPECT_EQ(at(0.21, 0.41), cv::Vec3b(230, 200, 0));    // the whole cell
+  EXPECT_EQ(at(0.35, 0.45), cv::Vec3b(255, 255, 255));  // its free neighbour
+  EXPECT_EQ(at(1.55, 0.25), cv::Vec3b(0, 0, 153));      // the wall mapped where it is
+  // Without ground truth there are no true walls to be off.
+  in.has_ground_truth = false;
+  const ReportImage plain = RenderReportImage(in);
+  EXPECT_EQ(
+      At(plain, plain.layout.pixels_per_metre, plain.layout.min_x, plain.layout.max_y, 0.25, 0.45),
+      cv::Vec3b(0, 0, 0));
+}
 TEST(ReportImage, RotatedAlignmentMovesTheEstimate) {
   // (1, 0, +90 deg) maps (x, y) to (1 - y, x): the occupied cell's centre (0.25, 0.45) goes to
   // (0.55, 0.25), the estimate map to [0, 1] x [0, 2], so the extent is [0, 2] x [0, 2].

@@ -134,7 +134,12 @@ bool ReportPng(const MappingRunRequest& request, const hal::MappingResult& resul
   ReportImageInputs image;
   image.estimate_map = result.map;
   image.has_ground_truth = f.scored;
-  if (f.map_scored) image.truth_map = truth_grid;
+  if (f.map_scored) {
+    image.truth_map = truth_grid;
+    for (const slam::ToleranceAccuracy& t : f.map.within) {
+      if (t.tolerance_cells == 2) image.off_wall_cells = t.unmatched_cells;
+    }
+  }
   image.estimate_to_truth = f.slam.alignment;
   image.odometry_to_truth = f.odometry.alignment;
   image.estimate = result.trajectory;
