@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <utility>
@@ -165,54 +166,91 @@ double NiceStep(double x) {
   return 10.0 * decade;
 }
 
-// (t in s since t0, |T p - p_gt| in m) for each pose whose stamp the ground truth covers.
-std::vector<cv::Point2d> PositionErrors(const std::vector<slam::StampedPose>& path,
-                                        const slam::Pose2& to_truth,
-                                        const std::vector<slam::StampedPose>& ground_truth,
-                                        std::int64_t t0_ns) {
-  std::vector<cv::Point2d> errors;
+// Each pose whose stamp the ground truth covers, against it: t in s since t0, |T p - p_gt| in m
+// and the heading error, T p's minus the truth's, in degrees within [-180, 180).
+struct PoseError {
+  double t_s = 0.0, position_m = 0.0, heading_deg = 0.0;
+};
+
+std::vector<PoseError> PoseErrors(const std::vector<slam::StampedPose>& path,
+                                  const slam::Pose2& to_truth,
+                                  const std::vector<slam::StampedPose>& ground_truth,
+                                  std::int64_t t0_ns) {
+  std::vector<PoseError> errors;
   for (const auto& p : path) {
     slam::Pose2 truth;
     if (!hal::InterpolatePose(ground_truth, p.stamp_ns, kMaxGroundTruthGapNs, &truth)) continue;
     const slam::Pose2 q = slam::Compose(to_truth, p.pose);
-    errors.emplace_back(1e-9 * static_cast<double>(p.stamp_ns - t0_ns),
-                        std::hypot(q.x - truth.x, q.y - truth.y));
+    errors.push_back({1e-9 * static_cast<double>(p.stamp_ns - t0_ns),
+                      std::hypot(q.x - truth.x, q.y - truth.y),
+                      slam::NormalizeAngle(q.theta - truth.theta) * 180.0 / M_PI});
   }
   return errors;
 }
 
-void DrawPlot(const std::vector<cv::Point2d>& estimate, const std::vector<cv::Point2d>& odometry,
-              ReportLayout* L, cv::Mat* image) {
-  double t_max = 0.0, e_max = 0.0;
-  for (const auto* series : {&estimate, &odometry}) {
-    for (const auto& p : *series) t_max = std::max(t_max, p.x), e_max = std::max(e_max, p.y);
-  }
-  const double t_step = NiceStep(t_max > 0.0 ? t_max / 8.0 : 0.1);
-  const double e_step = NiceStep(e_max > 0.0 ? e_max / 4.0 : 0.025);
-  L->plot_t_max_s = std::max(1.0, std::ceil(t_max / t_step - 1e-9)) * t_step;
-  L->plot_error_max_m = std::max(1.0, std::ceil(e_max / e_step - 1e-9)) * e_step;
-  const cv::Rect& a = L->plot_area;
-  for (double t = 0.0; t <= L->plot_t_max_s + 1e-9; t += t_step) {
-    const cv::Point p = Floor(L->PlotPixel(t, 0.0));
+// One plot's axes box: grid lines every t_step and y_step, labels, a frame and a title.
+void DrawAxes(const cv::Rect& a, double t_max, double t_step, double y_min, double y_max,
+              double y_step, const std::string& title,
+              const std::function<cv::Point2d(double, double)>& pixel, cv::Mat* image) {
+  for (double t = 0.0; t <= t_max + 1e-9; t += t_step) {
+    const cv::Point p = Floor(pixel(t, y_min));
     cv::line(*image, {p.x, a.y}, p, kGridGrey, 1);
     Text(image, Number(t), {p.x - 8, a.y + a.height + 16}, kBlack);
   }
-  for (double e = 0.0; e <= L->plot_error_max_m + 1e-9; e += e_step) {
-    const cv::Point p = Floor(L->PlotPixel(0.0, e));
-    cv::line(*image, p, {a.x + a.width - 1, p.y}, kGridGrey, 1);
-    Text(image, Number(e), {a.x - 44, p.y + 5}, kBlack);
+  for (double y = y_min; y <= y_max + 1e-9 * y_step; y += y_step) {
+    const cv::Point p = Floor(pixel(0.0, y));
+    cv::line(*image, p, {a.x + a.width - 1, p.y}, y == 0.0 && y_min < 0.0 ? kBlack : kGridGrey, 1);
+    Text(image, Number(std::abs(y) < 1e-9 * y_step ? 0.0 : y), {a.x - 44, p.y + 5}, kBlack);
   }
   cv::rectangle(*image, a, kBlack, 1);
-  Text(image, "position error (m) |T p - p_gt|", {a.x - 44, a.y - 10}, kBlack);
+  Text(image, title, {a.x - 44, a.y - 10}, kBlack);
   Text(image, "time (s)", {a.x + a.width / 2 - 30, a.y + a.height + 36}, kBlack);
+}
+
+void DrawSeries(const std::vector<cv::Point2d>& series, const cv::Scalar& colour,
+                const std::function<cv::Point2d(double, double)>& pixel, cv::Mat* image) {
+  std::vector<cv::Point> points;
+  for (const auto& p : series) points.push_back(Floor(pixel(p.x, p.y)));
+  if (!points.empty()) cv::polylines(*image, points, false, colour, 2, cv::LINE_8);
+}
+
+// The two plots below the map: position error, and heading error (signed, symmetric axis).
+void DrawPlots(const std::vector<PoseError>& estimate, const std::vector<PoseError>& odometry,
+               ReportLayout* L, cv::Mat* image) {
+  double t_max = 0.0, e_max = 0.0, h_max = 0.0;
+  for (const auto* series : {&estimate, &odometry}) {
+    for (const PoseError& p : *series) {
+      t_max = std::max(t_max, p.t_s);
+      e_max = std::max(e_max, p.position_m);
+      h_max = std::max(h_max, std::abs(p.heading_deg));
+    }
+  }
+  const double t_step = NiceStep(t_max > 0.0 ? t_max / 8.0 : 0.1);
+  const double e_step = NiceStep(e_max > 0.0 ? e_max / 4.0 : 0.025);
+  const double h_step = NiceStep(h_max > 0.0 ? h_max / 2.0 : 0.5);
+  L->plot_t_max_s = std::max(1.0, std::ceil(t_max / t_step - 1e-9)) * t_step;
+  L->plot_error_max_m = std::max(1.0, std::ceil(e_max / e_step - 1e-9)) * e_step;
+  L->heading_plot_max_deg = std::max(1.0, std::ceil(h_max / h_step - 1e-9)) * h_step;
+  const auto position = [L](double t, double e) { return L->PlotPixel(t, e); };
+  const auto heading = [L](double t, double h) { return L->HeadingPlotPixel(t, h); };
+  DrawAxes(L->plot_area, L->plot_t_max_s, t_step, 0.0, L->plot_error_max_m, e_step,
+           "position error (m) |T p - p_gt|", position, image);
+  DrawAxes(L->heading_plot_area, L->plot_t_max_s, t_step, -L->heading_plot_max_deg,
+           L->heading_plot_max_deg, h_step, "heading error (deg), estimate minus truth", heading,
+           image);
   if (estimate.empty() && odometry.empty()) {
-    Text(image, "no pose stamped within the ground truth", {a.x + 10, a.y + 20}, kBlack);
+    Text(image, "no pose stamped within the ground truth",
+         {L->plot_area.x + 10, L->plot_area.y + 20}, kBlack);
   }
   for (const auto& [series, colour] :
        {std::pair{&odometry, kOdometryOrange}, std::pair{&estimate, kEstimateBlue}}) {
-    std::vector<cv::Point> points;
-    for (const auto& p : *series) points.push_back(Floor(L->PlotPixel(p.x, p.y)));
-    if (!points.empty()) cv::polylines(*image, points, false, colour, 2, cv::LINE_8);
+    std::vector<cv::Point2d> e, h;
+    for (const PoseError& p : *series) {
+      e.emplace_back(p.t_s, p.position_m);
+      h.emplace_back(p.t_s, p.heading_deg);
+    }
+    DrawSeries(e, colour, position, image);
+    DrawSeries(h, colour, heading, image);
   }
 }
 
@@ -256,6 +294,12 @@ cv::Point2d ReportLayout::MapPixel(double x, double y) const {
 cv::Point2d ReportLayout::PlotPixel(double t_s, double error_m) const {
   return {plot_area.x + t_s / plot_t_max_s * plot_area.width,
           plot_area.y + plot_area.height - error_m / plot_error_max_m * plot_area.height};
+}
+
+cv::Point2d ReportLayout::HeadingPlotPixel(double t_s, double error_deg) const {
+  const cv::Rect& a = heading_plot_area;
+  return {a.x + t_s / plot_t_max_s * a.width,
+          a.y + 0.5 * a.height * (1.0 - error_deg / heading_plot_max_deg)};
 }
 
 ReportImage RenderReportImage(const ReportImageInputs& in) {
@@ -307,9 +351,11 @@ ReportImage RenderReportImage(const ReportImageInputs& in) {
   L.map_area = cv::Rect((width - map_w) / 2, legend_top + kLegendHeight, map_w, map_h);
   int height = L.map_area.y + map_h + kPad;
   if (gt) {
-    L.plot_area = cv::Rect(kPlotLeft, height + kPlotTop, width - kPlotLeft - kPlotRight,
-                           kPlotStripHeight - kPlotTop - kPlotBottom);
-    height += kPlotStripHeight;
+    for (cv::Rect* area : {&L.plot_area, &L.heading_plot_area}) {
+      *area = cv::Rect(kPlotLeft, height + kPlotTop, width - kPlotLeft - kPlotRight,
+                       kPlotStripHeight - kPlotTop - kPlotBottom);
+      height += kPlotStripHeight;
+    }
   }
   out.image = cv::Mat(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
 
@@ -325,9 +371,8 @@ ReportImage RenderReportImage(const ReportImageInputs& in) {
   DrawLoops(in, estimate_to_frame, L, &out.image);
   if (gt) {
     const std::int64_t t0 = in.ground_truth.empty() ? 0 : in.ground_truth.front().stamp_ns;
-    DrawPlot(PositionErrors(in.estimate, in.estimate_to_truth, in.ground_truth, t0),
-             PositionErrors(in.odometry, in.odometry_to_truth, in.ground_truth, t0), &L,
-             &out.image);
+    DrawPlots(PoseErrors(in.estimate, in.estimate_to_truth, in.ground_truth, t0),
+              PoseErrors(in.odometry, in.odometry_to_truth, in.ground_truth, t0), &L, &out.image);
   }
   return out;
 }

@@ -1,6 +1,6 @@
 // A run's `report.png`: the estimated map with the true walls and the three paths over it, and
-// below it the position error of the estimate and of the odometry over time. Needs OpenCV, so it
-// is built with the simulation only.
+// below it the position and heading errors of the estimate and of the odometry over time. Needs
+// OpenCV, so it is built with the simulation only.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -54,12 +54,19 @@ struct ReportLayout {
   cv::Rect plot_area;
   double plot_t_max_s = 0.0;      ///< s since the first ground-truth stamp
   double plot_error_max_m = 0.0;  ///< m
+  /// The heading error plot's axes box, below the position error's (empty without ground truth):
+  /// the same time axis; -heading_plot_max_deg at its bottom edge, +heading_plot_max_deg at its
+  /// top, 0 in the middle.
+  cv::Rect heading_plot_area;
+  double heading_plot_max_deg = 0.0;  ///< degrees
 
   /// Fractional pixel (column, row) of a drawing-frame point in metres; pixel (c, r) covers
   /// [c, c + 1) x [r, r + 1).
   cv::Point2d MapPixel(double x, double y) const;
   /// Fractional pixel of a plot point: t in s, error in m.
   cv::Point2d PlotPixel(double t_s, double error_m) const;
+  /// Fractional pixel of a heading plot point: t in s, error in degrees.
+  cv::Point2d HeadingPlotPixel(double t_s, double error_deg) const;
 };
 
 struct ReportImage {
@@ -69,10 +76,11 @@ struct ReportImage {
 
 /// Draws the report. Colours: estimated map grey levels 255 (1 - p) (unknown and outside the map
 /// mid grey 128), its off-wall cells cyan, true walls red blended at 60 % over it, true path green,
-/// estimated path blue, odometry orange. The error plot shows |T p - p_gt| against time for the
-/// estimate and the odometry, the ground truth interpolated at each pose's stamp
-/// (hal::InterpolatePose; a pose outside the ground truth's time span, or between two ground-truth
-/// poses more than 1 s apart, is left out), t in s since the first ground-truth stamp.
+/// estimated path blue, odometry orange. The two plots show |T p - p_gt| and the heading error (T
+/// p's heading minus the truth's, wrapped to [-180, 180) degrees) against time for the estimate and
+/// the odometry, the ground truth interpolated at each pose's stamp (hal::InterpolatePose; a pose
+/// outside the ground truth's time span, or between two ground-truth poses more than 1 s apart, is
+/// left out), t in s since the first ground-truth stamp.
 ReportImage RenderReportImage(const ReportImageInputs& in);
 
 /// The PNG bytes of RenderReportImage(in); false with `*error` when encoding fails.

@@ -32,7 +32,8 @@ void Set(slam::ProbabilityGrid* g, int col, int row, float p) {
 // (1.85, 0.85), column 15 occupied on rows 0-4. Truth: a wall on column 15 (x = 1.5-1.6 m).
 // Paths over t = 0..10 s: truth (0.2 + 0.08 t, 0.75); estimate 0.5 m below it (error 0.5 m);
 // odometry 0.2 + 0.02 t m above it in its frame, which odometry_to_truth moves 0.2 m down (error
-// 0.02 t m). All inside the grids, so the drawn extent is [0, 2] x [0, 1] m.
+// 0.02 t m). All inside the grids, so the drawn extent is [0, 2] x [0, 1] m. Headings: truth 0,
+// estimate 0.05 rad (2.865 deg), odometry -0.02 rad (-1.146 deg).
 ReportImageInputs Inputs() {
   ReportImageInputs in;
   in.estimate_map = Grid(0.0f);
@@ -47,8 +48,8 @@ ReportImageInputs Inputs() {
     const std::int64_t stamp = t * 1000000000LL;
     const double x = 0.2 + 0.08 * t;
     in.ground_truth.push_back({stamp, {x, 0.75, 0.0}});
-    in.estimate.push_back({stamp, {x, 0.25, 0.0}});
-    in.odometry.push_back({stamp, {x, 0.95 + 0.02 * t, 0.0}});
+    in.estimate.push_back({stamp, {x, 0.25, 0.05}});
+    in.odometry.push_back({stamp, {x, 0.95 + 0.02 * t, -0.02}});
   }
   in.title_lines = {"synthetic, seed 1", "ATE 0.5 m (odometry 0.1 m)"};
   return in;
@@ -105,6 +106,24 @@ TEST(ReportImage, DrawsMapWallsPathsAndErrorPlot) {
   EXPECT_TRUE(IsBlue(plot(5.0, 0.5)));    // estimate error, constant 0.5 m
   EXPECT_TRUE(IsOrange(plot(5.0, 0.1)));  // odometry error 0.02 t
   EXPECT_FALSE(IsBlue(plot(5.0, 0.3)));
+
+  // The heading plot below it, symmetric about 0: 2.865 deg at most, steps of 2 (the first 1, 2
+  // or 5 at or above half of it), so +-4 deg.
+  const cv::Rect& h = r.layout.heading_plot_area;
+  ASSERT_FALSE(h.empty());
+  EXPECT_GE(h.y, a.y + a.height);
+  EXPECT_LE(h.y + h.height, r.image.rows);
+  EXPECT_DOUBLE_EQ(r.layout.heading_plot_max_deg, 4.0);
+  const auto heading = [&](double t, double deg) {
+    const cv::Point2d p = r.layout.HeadingPlotPixel(t, deg);
+    EXPECT_NEAR(p.x, h.x + t / 10.0 * h.width, 1e-9);
+    EXPECT_NEAR(p.y, h.y + h.height * (4.0 - deg) / 8.0, 1e-9);
+    return r.image.at<cv::Vec3b>(static_cast<int>(std::floor(p.y)),
+                                 static_cast<int>(std::floor(p.x)));
+  };
+  EXPECT_TRUE(IsBlue(heading(5.0, 2.865)));
+  EXPECT_TRUE(IsOrange(heading(5.0, -1.146)));
+  EXPECT_FALSE(IsBlue(heading(5.0, -2.865)));
 }
 
 TEST(ReportImage, DrawsTheOccupiedCellsOffTheWallsInCyan) {
@@ -125,6 +144,7 @@ TEST(ReportImage, DrawsTheOccupiedCellsOffTheWallsInCyan) {
       At(plain, plain.layout.pixels_per_metre, plain.layout.min_x, plain.layout.max_y, 0.25, 0.45),
       cv::Vec3b(0, 0, 0));
 }
+
 TEST(ReportImage, RotatedAlignmentMovesTheEstimate) {
   // (1, 0, +90 deg) maps (x, y) to (1 - y, x): the occupied cell's centre (0.25, 0.45) goes to
   // (0.55, 0.25), the estimate map to [0, 1] x [0, 2], so the extent is [0, 2] x [0, 2].
@@ -145,6 +165,7 @@ TEST(ReportImage, WithoutGroundTruthDrawsTheSlamFrameAndNoPlot) {
   in.estimate_to_truth = {5.0, 5.0, 1.0};  // ignored
   const ReportImage r = RenderReportImage(in);
   EXPECT_TRUE(r.layout.plot_area.empty());
+  EXPECT_TRUE(r.layout.heading_plot_area.empty());
   EXPECT_LT(r.image.rows, r.layout.map_area.y + r.layout.map_area.height + 30);
   const auto at = [&](double x, double y) { return At(r, 160.0, 0.0, 1.0, x, y); };
   EXPECT_EQ(at(0.25, 0.45), cv::Vec3b(0, 0, 0));
