@@ -53,7 +53,8 @@ target_link_libraries(testbed_hal PUBLIC testbed::hal_device
 # hal_core_tests: the mapping loop (also under ThreadSanitizer, slam/CMakeLists.txt), recordings,
 # replay and robot files; hal_io_tests: logs, maps, trajectories, option text, output files.
 testbed_add_test(hal_core_tests
-  SOURCES recording_test.cpp mapping_loop_test.cpp replay_devices_test.cpp robot_config_test.cpp
+  SOURCES recording_test.cpp mapping_loop_test.cpp device_scan_source_test.cpp
+          replay_devices_test.cpp robot_config_test.cpp
   LIBS testbed::hal)
 testbed_add_test(hal_io_tests
   SOURCES carmen_log_test.cpp carmen_stream_test.cpp grid_map_io_test.cpp options_text_test.cpp
