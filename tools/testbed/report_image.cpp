@@ -198,9 +198,11 @@ void DrawAxes(const cv::Rect& a, double t_max, double t_step, double y_min, doub
     Text(image, Number(t), {p.x - 8, a.y + a.height + 16}, kBlack);
   }
   for (double y = y_min; y <= y_max + 1e-9 * y_step; y += y_step) {
-    const cv::Point p = Floor(pixel(0.0, y));
-    cv::line(*image, p, {a.x + a.width - 1, p.y}, y == 0.0 && y_min < 0.0 ? kBlack : kGridGrey, 1);
-    Text(image, Number(std::abs(y) < 1e-9 * y_step ? 0.0 : y), {a.x - 44, p.y + 5}, kBlack);
+    const bool zero = std::abs(y) < 1e-9 * y_step;  // the sum of the steps, not exactly 0
+    const cv::Point p = Floor(pixel(0.0, zero ? 0.0 : y));
+    // A signed axis draws its zero line black.
+    cv::line(*image, p, {a.x + a.width - 1, p.y}, zero && y_min < 0.0 ? kBlack : kGridGrey, 1);
+    Text(image, Number(zero ? 0.0 : y), {a.x - 44, p.y + 5}, kBlack);
   }
   cv::rectangle(*image, a, kBlack, 1);
   Text(image, title, {a.x - 44, a.y - 10}, kBlack);

@@ -49,7 +49,7 @@ struct ReportLayout {
   double min_x = 0.0;  ///< m, drawing frame: the x of map_area's left edge
   double max_y = 0.0;  ///< m, drawing frame: the y of map_area's top edge (y grows upwards)
   cv::Rect map_area;   ///< the map panel
-  /// The error plot's axes box, empty without ground truth: t = 0 s at its left edge and
+  /// The position error plot's axes box, empty without ground truth: t = 0 s at its left edge and
   /// plot_t_max_s at its right; 0 m at its bottom edge and plot_error_max_m at its top.
   cv::Rect plot_area;
   double plot_t_max_s = 0.0;      ///< s since the first ground-truth stamp
