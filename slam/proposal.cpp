@@ -64,8 +64,9 @@ GaussianProposal FitProposal(const std::vector<Pose2>& points,
 }
 
 Pose2 SampleProposal(const GaussianProposal& proposal, double min_sigma_linear,
-                     double min_sigma_angular, RandomStream& rng) {
+                     double min_sigma_angular, RandomStream& rng, double scale) {
   Eigen::Matrix3d cov = proposal.covariance;
+  if (scale != 1.0) cov *= scale * scale;  // 1: the paper's draw, bit for bit
   cov(0, 0) += min_sigma_linear * min_sigma_linear;
   cov(1, 1) += min_sigma_linear * min_sigma_linear;
   cov(2, 2) += min_sigma_angular * min_sigma_angular;

@@ -22,6 +22,9 @@ struct ProposalOptions {
   double step_angular = 0.01;        ///< radians: offset of the K poses in theta
   double min_sigma_linear = 0.005;   ///< metres: added to the fitted Gaussian's x, y sigma
   double min_sigma_angular = 0.002;  ///< radians: added to the fitted Gaussian's theta sigma
+  /// In (0, 1]: eq. (16) draws from the fitted Gaussian with its standard deviations times this
+  /// (the covariance times its square), the floors above then added. 1 is the paper's proposal.
+  double sample_scale = 1.0;
 };
 
 /// The K poses of eq. (13)-(15) around `center`: the centre, then the lattice's offsets ordered
@@ -43,10 +46,10 @@ struct GaussianProposal {
 GaussianProposal FitProposal(const std::vector<Pose2>& points,
                              const std::vector<double>& log_weights);
 
-/// Eq. (16): x ~ N(mu, Sigma). `min_sigma_linear` / `min_sigma_angular` are added to the diagonal
-/// (as variances of those deviations) so a degenerate fit (one point dominating) still yields a
-/// proper Gaussian.
+/// Eq. (16): x ~ N(mu, scale^2 Sigma + floors). `min_sigma_linear` / `min_sigma_angular` are added
+/// to the diagonal (as variances of those deviations) so a degenerate fit (one point dominating)
+/// still yields a proper Gaussian; `scale` is ProposalOptions::sample_scale (1: N(mu, Sigma)).
 Pose2 SampleProposal(const GaussianProposal& proposal, double min_sigma_linear,
-                     double min_sigma_angular, RandomStream& rng);
+                     double min_sigma_angular, RandomStream& rng, double scale = 1.0);
 
 }  // namespace testbed::slam

@@ -55,14 +55,17 @@ TEST(Proposal, PatternsOfOddSizeArePointSymmetric) {
   }
 }
 
-// Eq. (16): samples have the fitted mean and covariance (plus the floors). Bounds: 5 sigma of the
-// sample mean (sigma / sqrt(n)) and of the sample variance (variance * sqrt(2 / n)).
-TEST(Proposal, SamplesHaveTheFittedMoments) {
+// Eq. (16): samples have the fitted mean and covariance (times scale^2, plus the floors). Bounds: 5
+// sigma of the sample mean (sigma / sqrt(n)) and of the sample variance (variance * sqrt(2 / n)).
+class ProposalSampling : public ::testing::TestWithParam<double> {};
+
+TEST_P(ProposalSampling, SamplesHaveTheFittedMoments) {
+  const double scale = GetParam();
   GaussianProposal g;
   g.mean = {2.0, 1.0, 0.5};
   g.covariance << 4e-4, 1e-4, 0, 1e-4, 2e-4, 0, 0, 0, 1e-4;
   const double floor_l = 0.01, floor_a = 0.005;
-  Eigen::Matrix3d expected = g.covariance;
+  Eigen::Matrix3d expected = scale * scale * g.covariance;
   expected(0, 0) += floor_l * floor_l;
   expected(1, 1) += floor_l * floor_l;
   expected(2, 2) += floor_a * floor_a;
@@ -71,7 +74,7 @@ TEST(Proposal, SamplesHaveTheFittedMoments) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sum_sq = Eigen::Matrix3d::Zero();
   for (int k = 0; k < n; ++k) {
-    const Pose2 p = SampleProposal(g, floor_l, floor_a, rng);
+    const Pose2 p = SampleProposal(g, floor_l, floor_a, rng, scale);
     const Eigen::Vector3d d(p.x - g.mean.x, p.y - g.mean.y, NormalizeAngle(p.theta - g.mean.theta));
     sum += d;
     sum_sq += d * d.transpose();
@@ -87,6 +90,9 @@ TEST(Proposal, SamplesHaveTheFittedMoments) {
     }
   }
 }
+
+// 1: the paper's draw; 1/2: the depth-camera profile's (ProposalOptions::sample_scale).
+INSTANTIATE_TEST_SUITE_P(Scales, ProposalSampling, ::testing::Values(1.0, 0.5));
 
 }  // namespace
 }  // namespace testbed::slam

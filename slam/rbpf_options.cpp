@@ -132,6 +132,8 @@ std::string ConsistencyError(const RbpfOptions& o) {
     return Bad("normal_radius", ">= 0", o.scan.normal_radius);
   if (!(o.scan.normal_aspect > 0.0 && o.scan.normal_aspect <= 1.0))
     return Bad("normal_aspect", "in (0, 1]", o.scan.normal_aspect);
+  if (!(o.proposal.sample_scale > 0.0 && o.proposal.sample_scale <= 1.0))
+    return Bad("proposal_sample_scale", "in (0, 1]", o.proposal.sample_scale);
   if (o.scan.match_beams < 0) return Bad("match_beams", ">= 0", o.scan.match_beams);
   if (o.scan.likelihood_beams < 0) return Bad("likelihood_beams", ">= 0", o.scan.likelihood_beams);
   if (o.match.refinements < 0) return Bad("match_refinements", ">= 0", o.match.refinements);

@@ -80,6 +80,7 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("proposal_step_angular", o.proposal.step_angular);
   visit("proposal_min_sigma_linear", o.proposal.min_sigma_linear);
   visit("proposal_min_sigma_angular", o.proposal.min_sigma_angular);
+  visit("proposal_sample_scale", o.proposal.sample_scale);
   visit("loop_closure", o.loop.enabled);
   visit("loop_gate_chi2", o.loop.gate_chi2);
   visit("loop_correct_chi2", o.loop.correct_chi2);

@@ -48,6 +48,13 @@ RbpfOptions DepthCamera() {
   o.calibration.enabled = true;
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
   o.loop.enabled = true;
+  // Eq. (16) draws at half the fitted spread. Where the 58-degree scan says little (a heading
+  // within a fraction of a degree, a distance along a wall), the fitted Gaussian is the motion
+  // model's, whose sigmas are three times and more a gyro-fused base's real error; a draw that
+  // wide walks every particle's heading and path by as much at each update, with perfect sensors
+  // too (docs/ROBUSTNESS_TRIED_DEPTH.md, the filter's own floor). Chosen among 1, 1/2 and 1/3 on
+  // seeds 1-4 of four scenarios; seeds 98-105 (used for no choice): docs/ROBUSTNESS.md.
+  o.proposal.sample_scale = 0.5;
   return o;
 }
 

@@ -44,7 +44,8 @@ TEST(RbpfProfile, LidarIsTheDefaultsAndDepthCameraChangesItsOwnOptions) {
                                                           {"match_along_weight", 0.0},
                                                           {"match_free_space_log_odds", -2.0},
                                                           {"odometry_calibration", 1.0},
-                                                          {"loop_closure", 1.0}};
+                                                          {"loop_closure", 1.0},
+                                                          {"proposal_sample_scale", 0.5}};
   std::map<std::string, double> expected = Values(RbpfOptions{});
   for (const auto& [key, value] : expected_changes) expected.at(key) = value;
   EXPECT_EQ(Values(o), expected);

@@ -173,7 +173,7 @@ void RbpfSlam::Impl::UpdateParticle(int i, const PreparedScan& scan, const Odome
     if (options.calibration.enabled) EstimateScanStep(i, previous, match.pose, u);
     const GaussianProposal g = FitProposal(points, log_w);
     x = SampleProposal(g, options.proposal.min_sigma_linear, options.proposal.min_sigma_angular,
-                       rng);
+                       rng, options.proposal.sample_scale);
     log_eta = g.log_eta + log_lattice_volume;
     fell_back[static_cast<std::size_t>(i)] = 0;
   }
