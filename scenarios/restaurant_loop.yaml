@@ -17,17 +17,15 @@ route:
     - [0.0, -1.65]
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-8 with robots/sim-restaurant.yaml (realistic errors; the depth-camera defaults of 2026-12-24,
-# the odometry's scale learnt online included, slam/odometry_calibration.hpp) gave ATE <= 0.117 m,
-# final error <= 0.103 m, map precision >= 0.937 and recall >= 0.890 (within 2 cells); the limits
-# leave 50 % on the errors and 0.1 on the map fractions. With the calibration off the same seeds
-# gave ATE <= 0.066 m: the calibration changes a run's path chaotically here (seed 2: 0.039 ->
-# 0.117 m, its heading 3 deg off from the first turn on) and its mean within the spread over 24
-# seeds (docs/ROBUSTNESS.md, the odometry's scale).
+# 1-8 with robots/sim-restaurant.yaml (realistic errors; the depth-camera defaults of 2026-12-25,
+# the proposal drawn at half its fitted spread, docs/ROBUSTNESS.md) gave ATE <= 0.054 m, final
+# error <= 0.067 m, map precision >= 0.961 and recall >= 0.901 (within 2 cells); the limits leave
+# 50 % on the errors and 0.1 on the map fractions. The defaults of 2026-12-24 gave ATE <= 0.117 m,
+# final error <= 0.103 m, map precision >= 0.937 and recall >= 0.890 on the same seeds.
 expect:
-  ate_rmse_max_m: 0.18
-  final_error_max_m: 0.16
-  map_precision_min: 0.83
-  map_recall_min: 0.79
-  far_occupied_cells_max: 48  # cells mapped over 0.5 m from every true wall (seeds 1-8: 21-32)
+  ate_rmse_max_m: 0.08
+  final_error_max_m: 0.10
+  map_precision_min: 0.86
+  map_recall_min: 0.80
+  far_occupied_cells_max: 44  # cells mapped over 0.5 m from every true wall (seeds 1-8: 19-29)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

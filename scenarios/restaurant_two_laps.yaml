@@ -22,7 +22,7 @@ route:
     - [0.0, -1.65]
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth); seeds
-# 1-8 with robots/sim-restaurant.yaml, the defaults of 2026-12-24: no false loop, 13-18 true.
+# 1-8 with robots/sim-restaurant.yaml, the defaults of 2026-12-25: no false loop, 13-18 true.
 expect:
   false_loops_max: 0   # the identical table sets must not close a false loop (docs/LOOP_CLOSURE.md)
-  far_occupied_cells_max: 42  # cells mapped over 0.5 m from every true wall (seeds 1-8: 23-28)
+  far_occupied_cells_max: 48  # cells mapped over 0.5 m from every true wall (seeds 1-8: 25-32)

@@ -58,9 +58,9 @@ endif()
 
 # Ground-truth error tests (label `groundtruth`; alone: ctest -L groundtruth): every shipped
 # scenario run end to end by `testbed run` (physics, depth at 30 Hz, virtual scan, 30-particle
-# RBPF) must complete its route and meet the `expect:` limits in its file (set from seeds 1-3 with
-# a margin; issue 12's closing note has the figures). Exit 0 is the pass; 1 (stuck, time limit,
-# error) and 3 (a limit failed) fail the test.
+# RBPF) must complete its route and meet the `expect:` limits in its file (set from seeds 1-8 with
+# a margin; the file's comment has the figures). Exit 0 is the pass; 1 (stuck, time limit, error)
+# and 3 (a limit failed) fail the test.
 if(TESTBED_BUILD_SIM)
   foreach(scenario restaurant_loop restaurant_busy office_loop corridor_loop kobuki_square
                    restaurant_two_laps)
