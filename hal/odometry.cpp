@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 
 namespace testbed::hal {
 
@@ -123,6 +124,9 @@ bool WheelOdometry::AddEncoders(const WheelEncoderSample& s) {
   int segment = 0;
   const bool gyro_here = options_.use_gyro && GyroHeadingAt(s.stamp_ns, &heading, &segment);
   if (has_encoders_) {
+    has_previous_ = true;
+    previous_encoder_ns_ = last_encoder_ns_;
+    previous_pose_ = pose_;
     double s_l = TickDelta(last_left_, s.left_ticks) * metres_per_tick_;
     double s_r = TickDelta(last_right_, s.right_ticks) * metres_per_tick_;
     if (ImplausibleWheelStep(s_l, s_r, s.stamp_ns - last_encoder_ns_)) {
@@ -155,7 +159,31 @@ bool WheelOdometry::AddEncoders(const WheelEncoderSample& s) {
 }
 
 slam::OdometryReading WheelOdometry::Reading(std::int64_t stamp_ns) const {
-  return {stamp_ns, pose_};
+  const std::int64_t interval = last_encoder_ns_ - previous_encoder_ns_;
+  const std::int64_t ahead = stamp_ns - last_encoder_ns_;
+  if (!has_previous_ || ahead == 0 || interval <= 0 || interval > kMaxScanTimeIntervalNs ||
+      std::abs(ahead) > interval) {
+    return {stamp_ns, pose_};
+  }
+  // The last interval's wheel motion (delta_s, delta_theta of eq. (2)-(4)) for a fraction of it,
+  // integrated by the same midpoint rule: from the last pose on (f > 0), or from the pose before
+  // (f < 0, 1 + f of the interval).
+  const slam::Pose2 step = slam::Between(previous_pose_, pose_);
+  const double half = 0.5 * step.theta;
+  const double delta_s = step.x * std::cos(half) + step.y * std::sin(half);
+  const double f = static_cast<double>(ahead) / static_cast<double>(interval);
+  const double part = f > 0.0 ? f : 1.0 + f;
+  const slam::Pose2 partial{part * delta_s * std::cos(part * half),
+                            part * delta_s * std::sin(part * half), part * step.theta};
+  slam::Pose2 pose = slam::Compose(f > 0.0 ? pose_ : previous_pose_, partial);
+  double heading = 0.0;
+  int segment = 0;
+  if (f > 0.0 && heading_valid_ && options_.use_gyro &&
+      GyroHeadingAt(stamp_ns, &heading, &segment) && segment == previous_segment_) {
+    // The gyro's turn since the last encoder sample (its knots reach the frame's stamp).
+    pose.theta = slam::NormalizeAngle(pose_.theta + heading - previous_heading_);
+  }
+  return {stamp_ns, pose};
 }
 
 }  // namespace testbed::hal

@@ -61,6 +61,10 @@ inline int TickDelta(std::uint16_t previous, std::uint16_t current) {
   return static_cast<std::int16_t>(static_cast<std::uint16_t>(current - previous));
 }
 
+/// ns: WheelOdometry::Reading moves the pose to the scan's time only after an encoder interval up
+/// to this long (5 Kobuki intervals); a longer one is a dropout, whose motion is not a rate.
+constexpr std::int64_t kMaxScanTimeIntervalNs = 100'000'000;
+
 class WheelOdometry {
  public:
   WheelOdometry(const WheelGeometry& geometry, const OdometryOptions& options);
@@ -73,7 +77,13 @@ class WheelOdometry {
   bool AddGyro(const GyroSample& sample);
   bool AddEncoders(const WheelEncoderSample& sample);
 
-  /// The pose integrated up to the last encoder sample, stamped `stamp_ns` (the scan's time).
+  /// The pose at `stamp_ns` (the scan's time), stamped so. Encoders sample at their own rate (a
+  /// Kobuki's 50 Hz), so the last sample is up to one interval older or newer than a 30 Hz frame:
+  /// 12 mm at 0.6 m/s, 0.9 deg in a 0.8 rad/s turn, and a different lag at every frame. Within
+  /// one encoder interval of the last sample the pose moves along the last interval's motion (the
+  /// same arc, in proportion to the time: back into it for an earlier stamp, on past it for a
+  /// later one), its heading taken from the gyro where the gyro covers the stamp. Farther, or
+  /// after an interval longer than kMaxScanTimeIntervalNs (a dropout), the last sample's pose.
   slam::OdometryReading Reading(std::int64_t stamp_ns) const;
   /// The pose at the last encoder sample, with that sample's stamp.
   slam::OdometryReading Latest() const { return {last_encoder_ns_, pose_}; }
@@ -101,6 +111,10 @@ class WheelOdometry {
   std::uint16_t last_left_ = 0, last_right_ = 0;
   std::int64_t last_encoder_ns_ = 0;
   slam::Pose2 pose_;
+  // The encoder sample before the last: its stamp and pose (Reading's last interval).
+  bool has_previous_ = false;
+  std::int64_t previous_encoder_ns_ = 0;
+  slam::Pose2 previous_pose_;
   // Gyro: recent (stamp, heading) knots of the integrated heading, oldest first.
   struct Knot {
     std::int64_t stamp_ns;

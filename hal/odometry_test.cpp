@@ -34,7 +34,7 @@ TEST(Odometry, StraightTurnInPlaceAndOneArcStepByHand) {
     WheelOdometry odo(g, o);
     ASSERT_TRUE(odo.AddEncoders({0, 65000, 65000}));
     ASSERT_TRUE(odo.AddEncoders({20 * kMs, 1000, 1000}));  // +1536 ticks each, across the wrap
-    const slam::Pose2 p = odo.Reading(25 * kMs).pose;
+    const slam::Pose2 p = odo.Reading(20 * kMs).pose;
     EXPECT_NEAR(p.x, 1536 * m, 1e-12);
     EXPECT_NEAR(p.y, 0.0, 1e-12);
     EXPECT_NEAR(p.theta, 0.0, 1e-12);
@@ -61,6 +61,61 @@ TEST(Odometry, StraightTurnInPlaceAndOneArcStepByHand) {
     EXPECT_NEAR(p.y, ds * std::sin(dth / 2), 1e-12);
     EXPECT_NEAR(p.theta, dth, 1e-12);
   }
+}
+
+// A 30 Hz frame between 50 Hz encoder samples: the reading is the pose at the frame's time, not
+// at the last sample's. An arc at constant wheel speeds (s_l = 100, s_r = 140 ticks per 20 ms)
+// is the same arc at every instant, so a fraction f of the interval after (or before) the last
+// sample is f of the interval's motion from it (1 + f of it from the sample before).
+TEST(Odometry, ReadingIsThePoseAtTheScansTime) {
+  const WheelGeometry g = Geometry();
+  const double m = MetresPerTick(g);
+  OdometryOptions o;
+  WheelOdometry odo(g, o);
+  ASSERT_TRUE(odo.AddEncoders({0, 0, 0}));
+  ASSERT_TRUE(odo.AddEncoders({20 * kMs, 100, 140}));
+  ASSERT_TRUE(odo.AddEncoders({40 * kMs, 200, 280}));
+  // The pose on the arc after t seconds (eq. (2)-(4) for one step of the same wheel speeds).
+  auto on_arc = [&](double t_ms) {
+    const double ds = 120 * m * t_ms / 20.0, dth = 40 * m / g.track_width * t_ms / 20.0;
+    const double r = ds / dth;
+    return slam::Pose2{r * std::sin(dth), r * (1.0 - std::cos(dth)), dth};
+  };
+  for (const double t_ms : {30.0, 40.0, 47.0, 60.0}) {
+    SCOPED_TRACE(t_ms);
+    const slam::OdometryReading r = odo.Reading(static_cast<std::int64_t>(t_ms * kMs));
+    const slam::Pose2 truth = on_arc(t_ms);
+    // The midpoint rule's chord is ds (dth / 2)^2 / 6 = 1e-7 m longer than the arc's per 20 ms
+    // step (ds = 1.0 cm, dth = 0.015 rad); over the three steps, within 1e-6 m.
+    EXPECT_NEAR(r.pose.x, truth.x, 1e-6);
+    EXPECT_NEAR(r.pose.y, truth.y, 1e-6);
+    EXPECT_NEAR(r.pose.theta, truth.theta, 1e-12);
+    EXPECT_EQ(r.stamp_ns, static_cast<std::int64_t>(t_ms * kMs));
+  }
+  // More than one interval from the last sample: the last sample's pose.
+  EXPECT_EQ(odo.Reading(61 * kMs).pose.x, odo.Latest().pose.x);
+  EXPECT_EQ(odo.Reading(19 * kMs).pose.x, odo.Latest().pose.x);
+  // After a dropout (an interval over kMaxScanTimeIntervalNs) no rate is taken from it.
+  ASSERT_TRUE(odo.AddEncoders({200 * kMs, 300, 420}));
+  EXPECT_EQ(odo.Reading(210 * kMs).pose.x, odo.Latest().pose.x);
+}
+
+// With the gyro, the heading at the frame's time is the gyro's (its samples reach the frame).
+TEST(Odometry, ReadingTakesTheHeadingAtTheScansTimeFromTheGyro) {
+  const WheelGeometry g = Geometry();
+  OdometryOptions o;
+  WheelOdometry odo(g, o);
+  for (int k = 0; k <= 6; ++k) {  // 100 Hz, 0.5 rad/s, to 60 ms
+    GyroSample s;
+    s.stamp_ns = k * 10 * kMs;
+    s.yaw_rate = 0.5;
+    ASSERT_TRUE(odo.AddGyro(s));
+  }
+  ASSERT_TRUE(odo.AddEncoders({0, 0, 0}));
+  ASSERT_TRUE(odo.AddEncoders({20 * kMs, 100, 100}));
+  ASSERT_TRUE(odo.AddEncoders({40 * kMs, 200, 200}));
+  EXPECT_NEAR(odo.Latest().pose.theta, 0.5 * 0.040, 1e-12);
+  EXPECT_NEAR(odo.Reading(55 * kMs).pose.theta, 0.5 * 0.055, 1e-12);
 }
 
 TEST(Odometry, GyroRateAndAngleSupplyDeltaTheta) {

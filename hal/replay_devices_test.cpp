@@ -205,7 +205,7 @@ TEST(RecordingReplay, ScanSourceOverReplayedDevicesMatchesTheRecordedStreams) {
       odometry.AddGyro(s.gyros[g]);
     for (; e < s.encoders.size() && s.encoders[e].stamp_ns <= f.stamp_ns; ++e)
       odometry.AddEncoders(s.encoders[e]);
-    EXPECT_EQ(odom.pose.x, odometry.Latest().pose.x);
+    EXPECT_EQ(odom.pose.x, odometry.Reading(f.stamp_ns).pose.x);  // at the frame's time
     EXPECT_EQ(odom.stamp_ns, f.stamp_ns);
     slam::Pose2 truth;
     ASSERT_TRUE(reading.ground_truth);

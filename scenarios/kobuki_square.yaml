@@ -13,10 +13,10 @@ route:
     - [0, 3]
     - [0, 0]
 
-# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-8 with robots/sim-restaurant.yaml (realistic errors, the gyro bias walk of 2026-12-24) gave
-# ATE <= 0.177 m, final error <= 0.345 m; the limits leave 50 % on the errors. The empty floor
-# has no walls: no map limits.
+# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds 1-8
+# with robots/sim-restaurant.yaml (realistic errors, the defaults of 2026-12-25) gave ATE <= 0.179
+# m, final error <= 0.347 m; the limits leave 50 % on the errors. The empty floor has no walls: no
+# map limits.
 expect:
   ate_rmse_max_m: 0.27
   final_error_max_m: 0.52

@@ -16,16 +16,16 @@ route:
     - [-6.6, -1.65]
     - [0.0, -1.65]
 
-# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds
-# 1-8 with robots/sim-restaurant.yaml (realistic errors; the depth-camera defaults of 2026-12-25,
-# the proposal drawn at half its fitted spread, docs/ROBUSTNESS.md) gave ATE <= 0.054 m, final
-# error <= 0.067 m, map precision >= 0.961 and recall >= 0.901 (within 2 cells); the limits leave
-# 50 % on the errors and 0.1 on the map fractions. The defaults of 2026-12-24 gave ATE <= 0.117 m,
-# final error <= 0.103 m, map precision >= 0.937 and recall >= 0.890 on the same seeds.
+# What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds 1-8
+# with robots/sim-restaurant.yaml (realistic errors; the defaults of 2026-12-25: the proposal drawn
+# at half its fitted spread, the odometry at the frame's time, docs/ROBUSTNESS.md) gave ATE <= 0.054
+# m, final error <= 0.091 m, map precision >= 0.954 and recall >= 0.906 (within 2 cells); the limits
+# leave 50 % on the errors and 0.1 on the map fractions. The defaults of 2026-12-24 gave ATE <=
+# 0.117 m, final error <= 0.103 m, map precision >= 0.937 and recall >= 0.890 on the same seeds.
 expect:
   ate_rmse_max_m: 0.08
-  final_error_max_m: 0.10
-  map_precision_min: 0.86
-  map_recall_min: 0.80
-  far_occupied_cells_max: 44  # cells mapped over 0.5 m from every true wall (seeds 1-8: 19-29)
+  final_error_max_m: 0.14
+  map_precision_min: 0.85
+  map_recall_min: 0.81
+  far_occupied_cells_max: 42  # cells mapped over 0.5 m from every true wall (seeds 1-8: 22-28)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)
