@@ -6,7 +6,9 @@
 //   the real-log benchmark's corruption): the scales it learns move from 1 towards the truth;
 // - along a corridor with no feature, whose length the scan cannot see: the scale stays at 1,
 //   whatever the filter's own steps were (they are the prediction there, and a fit to them would
-//   follow its own output).
+//   follow its own output);
+// - along a corridor with pillars and exact odometry, with a prior too loose to matter: the scale
+//   the scan's evidence alone gives stays at 1 (the estimate is unbiased).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -31,8 +33,8 @@ RbpfOptions DepthCameraEveryScan() {
 // The odometry reads distance 1 % long and turns 1 % short: the truth is 0.990 and 1.010. Over
 // 400 steps (about 40 m and three turns) the estimate moves part of the way, pulled by its prior
 // (sigma 2 %) and by a scan whose information is tempered. Measured, seeds 1-4: translation
-// 0.9942 / 0.9995 / 0.9941 / 0.9975 (mean 0.9963), rotation 0.9991 / 1.0006 / 1.0052 / 1.0062
-// (mean 1.0028). Asserted: each translation scale between the truth and 1 (with 0.001 either
+// 0.9966 / 1.0004 / 0.9948 / 0.9993 (mean 0.9978), rotation 0.9983 / 0.9993 / 1.0032 / 1.0038
+// (mean 1.0012). Asserted: each translation scale between the truth and 1 (with 0.001 either
 // side), the means on the truth's side of 1.
 TEST(RbpfCalibration, LearnsTheScalesWhereTheScanFixesThePose) {
   double translation = 0.0, rotation = 0.0;
@@ -53,9 +55,11 @@ TEST(RbpfCalibration, LearnsTheScalesWhereTheScanFixesThePose) {
 
 // 38 m along walls 2 m apart with nothing on them, the wheels reading 1 % short. The scan cannot
 // see the distance; what it seems to see, at the end of its range where the last scans' walls
-// end, is a pull back along them. Measured, seeds 1-4: 1.0005 / 1.0005 / 1.0003 / 1.0005 from the
-// returns nearer than 2.5 m (the profile's); from every return, 0.9904 / 0.9899 / 0.9891 / 0.9904
-// (`calibration_established_travel` 0), which made the path 1.6 % short where the odometry is 1 %.
+// end, is a pull back along them. Measured, seeds 1-4: 1.0001 on each from the returns nearer
+// than 2.5 m (the profile's); from every return (`calibration_established_travel` 0) 1.0023 to
+// 1.0026. Before the estimate kept only the updates where the log-likelihood is quadratic
+// (EstimateScanStep), 1.0003-1.0005 and, from every return, 0.9891-0.9904, which made the path
+// 1.6 % short where the odometry is 1 %: the pull was the likelihood's jump at the walls' ends.
 TEST(RbpfCalibration, AFeaturelessCorridorTeachesNothing) {
   const SyntheticRoom corridor({{-2.0, -1.0, 60.0, -1.0}, {-2.0, 1.0, 60.0, 1.0}});
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -69,6 +73,29 @@ TEST(RbpfCalibration, AFeaturelessCorridorTeachesNothing) {
     }
     EXPECT_NEAR(slam.LastUpdate().translation_scale, 1.0, 0.001);
     EXPECT_EQ(slam.LastUpdate().rotation_scale, 1.0);  // no turn
+  }
+}
+
+// 37 m along PillarCorridor() at 0.25 m a step, the odometry exact, the prior's sigma 50 % and
+// no cap on the evidence: the scale learnt is what the scan's estimates of the steps say, so its
+// distance from 1 is their bias. Measured, seeds 1-4: 1.0013 / 1.0012 / 1.0015 / 1.0019; before
+// the estimate kept only updates where the log-likelihood is quadratic at the scale of its
+// offsets (slam/rbpf_update.cpp, EstimateScanStep), 1.0124 / 1.0137 / 1.0140 / 1.0130. Asserted:
+// within 0.4 % of 1 on every seed, twice the calibration's own floor (min_scale_sigma, 0.2 %).
+TEST(RbpfCalibration, ExactOdometryAlongPillarsTeachesNoScale) {
+  const SyntheticRoom corridor = PillarCorridor();
+  RbpfOptions o = DepthCameraEveryScan();
+  o.calibration.scale_sigma = 0.5;
+  o.calibration.min_scale_sigma = 1e-5;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE(seed);
+    RbpfSlam slam(o, seed, 1);
+    for (int k = 0; k <= 148; ++k) {
+      const Pose2 truth{k * 0.25, 0.0, 0.0};
+      const std::int64_t stamp = k * 100'000'000LL;
+      slam.AddScan(corridor.Scan(truth, 160, 58.0 * M_PI / 180.0, 4.0, stamp), {stamp, truth});
+    }
+    EXPECT_NEAR(slam.LastUpdate().translation_scale, 1.0, 0.004);
   }
 }
 

@@ -204,7 +204,12 @@ void RbpfSlam::Impl::EstimateScanStep(int i, const Pose2& previous, const Pose2&
   const double t = options.likelihood.temperature;
   const std::vector<MatchPoint>& near = calibration_points;
   const double l0 = matcher.LogLikelihood(p.map, matched, near) / t;
-  auto newton = [&](const Pose2& plus, const Pose2& minus, double h) {
+  // The step and its curvature at offsets +-h along d (metres and radians per unit of h).
+  auto newton = [&](const Pose2& d, double h) {
+    const Pose2 plus{matched.x + h * d.x, matched.y + h * d.y,
+                     NormalizeAngle(matched.theta + h * d.theta)};
+    const Pose2 minus{matched.x - h * d.x, matched.y - h * d.y,
+                      NormalizeAngle(matched.theta - h * d.theta)};
     const double lp = matcher.LogLikelihood(p.map, plus, near) / t;
     const double lm = matcher.LogLikelihood(p.map, minus, near) / t;
     const double curvature = -(lp - 2.0 * l0 + lm) / (h * h);
@@ -215,14 +220,27 @@ void RbpfSlam::Impl::EstimateScanStep(int i, const Pose2& previous, const Pose2&
     }
     return e;
   };
+  // Evidence only where the log-likelihood is quadratic at the scale of the offsets: the step at
+  // half the offset agrees within a quarter of it, and the two curvatures within a factor of
+  // two. A return's look-up (eq. (11)) sees only the 3 x 3 cells around it, so the likelihood
+  // jumps where a wall enters or leaves a return's window (a pillar's edge, the wall it hid, a
+  // wall's mapped end); a Newton step across such a jump is no estimate of the optimum, and the
+  // jumps along a corridor lean one way: from every update, exact odometry along
+  // PillarCorridor() taught a scale 1.3 % long (slam/rbpf_calibration_test.cpp).
+  auto estimate = [&](const Pose2& d, double h) {
+    const ScanStepEstimate full = newton(d, h);
+    if (!(full.information > 0.0)) return ScanStepEstimate{};
+    const ScanStepEstimate half = newton(d, 0.5 * h);
+    const bool quadratic =
+        half.information > 0.0 && std::abs(half.value - full.value) <= 0.25 * h &&
+        half.information <= 2.0 * full.information && full.information <= 2.0 * half.information;
+    return quadratic ? full : ScanStepEstimate{};
+  };
   const double heading = previous.theta + u.rot1;  // the direction of travel, map frame
   const double ex = std::cos(heading), ey = std::sin(heading);
-  const double h = options.proposal.step_linear, a = options.proposal.step_angular;
-  ScanStepEstimate along = newton({matched.x + h * ex, matched.y + h * ey, matched.theta},
-                                  {matched.x - h * ex, matched.y - h * ey, matched.theta}, h);
+  ScanStepEstimate along = estimate({ex, ey, 0.0}, options.proposal.step_linear);
   along.value += (matched.x - previous.x) * ex + (matched.y - previous.y) * ey;
-  ScanStepEstimate turn = newton({matched.x, matched.y, NormalizeAngle(matched.theta + a)},
-                                 {matched.x, matched.y, NormalizeAngle(matched.theta - a)}, a);
+  ScanStepEstimate turn = estimate({0.0, 0.0, 1.0}, options.proposal.step_angular);
   turn.value += NormalizeAngle(matched.theta - previous.theta);
   scan_along[static_cast<std::size_t>(i)] = along;
   scan_turn[static_cast<std::size_t>(i)] = turn;
