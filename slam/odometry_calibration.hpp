@@ -10,10 +10,10 @@
 // turn, each with its Fisher information (the curvature of the tempered log-likelihood, eq. (13)
 // without the prior), and none where that log-likelihood is not quadratic about the match. Not
 // the filter's steps: where the scan says nothing they are the calibrated prediction, and a fit to
-// them would follow its own output (the corridor then learned 1.5 % for a 1 % error). The fit is weighted least squares of s = k o, s the scan's
-// estimate, o the odometry's raw step, weight the information, with a Gaussian prior
-// k ~ N(1, scale_sigma^2); the evidence is capped at a posterior sigma of min_scale_sigma, old
-// evidence giving way to new; k stays within 1 +- max_error.
+// them would follow its own output (the corridor then learned 1.5 % for a 1 % error). The fit is
+// weighted least squares of s = k o, s the scan's estimate, o the odometry's raw step, weight the
+// information, with a Gaussian prior k ~ N(1, scale_sigma^2); the evidence is capped at a posterior
+// sigma of min_scale_sigma, old evidence giving way to new; k stays within 1 +- max_error.
 #pragma once
 
 #include "slam/motion_model.hpp"
