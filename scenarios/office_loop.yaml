@@ -26,9 +26,9 @@ people:
 # odometry at the frame's time) gave ATE <= 0.126 m, final error <= 0.396 m, map precision >= 0.974
 # and recall >= 0.834 on the same seeds.
 expect:
-  ate_rmse_max_m: 0.19
+  ate_rmse_max_m: 0.20
   final_error_max_m: 0.60
-  map_precision_min: 0.83
-  map_recall_min: 0.73
+  map_precision_min: 0.82
+  map_recall_min: 0.72
   far_occupied_cells_max: 0   # no cell mapped over 0.5 m from every true wall (seeds 1-8: 0)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

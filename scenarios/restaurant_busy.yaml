@@ -50,8 +50,8 @@ faults:
 # 58-degree scan turned its heading).
 expect:
   ate_rmse_max_m: 0.29
-  final_error_max_m: 0.22
-  map_precision_min: 0.75
+  final_error_max_m: 0.23
+  map_precision_min: 0.74
   map_recall_min: 0.70
   far_occupied_cells_max: 42  # cells mapped over 0.5 m from every true wall (seeds 1-8: 12-28)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

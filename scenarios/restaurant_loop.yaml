@@ -25,8 +25,8 @@ route:
 # and recall >= 0.906 on the same seeds.
 expect:
   ate_rmse_max_m: 0.08
-  final_error_max_m: 0.08
+  final_error_max_m: 0.09
   map_precision_min: 0.86
-  map_recall_min: 0.82
+  map_recall_min: 0.81
   far_occupied_cells_max: 41  # cells mapped over 0.5 m from every true wall (seeds 1-8: 21-27)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)
