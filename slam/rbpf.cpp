@@ -140,13 +140,20 @@ void RbpfSlam::Impl::ObserveCalibration(const OdometryDelta& raw) {
     if (c.information > 0.0) c.value = sum / c.information;
     return c;
   };
-  calibration.Observe(raw, combine(scan_along), combine(scan_turn));
+  const ScanStepEstimate along = combine(scan_along), turn = combine(scan_turn);
+  report.scan_along = along.value;
+  report.scan_along_information = along.information;
+  report.scan_turn = turn.value;
+  report.scan_turn_information = turn.information;
+  calibration.Observe(raw, along, turn);
 }
 
 void RbpfSlam::Impl::NormaliseAndResample(const OdometryDelta& raw) {
   Normalise();
   // The calibration weighs the particles by this update's weights, before resampling copies them.
   ObserveCalibration(raw);
+  report.odometry_trans = raw.trans;
+  report.odometry_turn = NormalizeAngle(raw.rot1 + raw.rot2);
   report.translation_scale = calibration.translation_scale();
   report.rotation_scale = calibration.rotation_scale();
   // Report: the best particle's own figures, before resampling moves it.

@@ -70,6 +70,20 @@ struct UpdateReport {
   /// the scan measures per unit the odometry reports, applied to its steps; 1 with calibration off.
   double translation_scale = 1.0;
   double rotation_scale = 1.0;
+  /// The odometry's raw step of this update (before the calibration): metres along its direction
+  /// of travel and radians of turn (rot1 + rot2).
+  double odometry_trans = 0.0;
+  double odometry_turn = 0.0;
+  /// What the calibration took from the scan for this step: the scan's own estimate of the
+  /// distance moved along the odometry's direction of travel (metres) and of the turn (radians),
+  /// combined over the particles, with their information (1/m^2, 1/rad^2). Information 0: no
+  /// evidence this update (calibration off, an update it does not trust, or a likelihood that is
+  /// not quadratic there; slam/odometry_calibration.hpp). Against a ground truth's steps these
+  /// show whether the scan's evidence is biased (tools/calibration-evidence).
+  double scan_along = 0.0;
+  double scan_along_information = 0.0;
+  double scan_turn = 0.0;
+  double scan_turn_information = 0.0;
 };
 
 class RbpfSlam {

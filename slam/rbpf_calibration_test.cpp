@@ -8,7 +8,8 @@
 //   whatever the filter's own steps were (they are the prediction there, and a fit to them would
 //   follow its own output);
 // - along a corridor with pillars and exact odometry, with a prior too loose to matter: the scale
-//   the scan's evidence alone gives stays at 1 (the estimate is unbiased).
+//   the scan's evidence alone gives stays at 1 (the estimate is unbiased); and the evidence each
+//   update reports is the evidence fitted.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -97,6 +98,36 @@ TEST(RbpfCalibration, ExactOdometryAlongPillarsTeachesNoScale) {
     }
     EXPECT_NEAR(slam.LastUpdate().translation_scale, 1.0, 0.004);
   }
+}
+
+// Each update reports the odometry's raw step and the evidence the calibration took for it
+// (UpdateReport: what updates.csv writes and tools/calibration-evidence reads): the fit over the
+// reported evidence, with the prior's 1 / 0.5^2 and no cap reached, is the reported scale to the
+// last bit; and the evidence covers most of the run.
+TEST(RbpfCalibration, ReportsTheEvidenceItFits) {
+  const SyntheticRoom corridor = PillarCorridor();
+  RbpfOptions o = DepthCameraEveryScan();
+  o.calibration.scale_sigma = 0.5;
+  o.calibration.min_scale_sigma = 1e-5;
+  RbpfSlam slam(o, 1, 1);
+  double oo = 0.0, os = 0.0;
+  int with_evidence = 0, updates = 0;
+  for (int k = 0; k <= 148; ++k) {
+    const Pose2 truth{k * 0.25, 0.0, 0.0};
+    const std::int64_t stamp = k * 100'000'000LL;
+    slam.AddScan(corridor.Scan(truth, 160, 58.0 * M_PI / 180.0, 4.0, stamp), {stamp, truth});
+    if (k == 0) continue;
+    ++updates;
+    const UpdateReport& r = slam.LastUpdate();
+    EXPECT_NEAR(r.odometry_trans, 0.25, 1e-12);
+    EXPECT_NEAR(r.odometry_turn, 0.0, 1e-12);
+    if (r.scan_along_information > 0.0) ++with_evidence;
+    oo += r.scan_along_information * r.odometry_trans * r.odometry_trans;
+    os += r.scan_along_information * r.odometry_trans * r.scan_along;
+  }
+  const double prior = 1.0 / (0.5 * 0.5);
+  EXPECT_DOUBLE_EQ(slam.LastUpdate().translation_scale, (os + prior) / (oo + prior));
+  EXPECT_GT(with_evidence, updates / 2);
 }
 
 }  // namespace

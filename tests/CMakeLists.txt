@@ -22,6 +22,11 @@ add_test(NAME bench_robustness
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(bench_robustness PROPERTIES TIMEOUT 120)
 
+# tools/calibration-evidence on a hand-made run (the scan's evidence against a ground truth).
+add_test(NAME calibration_evidence
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/calibration_evidence_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(calibration_evidence PROPERTIES TIMEOUT 30)
+
 # the HAL over the simulation (gyro fusion on a slipping run, record/replay of a simulated run).
 if(TESTBED_BUILD_SIM)
   testbed_add_test(hal_sim_tests

@@ -12,7 +12,8 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
       "t,n_eff,resampled,odometry_disagreement_sigma,match_score_fraction,spread_xy_m,"
       "spread_theta_rad,fallbacks,search_score_fraction,search_score_average,recovery_searched,"
       "recovery_score_fraction,recovered,widen_searched,widened,odometry_frozen,"
-      "free_space_returns,translation_scale,rotation_scale\n";
+      "free_space_returns,translation_scale,rotation_scale,odometry_trans_m,odometry_turn_rad,"
+      "scan_along_m,scan_along_information,scan_turn_rad,scan_turn_information\n";
   for (const slam::UpdateReport& r : reports) {
     out += FormatDouble(static_cast<double>(r.stamp_ns) * 1e-9) + ',' + FormatDouble(r.n_eff) +
            ',' + (r.resampled ? "1" : "0") + ',' + FormatDouble(r.odometry_disagreement_sigma) +
@@ -23,7 +24,10 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
            ',' + (r.recovered ? "1" : "0") + ',' + (r.widen_searched ? "1" : "0") + ',' +
            (r.widened ? "1" : "0") + ',' + (r.odometry_frozen ? "1" : "0") + ',' +
            std::to_string(r.free_space_returns) + ',' + FormatDouble(r.translation_scale) + ',' +
-           FormatDouble(r.rotation_scale) + '\n';
+           FormatDouble(r.rotation_scale) + ',' + FormatDouble(r.odometry_trans) + ',' +
+           FormatDouble(r.odometry_turn) + ',' + FormatDouble(r.scan_along) + ',' +
+           FormatDouble(r.scan_along_information) + ',' + FormatDouble(r.scan_turn) + ',' +
+           FormatDouble(r.scan_turn_information) + '\n';
   }
   return out;
 }
