@@ -140,12 +140,9 @@ void RbpfSlam::Impl::ObserveCalibration(const OdometryDelta& raw) {
     if (c.information > 0.0) c.value = sum / c.information;
     return c;
   };
-  const ScanStepEstimate along = combine(scan_along), turn = combine(scan_turn);
-  report.scan_along = along.value;
-  report.scan_along_information = along.information;
-  report.scan_turn = turn.value;
-  report.scan_turn_information = turn.information;
-  calibration.Observe(raw, along, turn);
+  report.scan_along = combine(scan_along);
+  report.scan_turn = combine(scan_turn);
+  calibration.Observe(raw, report.scan_along, report.scan_turn);
 }
 
 void RbpfSlam::Impl::NormaliseAndResample(const OdometryDelta& raw) {

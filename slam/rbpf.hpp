@@ -80,10 +80,8 @@ struct UpdateReport {
   /// evidence this update (calibration off, an update it does not trust, or a likelihood that is
   /// not quadratic there; slam/odometry_calibration.hpp). Against a ground truth's steps these
   /// show whether the scan's evidence is biased (tools/calibration-evidence).
-  double scan_along = 0.0;
-  double scan_along_information = 0.0;
-  double scan_turn = 0.0;
-  double scan_turn_information = 0.0;
+  ScanStepEstimate scan_along;
+  ScanStepEstimate scan_turn;
 };
 
 class RbpfSlam {

@@ -121,9 +121,9 @@ TEST(RbpfCalibration, ReportsTheEvidenceItFits) {
     const UpdateReport& r = slam.LastUpdate();
     EXPECT_NEAR(r.odometry_trans, 0.25, 1e-12);
     EXPECT_NEAR(r.odometry_turn, 0.0, 1e-12);
-    if (r.scan_along_information > 0.0) ++with_evidence;
-    oo += r.scan_along_information * r.odometry_trans * r.odometry_trans;
-    os += r.scan_along_information * r.odometry_trans * r.scan_along;
+    if (r.scan_along.information > 0.0) ++with_evidence;
+    oo += r.scan_along.information * r.odometry_trans * r.odometry_trans;
+    os += r.scan_along.information * r.odometry_trans * r.scan_along.value;
   }
   const double prior = 1.0 / (0.5 * 0.5);
   EXPECT_DOUBLE_EQ(slam.LastUpdate().translation_scale, (os + prior) / (oo + prior));

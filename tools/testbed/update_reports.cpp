@@ -25,9 +25,9 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
            (r.widened ? "1" : "0") + ',' + (r.odometry_frozen ? "1" : "0") + ',' +
            std::to_string(r.free_space_returns) + ',' + FormatDouble(r.translation_scale) + ',' +
            FormatDouble(r.rotation_scale) + ',' + FormatDouble(r.odometry_trans) + ',' +
-           FormatDouble(r.odometry_turn) + ',' + FormatDouble(r.scan_along) + ',' +
-           FormatDouble(r.scan_along_information) + ',' + FormatDouble(r.scan_turn) + ',' +
-           FormatDouble(r.scan_turn_information) + '\n';
+           FormatDouble(r.odometry_turn) + ',' + FormatDouble(r.scan_along.value) + ',' +
+           FormatDouble(r.scan_along.information) + ',' + FormatDouble(r.scan_turn.value) + ',' +
+           FormatDouble(r.scan_turn.information) + '\n';
   }
   return out;
 }
