@@ -177,6 +177,22 @@ CorrelativeResult SearchHeading(const LikelihoodField& field, const std::vector<
         row_sums[i + 2] = s2;
         row_sums[i + 3] = s3;
       }
+      if (i < side) {
+        // The last one to three poses (all of a window of +-1 step), side by side as above.
+        const int o = dy * field.width + (i - n_lin) * step;
+        const int left = side - i;
+        float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f;
+        for (std::size_t k = 0; k < n; ++k) {
+          const float* f = value + (cell[k] + o);
+          s0 += f[0];
+          if (left > 1) s1 += f[step];
+          if (left > 2) s2 += f[2 * step];
+        }
+        row_sums[i] = s0;
+        if (left > 1) row_sums[i + 1] = s1;
+        if (left > 2) row_sums[i + 2] = s2;
+        i = side;
+      }
     }
     for (; i < side; ++i) {
       const int dx = (i - n_lin) * step;

@@ -103,9 +103,10 @@ TEST(CorrelativeSearch, PointsOffTheFieldAddNothing) {
   EXPECT_NEAR(r.pose.y, 0.75, 1e-12);
 }
 
-// A window of 11 x 11 offsets (rows of eight poses summed at once, and the three after them one at
-// a time) over a field of pseudo-random values: the best objective is the largest of the sums a
-// plain loop makes, float by float in point order, and the first such pose in row order.
+// Windows of 3 x 3, 5 x 5 and 11 x 11 offsets (rows of eight poses summed at once, of four, and
+// the one to three left side by side) over a field of pseudo-random values: the best objective is
+// the largest of the sums a plain loop makes, float by float in point order, and the first such
+// pose in row order.
 TEST(CorrelativeSearch, WideRowsSumAsOnePoseAtATime) {
   LikelihoodField field;
   field.width = field.height = 40;
@@ -115,33 +116,35 @@ TEST(CorrelativeSearch, WideRowsSumAsOnePoseAtATime) {
   std::vector<MatchPoint> points;
   for (int k = 0; k < 23; ++k) points.push_back({0.1 * (k % 7) - 0.3, 0.1 * (k % 5) - 0.2});
   const Pose2 centre{2.05, 2.05, 0.0};
-  CorrelativeWindow w;
-  w.linear = 0.5;
-  w.angular = 0.0;
-  w.step_linear = 0.1;
-  const MotionPrior no_prior(centre, Pose2{}, Eigen::Matrix3d::Identity());
-  const CorrelativeResult r = CorrelativeSearch(field, points, centre, w, no_prior, 0.0);
-  float best = -1.0f;
-  int best_dx = 0, best_dy = 0;
-  for (int dy = -5; dy <= 5; ++dy) {
-    for (int dx = -5; dx <= 5; ++dx) {
-      float sum = 0.0f;
-      for (const MatchPoint& p : points) {
-        const int u = static_cast<int>(std::floor((centre.x + p.x) / 0.1)) + dx;
-        const int v = static_cast<int>(std::floor((centre.y + p.y) / 0.1)) + dy;
-        sum += field.value[static_cast<std::size_t>(v) * 40 + u];
-      }
-      if (sum > best) {
-        best = sum;
-        best_dx = dx;
-        best_dy = dy;
+  for (int n : {1, 2, 5}) {
+    CorrelativeWindow w;
+    w.linear = 0.1 * n;
+    w.angular = 0.0;
+    w.step_linear = 0.1;
+    const MotionPrior no_prior(centre, Pose2{}, Eigen::Matrix3d::Identity());
+    const CorrelativeResult r = CorrelativeSearch(field, points, centre, w, no_prior, 0.0);
+    float best = -1.0f;
+    int best_dx = 0, best_dy = 0;
+    for (int dy = -n; dy <= n; ++dy) {
+      for (int dx = -n; dx <= n; ++dx) {
+        float sum = 0.0f;
+        for (const MatchPoint& p : points) {
+          const int u = static_cast<int>(std::floor((centre.x + p.x) / 0.1)) + dx;
+          const int v = static_cast<int>(std::floor((centre.y + p.y) / 0.1)) + dy;
+          sum += field.value[static_cast<std::size_t>(v) * 40 + u];
+        }
+        if (sum > best) {
+          best = sum;
+          best_dx = dx;
+          best_dy = dy;
+        }
       }
     }
+    EXPECT_EQ(r.evaluated, (2 * n + 1) * (2 * n + 1));
+    EXPECT_EQ(r.objective, static_cast<double>(best)) << n;
+    EXPECT_NEAR(r.pose.x, centre.x + 0.1 * best_dx, 1e-12);
+    EXPECT_NEAR(r.pose.y, centre.y + 0.1 * best_dy, 1e-12);
   }
-  EXPECT_EQ(r.evaluated, 121);
-  EXPECT_EQ(r.objective, static_cast<double>(best));
-  EXPECT_NEAR(r.pose.x, centre.x + 0.1 * best_dx, 1e-12);
-  EXPECT_NEAR(r.pose.y, centre.y + 0.1 * best_dy, 1e-12);
 }
 
 // The map of the synthetic room seen from `truth`; its scan from there.

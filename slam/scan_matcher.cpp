@@ -6,157 +6,13 @@
 #include <cstddef>
 #include <limits>
 
+#include "slam/scan_distances.hpp"
+
 namespace testbed::slam {
 
-namespace {
-
-// Read access with the last tile cached: consecutive returns of a scan mostly fall in one tile.
-class TileReader {
- public:
-  explicit TileReader(const TiledGrid& grid) : grid_(grid) {}
-  const GridTile* Tile(int tx, int ty) {
-    if (tx != tx_ || ty != ty_ || !valid_) {
-      tile_ = grid_.FindTile(tx, ty);
-      tx_ = tx;
-      ty_ = ty;
-      valid_ = true;
-    }
-    return tile_;
-  }
-
- private:
-  const TiledGrid& grid_;
-  const GridTile* tile_ = nullptr;
-  int tx_ = 0, ty_ = 0;
-  bool valid_ = false;
-};
-
-// GMapping's free-cell check (MatcherOptions::front_check): WindowNearest over the 3 x 3 cells
-// around cell coordinates (u, v) (cells, continuous), where a cell counts only when the cell at
-// offset (ox, oy) from it, the one the beam crosses just before it (each offset in [-2, 2]), is not
-// an obstacle: a cell that does not count is passed to it as unknown.
-inline float NearestFrontChecked(TileReader& reader, double u, double v, int ox, int oy,
-                                 int threshold_q) {
-  const int cx = FloorToInt(u), cy = FloorToInt(v);
-  const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
-  GridCell cells[3][4] = {};  // unknown
-  const int lx = cx & kTileMask, ly = cy & kTileMask;
-  const int mx = 1 + std::abs(ox), my = 1 + std::abs(oy);
-  if (lx >= mx && lx <= kTileSize - 1 - mx && ly >= my && ly <= kTileSize - 1 - my) {
-    // The whole window (and its front cells) lies inside one tile: index it directly.
-    const GridTile* t = reader.Tile(TileOf(cx), TileOf(cy));
-    if (!t) return kNoMatch;
-    const int front = oy * kTileSize + ox;
-    const GridCell* row = &t->cells[(ly - 1) * kTileSize + lx];
-    for (int j = 0; j < 3; ++j, row += kTileSize) {
-      for (int i = -1; i <= 1; ++i) {
-        if (!IsObstacle(row[i + front], threshold_q)) cells[j][i + 1] = row[i];
-      }
-    }
-  } else {
-    const GridCell unknown{};
-    auto cell_at = [&](int x, int y) -> const GridCell& {
-      const GridTile* t = reader.Tile(TileOf(x), TileOf(y));
-      return t ? t->cells[CellIndex(x, y)] : unknown;
-    };
-    for (int j = 0; j < 3; ++j) {
-      for (int i = 0; i < 3; ++i) {
-        const int x = cx + i - 1, y = cy + j - 1;
-        const GridCell& cell = cell_at(x, y);
-        // The front cell is looked up only for an obstacle.
-        if (IsObstacle(cell, threshold_q) && !IsObstacle(cell_at(x + ox, y + oy), threshold_q)) {
-          cells[j][i] = cell;
-        }
-      }
-    }
-  }
-  return WindowNearest<false>({{cells[0], cells[1], cells[2]}}, fu, fv, threshold_q);
-}
-
-// The nearest obstacle among the 3 x 3 cells around cell coordinates (u, v) (cells, continuous),
-// WindowNearest's distance (with kAcross, weighted as `across` says).
-template <bool kAcross = false>
-[[gnu::always_inline]] inline float Nearest(TileReader& reader, double u, double v, int threshold_q,
-                                            const Across& across = {}) {
-  const int cx = FloorToInt(u), cy = FloorToInt(v);
-  const float fu = static_cast<float>(u - cx), fv = static_cast<float>(v - cy);
-  const int lx = cx & kTileMask, ly = cy & kTileMask;
-  if (lx >= 1 && lx <= kTileSize - 2 && ly >= 1 && ly <= kTileSize - 2) {
-    // The whole window lies inside one tile: its rows are read in place. The fourth cell the
-    // vector form loads after the last row's third is the tile's next cell, or, at the tile's
-    // last cell, the first bytes of GridTile::hits: inside the tile either way.
-    static_assert(offsetof(GridTile, hits) >= sizeof(GridTile::cells) &&
-                  sizeof(GridTile::hits) >= sizeof(GridCell));
-    const GridTile* t = reader.Tile(TileOf(cx), TileOf(cy));
-    if (!t) return kNoMatch;
-    const GridCell* row = &t->cells[(ly - 1) * kTileSize + lx - 1];
-    return WindowNearest<kAcross>({{row, row + kTileSize, row + 2 * kTileSize}}, fu, fv,
-                                  threshold_q, across);
-  }
-  // The window crosses a tile's edge: its cells copied, a never-allocated tile's as unknown.
-  GridCell cells[3][4];
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) {
-      const int x = cx + i - 1, y = cy + j - 1;
-      const GridTile* t = reader.Tile(TileOf(x), TileOf(y));
-      cells[j][i] = t ? t->cells[CellIndex(x, y)] : GridCell{};
-    }
-    cells[j][3] = GridCell{};
-  }
-  return WindowNearest<kAcross>({{cells[0], cells[1], cells[2]}}, fu, fv, threshold_q, across);
-}
-
-// The sum over the points at `pose` of f(d2), d2 the squared nearest-obstacle distance (cells^2),
-// in point order (the sum is a local, so it stays in a register); with `front_check`, the front
-// cell is found sqrt(2) cells back along the beam (so that it is never the end point's own cell, as
-// GMapping's freeCellRatio). With f <= max_f, the sum stops early, returning the partial sum, once
-// even max_f for every point left (plus a margin for float rounding) stays below `stop_below`: the
-// caller only needs to know that the pose loses.
-// With along_weight below 1, each point's distance along its surface (the normal's tangent) counts
-// that much (WindowNearest<true>); 1: the plain distance, the only form without normals.
-template <class F>
-float SumOverDistances(const TiledGrid& grid, const Pose2& pose,
-                       const std::vector<MatchPoint>& points, int threshold_q, bool front_check,
-                       double along_weight, F&& f,
-                       float stop_below = -std::numeric_limits<float>::infinity(),
-                       float max_f = 0.0f) {
-  constexpr float kRoundingMargin = 0.01f;  // far above the rounding of a few hundred additions
-  float sum = 0.0f;
-  TileReader reader(grid);
-  const double inv = grid.inv_resolution();
-  const double cr = std::cos(pose.theta), sr = std::sin(pose.theta);
-  const double c = cr * inv, s = sr * inv;
-  const double px = pose.x * inv, py = pose.y * inv;
-  const std::size_t n = points.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    if ((k & 7) == 0 && sum + static_cast<float>(n - k) * max_f + kRoundingMargin < stop_below) {
-      return sum;
-    }
-    const MatchPoint& p = points[k];
-    const double u = px + c * p.x - s * p.y, v = py + s * p.x + c * p.y;
-    if (along_weight < 1.0) {
-      const bool normal = p.nx != 0.0 || p.ny != 0.0;
-      const Across across{static_cast<float>(cr * p.nx - sr * p.ny),
-                          static_cast<float>(sr * p.nx + cr * p.ny),
-                          normal ? static_cast<float>(along_weight) : 1.0f};
-      assert(!front_check);  // RbpfOptionsError: not both
-      sum += f(Nearest<true>(reader, u, v, threshold_q, across));
-      continue;
-    }
-    if (!front_check) {
-      sum += f(Nearest(reader, u, v, threshold_q));
-      continue;
-    }
-    const double back = std::sqrt(2.0);  // cells
-    const double fu = u - back * (cr * p.ux - sr * p.uy), fv = v - back * (sr * p.ux + cr * p.uy);
-    const int ox = FloorToInt(fu) - FloorToInt(u), oy = FloorToInt(fv) - FloorToInt(v);
-    assert(ox >= -2 && ox <= 2 && oy >= -2 && oy <= 2);
-    sum += f(NearestFrontChecked(reader, u, v, ox, oy, threshold_q));
-  }
-  return sum;
-}
-
-}  // namespace
+using scan_distances::Nearest;
+using scan_distances::SumOverDistances;
+using scan_distances::TileReader;
 
 float NearestObstacleDistance2(const TiledGrid& grid, double x, double y, float threshold) {
   TileReader reader(grid);
@@ -179,11 +35,17 @@ void FillScoreTable(double resolution, double sigma, Table* table) {
 }  // namespace
 
 ScanMatcher::ScanMatcher(const MatcherOptions& options, const MapOptions& map,
-                         const LikelihoodOptions& likelihood)
+                         const LikelihoodOptions& likelihood, MatchKernel kernel)
     : options_(options),
       resolution_(map.resolution),
       threshold_q_(QuantiseLogOdds(map.occupied_log_odds)),
-      likelihood_factor_(-0.5 / (likelihood.sigma * likelihood.sigma)) {
+      likelihood_factor_(-0.5 / (likelihood.sigma * likelihood.sigma)),
+#if defined(TESTBED_WINDOW_NEAREST_AVX2)
+      pairs_(kernel == MatchKernel::kWidest && __builtin_cpu_supports("avx2")) {
+#else
+      pairs_(false) {
+  (void)kernel;
+#endif
   // IsObstacle tells a never-hit cell from a hit one only above -kMaxLogOddsQ.
   assert(threshold_q_ > -kMaxLogOddsQ);
   FillScoreTable(resolution_, options.score_sigma, &fine_table_);
@@ -203,7 +65,7 @@ double ScanMatcher::ScoreWith(const ScoreTable& table, const TiledGrid& grid, co
                          ? -std::numeric_limits<float>::infinity()
                          : static_cast<float>(stop_below);
   return SumOverDistances(
-      grid, pose, points, threshold_q_, options_.front_check, options_.along_weight,
+      grid, pose, points, threshold_q_, options_.front_check, options_.along_weight, pairs_,
       [&](float d2) {
         return d2 < kNoMatch ? table[static_cast<std::size_t>(d2 * kToIndex)] : 0.0f;
       },
@@ -213,7 +75,7 @@ double ScanMatcher::ScoreWith(const ScoreTable& table, const TiledGrid& grid, co
 double ScanMatcher::LogLikelihood(const TiledGrid& grid, const Pose2& pose,
                                   const std::vector<MatchPoint>& points) const {
   const float sum = SumOverDistances(grid, pose, points, threshold_q_, options_.front_check,
-                                     options_.along_weight, [](float d2) { return d2; });
+                                     options_.along_weight, pairs_, [](float d2) { return d2; });
   return likelihood_factor_ * grid.resolution() * grid.resolution() * sum;
 }
 

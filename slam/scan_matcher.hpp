@@ -109,11 +109,17 @@ struct MatchResult {
   int evaluations = 0;  ///< score evaluations spent
 };
 
+/// How the matcher evaluates the per-return look-up (window_nearest.hpp). Every choice gives the
+/// same results to the bit; kWidest is the fastest the CPU runs (two returns a look-up in
+/// eight-lane registers where it has AVX2), kFourLane one return in four lanes (tests compare).
+enum class MatchKernel { kWidest, kFourLane };
+
 class ScanMatcher {
  public:
   /// Matches against grids of `map.resolution`, a cell an obstacle by `map.occupied_log_odds`.
   explicit ScanMatcher(const MatcherOptions& options, const MapOptions& map = {},
-                       const LikelihoodOptions& likelihood = {});
+                       const LikelihoodOptions& likelihood = {},
+                       MatchKernel kernel = MatchKernel::kWidest);
 
   /// Score of base pose `pose` for `points` (base frame) in `grid`: in [0, points.size()].
   double Score(const TiledGrid& grid, const Pose2& pose,
@@ -162,6 +168,7 @@ class ScanMatcher {
   double likelihood_factor_;  // -1 / (2 likelihood_sigma^2)
   ScoreTable fine_table_;     // score_sigma
   ScoreTable coarse_table_;   // coarse_score_sigma (a copy of fine_table_ when off)
+  bool pairs_;                // two returns a look-up (MatchKernel::kWidest on an AVX2 CPU)
 };
 
 /// Squared distance, in cells^2, from world point (x, y) (metres) to the mean hit position of the

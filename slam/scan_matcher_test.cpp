@@ -204,5 +204,44 @@ TEST(ScanMatcher, AlongWeightZeroScoresAReturnByItsDistanceAcrossTheWall) {
   EXPECT_DOUBLE_EQ(sliding.Score(grid, Pose2{}, no_normal), plain.Score(grid, Pose2{}, no_normal));
 }
 
+// The matcher's kernels (MatchKernel) give the same match to the bit: pose, score and evaluations,
+// and the same log-likelihood, with the plain distance and with normals (along_weight 0), for an
+// even and an odd number of returns, from starts whose climbs cross tile edges (32 cells, 1.6 m),
+// with returns beyond the mapped tiles (a scan reaching 30 m in a 12 m room map: never-allocated
+// tiles read as unknown). On a CPU without AVX2 both are the four-lane form and this holds
+// trivially.
+TEST(ScanMatcher, KernelsGiveTheSameMatchToTheBit) {
+  const Pose2 truth{4.0, 4.0, 0.3};
+  const TiledGrid grid = RoomMap(SyntheticRoom::Default(), truth);
+  PrepareOptions prep;
+  prep.normal_radius = 0.3;
+  for (int beams : {180, 179}) {
+    prep.match_beams = beams;
+    const PreparedScan scan =
+        PrepareScan(SyntheticRoom::Default().Scan(truth, 361, M_PI, 30.0, 0), prep);
+    ASSERT_EQ(scan.match_points.size() % 2, static_cast<std::size_t>(beams % 2));
+    for (double along : {1.0, 0.0}) {
+      MatcherOptions o;
+      o.along_weight = along;
+      o.coarse_score_sigma = 0.15;
+      const ScanMatcher widest(o, MapOptions{}, LikelihoodOptions{}, MatchKernel::kWidest);
+      const ScanMatcher four(o, MapOptions{}, LikelihoodOptions{}, MatchKernel::kFourLane);
+      for (const Pose2& offset : {Pose2{0.12, -0.08, 0.05}, Pose2{-0.3, 0.2, -0.1},
+                                  Pose2{0.0, 0.15, 0.0}, Pose2{1.7, -1.1, 0.4}}) {
+        const Pose2 start{truth.x + offset.x, truth.y + offset.y, truth.theta + offset.theta};
+        const MatchResult a = widest.Match(grid, start, scan.match_points, nullptr, 0.2);
+        const MatchResult b = four.Match(grid, start, scan.match_points, nullptr, 0.2);
+        EXPECT_EQ(a.pose.x, b.pose.x);
+        EXPECT_EQ(a.pose.y, b.pose.y);
+        EXPECT_EQ(a.pose.theta, b.pose.theta);
+        EXPECT_EQ(a.score, b.score);
+        EXPECT_EQ(a.evaluations, b.evaluations);
+        EXPECT_EQ(widest.LogLikelihood(grid, start, scan.likelihood_points),
+                  four.LogLikelihood(grid, start, scan.likelihood_points));
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace testbed::slam

@@ -15,6 +15,14 @@
 #include <emmintrin.h>
 #endif
 
+#if defined(__x86_64__) && defined(__GNUC__)
+// WindowNearestPairAvx2 exists: x86-64 with GCC or Clang, whose target("avx2") builds it for
+// CPUs that have AVX2 whatever the build's flags; its caller checks the CPU
+// (__builtin_cpu_supports("avx2")).
+#define TESTBED_WINDOW_NEAREST_AVX2 1
+#include <immintrin.h>
+#endif
+
 namespace testbed::slam {
 
 /// What the look-up returns when no obstacle lies in the window (cells^2).
@@ -100,6 +108,90 @@ inline float WindowNearestSse2(const WindowRows& w, float fu, float fv, int thre
   best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(1, 0, 3, 2)));
   best = _mm_min_ps(best, _mm_shuffle_ps(best, best, _MM_SHUFFLE(2, 3, 0, 1)));
   return _mm_cvtss_f32(best);
+}
+#endif
+
+#if defined(TESTBED_WINDOW_NEAREST_AVX2)
+namespace avx2 {
+// Two rows of four cells in one register (`lo` in lanes 0-3).
+[[gnu::target("avx2")]] inline __m256i Rows(const GridCell* lo, const GridCell* hi) {
+  __m128i l, h;
+  std::memcpy(&l, lo, sizeof(l));
+  std::memcpy(&h, hi, sizeof(h));
+  return _mm256_inserti128_si256(_mm256_castsi128_si256(l), h, 1);
+}
+[[gnu::target("avx2")]] inline __m256 Halves(__m128 lo, __m128 hi) {
+  return _mm256_insertf128_ps(_mm256_castps128_ps256(lo), hi, 1);
+}
+[[gnu::target("avx2")]] inline __m256 Each(float lo, float hi) {
+  return Halves(_mm_set1_ps(lo), _mm_set1_ps(hi));
+}
+// Two rows of WindowNearestSse2's loop body: each lane's squared distance where its cell is an
+// obstacle (lanes 3 and 7 never are), kNoMatch elsewhere.
+template <bool kAcross>
+[[gnu::target("avx2")]] inline __m256 Lanes(__m256i c, __m256 fu, __m256 fv, __m256 nu, __m256 nv,
+                                            __m256 along, int threshold_q) {
+  const __m256 hit = _mm256_set1_ps(1.0f / 256.0f);
+  const __m256 no_match = _mm256_set1_ps(kNoMatch);
+  const __m256i three_lanes = _mm256_set_epi32(0, -1, -1, -1, 0, -1, -1, -1);
+  const __m256i byte = _mm256_set1_epi32(0xff);
+  // GridCell as a 32-bit lane: bits 0-15 log_odds (signed), 16-23 hit_x, 24-31 hit_y.
+  const __m256i q = _mm256_srai_epi32(_mm256_slli_epi32(c, 16), 16);
+  const __m256 hx = _mm256_cvtepi32_ps(_mm256_and_si256(_mm256_srli_epi32(c, 16), byte));
+  const __m256 hy = _mm256_cvtepi32_ps(_mm256_srli_epi32(c, 24));
+  const __m256 du = _mm256_sub_ps(fu, _mm256_mul_ps(hx, hit));
+  const __m256 dv = _mm256_sub_ps(fv, _mm256_mul_ps(hy, hit));
+  __m256 d2 = _mm256_add_ps(_mm256_mul_ps(du, du), _mm256_mul_ps(dv, dv));
+  if constexpr (kAcross) {
+    const __m256 a = _mm256_add_ps(_mm256_mul_ps(du, nu), _mm256_mul_ps(dv, nv));
+    const __m256 aa = _mm256_mul_ps(a, a);
+    d2 = _mm256_add_ps(aa, _mm256_mul_ps(along, _mm256_sub_ps(d2, aa)));
+  }
+  const __m256 obstacle = _mm256_castsi256_ps(
+      _mm256_and_si256(_mm256_cmpgt_epi32(q, _mm256_set1_epi32(threshold_q)), three_lanes));
+  return _mm256_or_ps(_mm256_and_ps(obstacle, d2), _mm256_andnot_ps(obstacle, no_match));
+}
+}  // namespace avx2
+
+/// WindowNearestSse2 for two windows at once, in eight-lane registers: A holds rows j = -1, 0 of
+/// window 0, B its row 1 and row -1 of window 1, C rows 0, 1 of window 1. Every lane does the
+/// single-precision operations of the four-lane form in the same order (no fused multiply-add: the
+/// target is avx2 alone), and a minimum is exact in any order, so each result is the scalar
+/// form's to the bit (window_nearest_test.cpp checks it). Needs a CPU with AVX2.
+template <bool kAcross>
+[[gnu::target("avx2")]] inline void WindowNearestPairAvx2(const WindowRows& w0, float fu0,
+                                                          float fv0, const Across& a0,
+                                                          const WindowRows& w1, float fu1,
+                                                          float fv1, const Across& a1,
+                                                          int threshold_q, float* d0, float* d1) {
+  using avx2::Each;
+  using avx2::Halves;
+  using avx2::Rows;
+  const __m128 columns = _mm_set_ps(2.0f, 1.0f, 0.0f, -1.0f);
+  const __m128 u0 = _mm_sub_ps(_mm_set1_ps(fu0), columns);
+  const __m128 u1 = _mm_sub_ps(_mm_set1_ps(fu1), columns);
+  // Row r's fv - (r - 1), as the four-lane form computes it.
+  const float v0[3] = {fv0 - (-1.0f), fv0 - 0.0f, fv0 - 1.0f};
+  const float v1[3] = {fv1 - (-1.0f), fv1 - 0.0f, fv1 - 1.0f};
+  const __m256 a = avx2::Lanes<kAcross>(Rows(w0.row[0], w0.row[1]), Halves(u0, u0),
+                                        Each(v0[0], v0[1]), Each(a0.nu, a0.nu), Each(a0.nv, a0.nv),
+                                        Each(a0.along, a0.along), threshold_q);
+  const __m256 b = avx2::Lanes<kAcross>(Rows(w0.row[2], w1.row[0]), Halves(u0, u1),
+                                        Each(v0[2], v1[0]), Each(a0.nu, a1.nu), Each(a0.nv, a1.nv),
+                                        Each(a0.along, a1.along), threshold_q);
+  const __m256 c = avx2::Lanes<kAcross>(Rows(w1.row[1], w1.row[2]), Halves(u1, u1),
+                                        Each(v1[1], v1[2]), Each(a1.nu, a1.nu), Each(a1.nv, a1.nv),
+                                        Each(a1.along, a1.along), threshold_q);
+  // Window 0: a's two halves and b's low one; window 1: b's high half and c's two.
+  const __m128 m0 = _mm_min_ps(_mm_min_ps(_mm256_castps256_ps128(a), _mm256_extractf128_ps(a, 1)),
+                               _mm256_castps256_ps128(b));
+  const __m128 m1 = _mm_min_ps(_mm_min_ps(_mm256_extractf128_ps(b, 1), _mm256_castps256_ps128(c)),
+                               _mm256_extractf128_ps(c, 1));
+  __m256 m = Halves(m0, m1);  // the shuffles below stay within each 128-bit half
+  m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(1, 0, 3, 2)));
+  m = _mm256_min_ps(m, _mm256_shuffle_ps(m, m, _MM_SHUFFLE(2, 3, 0, 1)));
+  *d0 = _mm256_cvtss_f32(m);
+  *d1 = _mm_cvtss_f32(_mm256_extractf128_ps(m, 1));
 }
 #endif
 

@@ -78,5 +78,46 @@ TEST(WindowNearest, VectorFormIsTheScalarFormToTheBit) {
 }
 #endif
 
+#if defined(TESTBED_WINDOW_NEAREST_AVX2)
+// The two-window form is the scalar one to the bit for both windows, on the random windows above
+// (the second window's cells drawn independently of the first's).
+TEST(WindowNearest, PairFormIsTheScalarFormToTheBit) {
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> log_odds(-40, 40), byte(0, 255), kind(0, 3);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f), angle(-3.2f, 3.2f);
+  auto random_window = [&](Window* w) {
+    for (auto& row : w->cells) {
+      for (GridCell& c : row) {
+        const int k = kind(rng);
+        const std::int16_t q = k == 0 ? kUnknownQ : static_cast<std::int16_t>(log_odds(rng));
+        c = GridCell{q, static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng))};
+      }
+    }
+  };
+  int matched = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    Window w0, w1;
+    random_window(&w0);
+    random_window(&w1);
+    const float fu0 = unit(rng), fv0 = unit(rng), fu1 = unit(rng), fv1 = unit(rng);
+    const float b0 = angle(rng), b1 = angle(rng);
+    const Across a0{std::cos(b0), std::sin(b0), unit(rng)};
+    const Across a1{std::cos(b1), std::sin(b1), unit(rng)};
+    float d0, d1, e0, e1;
+    WindowNearestPairAvx2<false>(w0.Rows(), fu0, fv0, a0, w1.Rows(), fu1, fv1, a1, kThreshold, &d0,
+                                 &d1);
+    WindowNearestPairAvx2<true>(w0.Rows(), fu0, fv0, a0, w1.Rows(), fu1, fv1, a1, kThreshold, &e0,
+                                &e1);
+    ASSERT_EQ(d0, WindowNearestScalar<false>(w0.Rows(), fu0, fv0, kThreshold)) << trial;
+    ASSERT_EQ(d1, WindowNearestScalar<false>(w1.Rows(), fu1, fv1, kThreshold)) << trial;
+    ASSERT_EQ(e0, WindowNearestScalar<true>(w0.Rows(), fu0, fv0, kThreshold, a0)) << trial;
+    ASSERT_EQ(e1, WindowNearestScalar<true>(w1.Rows(), fu1, fv1, kThreshold, a1)) << trial;
+    matched += (d0 < kNoMatch) + (d1 < kNoMatch);
+  }
+  EXPECT_GT(matched, 30000);
+}
+#endif
+
 }  // namespace
 }  // namespace testbed::slam
