@@ -1,10 +1,11 @@
 // The matcher's per-return look-up (eq. (11), and p(z | m, x) in eq. (13)-(15), (17)): the squared
 // distance from a return's end point to the mean hit of the nearest obstacle among the 3 x 3 cells
-// around it. Two forms of one computation: a scalar one, and, where the compiler targets SSE2
-// (every x86-64 build), one that does a row of the window in four lanes. The vector form computes
-// the same single-precision operations in the same order as the scalar one (no fused multiply-add:
-// neither form is built with FMA), so the two give bit-identical results (window_nearest_test.cpp
-// checks it), and so does a replay with either.
+// around it. Three forms of one computation: a scalar one; where the compiler targets SSE2 (every
+// x86-64 build), one that does a row of the window in four lanes; and, on x86-64 CPUs with AVX2
+// (checked at run time by the caller), one that does two windows at once in eight-lane registers.
+// The vector forms compute the same single-precision operations in the same order as the scalar
+// one (no fused multiply-add: none is built with FMA), so all give bit-identical results
+// (window_nearest_test.cpp checks it), and so does a replay with any.
 #pragma once
 
 #include <cstring>
