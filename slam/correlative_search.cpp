@@ -178,7 +178,8 @@ CorrelativeResult SearchHeading(const LikelihoodField& field, const std::vector<
         row_sums[i + 3] = s3;
       }
       if (i < side) {
-        // The last one to three poses (all of a window of +-1 step), side by side as above.
+        // The last one or three poses (a row is 2 n + 1 wide: all of a window of +-1 step), side
+        // by side as above.
         const int o = dy * field.width + (i - n_lin) * step;
         const int left = side - i;
         float s0 = 0.0f, s1 = 0.0f, s2 = 0.0f;

@@ -103,47 +103,63 @@ TEST(CorrelativeSearch, PointsOffTheFieldAddNothing) {
   EXPECT_NEAR(r.pose.y, 0.75, 1e-12);
 }
 
-// Windows of 3 x 3, 5 x 5 and 11 x 11 offsets (rows of eight poses summed at once, of four, and
-// the one to three left side by side) over a field of pseudo-random values: the best objective is
-// the largest of the sums a plain loop makes, float by float in point order, and the first such
-// pose in row order.
+// Windows of 3 x 3, 5 x 5 and 11 x 11 offsets, one and two field cells apart (rows of eight poses
+// summed at once, of four, and the one or three left side by side), over 40 fields of
+// pseudo-random values: the best objective is the largest of the sums a plain loop makes, float
+// by float in point order, and the first such pose in row order. The best lies among the poses
+// summed side by side in some of the cases of each window (checked), so those sums are compared
+// too.
 TEST(CorrelativeSearch, WideRowsSumAsOnePoseAtATime) {
-  LikelihoodField field;
-  field.width = field.height = 40;
-  field.resolution = 0.1;
-  for (int k = 0; k < 1600; ++k)
-    field.value.push_back(static_cast<float>((k * 7919) % 997) / 997.0f);
   std::vector<MatchPoint> points;
   for (int k = 0; k < 23; ++k) points.push_back({0.1 * (k % 7) - 0.3, 0.1 * (k % 5) - 0.2});
   const Pose2 centre{2.05, 2.05, 0.0};
-  for (int n : {1, 2, 5}) {
-    CorrelativeWindow w;
-    w.linear = 0.1 * n;
-    w.angular = 0.0;
-    w.step_linear = 0.1;
-    const MotionPrior no_prior(centre, Pose2{}, Eigen::Matrix3d::Identity());
-    const CorrelativeResult r = CorrelativeSearch(field, points, centre, w, no_prior, 0.0);
-    float best = -1.0f;
-    int best_dx = 0, best_dy = 0;
-    for (int dy = -n; dy <= n; ++dy) {
-      for (int dx = -n; dx <= n; ++dx) {
-        float sum = 0.0f;
-        for (const MatchPoint& p : points) {
-          const int u = static_cast<int>(std::floor((centre.x + p.x) / 0.1)) + dx;
-          const int v = static_cast<int>(std::floor((centre.y + p.y) / 0.1)) + dy;
-          sum += field.value[static_cast<std::size_t>(v) * 40 + u];
+  const MotionPrior no_prior(centre, Pose2{}, Eigen::Matrix3d::Identity());
+  for (int step : {1, 2}) {
+    for (int n : {1, 2, 5}) {
+      const int side = 2 * n + 1;
+      // The first column summed side by side: after the rows of eight (step 1 only) and of four.
+      int first_left = step == 1 ? side / 8 * 8 : 0;
+      first_left += (side - first_left) / 4 * 4;
+      int best_left = 0;
+      for (unsigned field_seed = 1; field_seed <= 40; ++field_seed) {
+        LikelihoodField field;
+        field.width = field.height = 40;
+        field.resolution = 0.1;
+        unsigned state = field_seed;
+        for (int k = 0; k < 1600; ++k) {
+          state = state * 1103515245u + 12345u;
+          field.value.push_back(static_cast<float>((state >> 16) % 997) / 997.0f);
         }
-        if (sum > best) {
-          best = sum;
-          best_dx = dx;
-          best_dy = dy;
+        CorrelativeWindow w;
+        w.linear = 0.1 * n * step;
+        w.angular = 0.0;
+        w.step_linear = 0.1 * step;
+        const CorrelativeResult r = CorrelativeSearch(field, points, centre, w, no_prior, 0.0);
+        float best = -1.0f;
+        int best_dx = 0, best_dy = 0;
+        for (int dy = -n; dy <= n; ++dy) {
+          for (int dx = -n; dx <= n; ++dx) {
+            float sum = 0.0f;
+            for (const MatchPoint& p : points) {
+              const int u = static_cast<int>(std::floor((centre.x + p.x) / 0.1)) + dx * step;
+              const int v = static_cast<int>(std::floor((centre.y + p.y) / 0.1)) + dy * step;
+              sum += field.value[static_cast<std::size_t>(v) * 40 + u];
+            }
+            if (sum > best) {
+              best = sum;
+              best_dx = dx;
+              best_dy = dy;
+            }
+          }
         }
+        EXPECT_EQ(r.evaluated, side * side);
+        EXPECT_EQ(r.objective, static_cast<double>(best)) << "step " << step << ", n " << n;
+        EXPECT_NEAR(r.pose.x, centre.x + 0.1 * step * best_dx, 1e-12);
+        EXPECT_NEAR(r.pose.y, centre.y + 0.1 * step * best_dy, 1e-12);
+        best_left += best_dx + n >= first_left;
       }
+      EXPECT_GT(best_left, 0) << "step " << step << ", n " << n;
     }
-    EXPECT_EQ(r.evaluated, (2 * n + 1) * (2 * n + 1));
-    EXPECT_EQ(r.objective, static_cast<double>(best)) << n;
-    EXPECT_NEAR(r.pose.x, centre.x + 0.1 * best_dx, 1e-12);
-    EXPECT_NEAR(r.pose.y, centre.y + 0.1 * best_dy, 1e-12);
   }
 }
 

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 #include "slam/map_update.hpp"
 #include "slam/prepared_scan.hpp"
@@ -204,40 +206,52 @@ TEST(ScanMatcher, AlongWeightZeroScoresAReturnByItsDistanceAcrossTheWall) {
   EXPECT_DOUBLE_EQ(sliding.Score(grid, Pose2{}, no_normal), plain.Score(grid, Pose2{}, no_normal));
 }
 
-// The matcher's kernels (MatchKernel) give the same match to the bit: pose, score and evaluations,
-// and the same log-likelihood, with the plain distance and with normals (along_weight 0), for an
-// even and an odd number of returns, from starts whose climbs cross tile edges (32 cells, 1.6 m),
-// with returns beyond the mapped tiles (a scan reaching 30 m in a 12 m room map: never-allocated
-// tiles read as unknown). On a CPU without AVX2 both are the four-lane form and this holds
-// trivially.
-TEST(ScanMatcher, KernelsGiveTheSameMatchToTheBit) {
+// The matcher's kernels (MatchKernel) give the same results to the bit: the log-likelihood and
+// the score (the score's table hides a last-bit change, the log-likelihood does not) at 2,000
+// random poses up to 2 m and 0.5 rad off, and the match (pose, score, evaluations) from a few
+// starts whose climbs cross tile edges (32 cells, 1.6 m); with the plain distance, with normals
+// (along_weight 0 and 0.5), for an even and an odd number of returns, with returns beyond the
+// mapped tiles (a scan reaching 30 m in a 12 m room map: never-allocated tiles read as unknown).
+// On a CPU without AVX2 both are the four-lane form and this holds trivially.
+TEST(ScanMatcher, KernelsGiveTheSameResultsToTheBit) {
   const Pose2 truth{4.0, 4.0, 0.3};
   const TiledGrid grid = RoomMap(SyntheticRoom::Default(), truth);
   PrepareOptions prep;
   prep.normal_radius = 0.3;
-  for (int beams : {180, 179}) {
-    prep.match_beams = beams;
-    const PreparedScan scan =
-        PrepareScan(SyntheticRoom::Default().Scan(truth, 361, M_PI, 30.0, 0), prep);
-    ASSERT_EQ(scan.match_points.size() % 2, static_cast<std::size_t>(beams % 2));
-    for (double along : {1.0, 0.0}) {
-      MatcherOptions o;
-      o.along_weight = along;
-      o.coarse_score_sigma = 0.15;
-      const ScanMatcher widest(o, MapOptions{}, LikelihoodOptions{}, MatchKernel::kWidest);
-      const ScanMatcher four(o, MapOptions{}, LikelihoodOptions{}, MatchKernel::kFourLane);
+  prep.match_beams = 180;
+  const PreparedScan scan =
+      PrepareScan(SyntheticRoom::Default().Scan(truth, 361, M_PI, 30.0, 0), prep);
+  const std::vector<MatchPoint>& even = scan.match_points;
+  std::vector<MatchPoint> odd = even;
+  odd.pop_back();
+  ASSERT_EQ(scan.match_points.size() % 2, 0u);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> metres(-2.0, 2.0), radians(-0.5, 0.5);
+  for (double along : {1.0, 0.0, 0.5}) {
+    MatcherOptions o;
+    o.along_weight = along;
+    o.coarse_score_sigma = 0.15;
+    const ScanMatcher widest(o, MapOptions{}, LikelihoodOptions{}, MatchKernel::kWidest);
+    const ScanMatcher four(o, MapOptions{}, LikelihoodOptions{}, MatchKernel::kFourLane);
+    for (const std::vector<MatchPoint>* points :
+         {&even, static_cast<const std::vector<MatchPoint>*>(&odd)}) {
+      int differing = 0;
+      for (int trial = 0; trial < 1000; ++trial) {
+        const Pose2 x{truth.x + metres(rng), truth.y + metres(rng), truth.theta + radians(rng)};
+        differing += widest.LogLikelihood(grid, x, *points) != four.LogLikelihood(grid, x, *points);
+        differing += widest.Score(grid, x, *points) != four.Score(grid, x, *points);
+      }
+      EXPECT_EQ(differing, 0) << "along_weight " << along << ", " << points->size() << " returns";
       for (const Pose2& offset : {Pose2{0.12, -0.08, 0.05}, Pose2{-0.3, 0.2, -0.1},
                                   Pose2{0.0, 0.15, 0.0}, Pose2{1.7, -1.1, 0.4}}) {
         const Pose2 start{truth.x + offset.x, truth.y + offset.y, truth.theta + offset.theta};
-        const MatchResult a = widest.Match(grid, start, scan.match_points, nullptr, 0.2);
-        const MatchResult b = four.Match(grid, start, scan.match_points, nullptr, 0.2);
+        const MatchResult a = widest.Match(grid, start, *points, nullptr, 0.2);
+        const MatchResult b = four.Match(grid, start, *points, nullptr, 0.2);
         EXPECT_EQ(a.pose.x, b.pose.x);
         EXPECT_EQ(a.pose.y, b.pose.y);
         EXPECT_EQ(a.pose.theta, b.pose.theta);
         EXPECT_EQ(a.score, b.score);
         EXPECT_EQ(a.evaluations, b.evaluations);
-        EXPECT_EQ(widest.LogLikelihood(grid, start, scan.likelihood_points),
-                  four.LogLikelihood(grid, start, scan.likelihood_points));
       }
     }
   }

@@ -3,8 +3,9 @@
 // around it. Three forms of one computation: a scalar one; where the compiler targets SSE2 (every
 // x86-64 build), one that does a row of the window in four lanes; and, on x86-64 CPUs with AVX2
 // (checked at run time by the caller), one that does two windows at once in eight-lane registers.
-// The vector forms compute the same single-precision operations in the same order as the scalar
-// one (no fused multiply-add: none is built with FMA), so all give bit-identical results
+// The vector forms compute each cell's distance with the same single-precision operations in the
+// same order as the scalar one (no fused multiply-add: none is built with FMA), and their minimum
+// in another order, which is exact (no NaN or -0 arises), so all give bit-identical results
 // (window_nearest_test.cpp checks it), and so does a replay with any.
 #pragma once
 
