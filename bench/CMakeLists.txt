@@ -8,6 +8,10 @@ target_link_libraries(depth_to_scan_bench PRIVATE testbed::hal benchmark::benchm
 add_executable(rbpf_bench rbpf_bench.cpp)
 target_link_libraries(rbpf_bench PRIVATE testbed::slam testbed_slam_synthetic benchmark::benchmark testbed::flags)
 
+# slam-filter: one scan match and one p(z | m, x) with each of the matcher's kernels.
+add_executable(scan_match_bench scan_match_bench.cpp)
+target_link_libraries(scan_match_bench PRIVATE testbed::slam testbed_slam_synthetic benchmark::benchmark testbed::flags)
+
 # off-screen depth/color rendering of the restaurant scene, bands of rows, depth noise.
 if(TESTBED_BUILD_SIM)
   add_executable(render_bench render_bench.cpp)
