@@ -7,14 +7,12 @@
 
 #include <cmath>
 
-#include "slam/map_update.hpp"
 #include "slam/prepared_scan.hpp"
 #include "slam/scan_matcher.hpp"
 #include "slam/synthetic_room.hpp"
 
 namespace {
 
-using testbed::slam::IntegrateScan;
 using testbed::slam::LikelihoodOptions;
 using testbed::slam::MapOptions;
 using testbed::slam::MatcherOptions;
@@ -26,23 +24,18 @@ using testbed::slam::PrepareOptions;
 using testbed::slam::PrepareScan;
 using testbed::slam::ScanMatcher;
 using testbed::slam::SyntheticRoom;
+using testbed::slam::SyntheticRoomMap;
 using testbed::slam::TiledGrid;
 
 constexpr Pose2 kTruth{4.0, 4.0, 0.3};
 
 struct RoomCase {
-  TiledGrid grid{0.05};
+  TiledGrid grid;
   PreparedScan scan;
-  RoomCase() {
-    const SyntheticRoom room = SyntheticRoom::Default();
+  RoomCase() : grid(SyntheticRoomMap(SyntheticRoom::Default(), kTruth, 0.05)) {
     PrepareOptions prep;
-    for (const Pose2& d : {Pose2{0, 0, 0}, Pose2{0.3, 0.1, 0.2}, Pose2{-0.2, -0.3, -0.3}}) {
-      const Pose2 p{kTruth.x + d.x, kTruth.y + d.y, kTruth.theta + d.theta};
-      IntegrateScan(grid, p, PrepareScan(room.Scan(p, 361, M_PI, 30.0, 0), prep),
-                    {0.85, -0.4, 5.0});
-    }
     prep.match_beams = 180;
-    scan = PrepareScan(room.Scan(kTruth, 361, M_PI, 30.0, 0), prep);
+    scan = PrepareScan(SyntheticRoom::Default().Scan(kTruth, 361, M_PI, 30.0, 0), prep);
   }
 };
 

@@ -15,15 +15,8 @@ namespace {
 
 constexpr double kResolution = 0.05;
 
-// A map of the synthetic room built from exact scans at a few poses near `truth`.
 TiledGrid RoomMap(const SyntheticRoom& room, const Pose2& truth) {
-  TiledGrid grid(kResolution);
-  PrepareOptions prep;
-  for (const Pose2& d : {Pose2{0, 0, 0}, Pose2{0.3, 0.1, 0.2}, Pose2{-0.2, -0.3, -0.3}}) {
-    const Pose2 p{truth.x + d.x, truth.y + d.y, truth.theta + d.theta};
-    IntegrateScan(grid, p, PrepareScan(room.Scan(p, 361, M_PI, 30.0, 0), prep), {0.85, -0.4, 5.0});
-  }
-  return grid;
+  return SyntheticRoomMap(room, truth, kResolution);
 }
 
 // An exact 181-beam scan of the synthetic room from `truth`, every return kept for matching.

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include "slam/map_update.hpp"
 #include "slam/motion_model.hpp"
+#include "slam/prepared_scan.hpp"
 #include "slam/random.hpp"
 
 namespace testbed::slam {
@@ -105,6 +107,16 @@ SyntheticRun MakeSyntheticRun(int steps, std::uint64_t seed, int beams, double f
     run.odometry.push_back({stamp, odom});
   }
   return run;
+}
+
+TiledGrid SyntheticRoomMap(const SyntheticRoom& room, const Pose2& truth, double resolution) {
+  TiledGrid grid(resolution);
+  const PrepareOptions prep;
+  for (const Pose2& d : {Pose2{0, 0, 0}, Pose2{0.3, 0.1, 0.2}, Pose2{-0.2, -0.3, -0.3}}) {
+    const Pose2 p{truth.x + d.x, truth.y + d.y, truth.theta + d.theta};
+    IntegrateScan(grid, p, PrepareScan(room.Scan(p, 361, M_PI, 30.0, 0), prep), {0.85, -0.4, 5.0});
+  }
+  return grid;
 }
 
 SyntheticRoom PillarCorridor() {

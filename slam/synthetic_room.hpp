@@ -8,6 +8,7 @@
 
 #include "slam/pose2.hpp"
 #include "slam/sensor_data.hpp"
+#include "slam/tiled_grid.hpp"
 
 namespace testbed::slam {
 
@@ -36,6 +37,11 @@ class SyntheticRoom {
  private:
   std::vector<WallSegment> walls_;
 };
+
+/// A grid of `resolution` metres mapping `room` from exact scans (361 beams over 180 degrees, 30 m)
+/// at `truth` and at two poses near it (0.3 m and 0.2 rad, 0.35 m and 0.3 rad off), each
+/// integrated with log-odds +0.85 / -0.4, clamped at 5: a map to match scans from near `truth`.
+TiledGrid SyntheticRoomMap(const SyntheticRoom& room, const Pose2& truth, double resolution);
 
 /// A corridor 2.05 m wide and 42 m long from x = -2 (a wall closes that end), along +x, with a
 /// pillar 0.2 m wide and 0.15 m deep on each side every 4 m (left at x = 1.3 + 4 n, right 1.48 m

@@ -48,22 +48,29 @@ TEST(WindowNearest, WeighsTheDistanceAlongTheSurface) {
 }
 
 #if defined(__SSE2__)
+// A window of random cells: a quarter unknown, the rest log-odds in [-40, 40] (fixed point, the
+// threshold 0 among them) with random hit positions; every cell, the ignored fourth column too.
+Window RandomWindow(std::mt19937& rng) {
+  std::uniform_int_distribution<int> log_odds(-40, 40), byte(0, 255), kind(0, 3);
+  Window w;
+  for (auto& row : w.cells) {
+    for (GridCell& c : row) {
+      const int k = kind(rng);
+      const std::int16_t q = k == 0 ? kUnknownQ : static_cast<std::int16_t>(log_odds(rng));
+      c = GridCell{q, static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng))};
+    }
+  }
+  return w;
+}
+
 // The vector form is the scalar one to the bit, on random windows, end points, normals and
 // weights (obstacles, free cells, unknown cells and log-odds at the threshold among them).
 TEST(WindowNearest, VectorFormIsTheScalarFormToTheBit) {
   std::mt19937 rng(7);
-  std::uniform_int_distribution<int> log_odds(-40, 40), byte(0, 255), kind(0, 3);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f), angle(-3.2f, 3.2f);
   int matched = 0;
   for (int trial = 0; trial < 20000; ++trial) {
-    Window w;
-    for (auto& row : w.cells) {
-      for (GridCell& c : row) {
-        const int k = kind(rng);
-        const std::int16_t q = k == 0 ? kUnknownQ : static_cast<std::int16_t>(log_odds(rng));
-        c = GridCell{q, static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng))};
-      }
-    }
+    const Window w = RandomWindow(rng);
     const float fu = unit(rng), fv = unit(rng), a = angle(rng);
     const Across across{std::cos(a), std::sin(a), unit(rng)};
     const float s0 = WindowNearestScalar<false>(w.Rows(), fu, fv, kThreshold);
@@ -84,22 +91,11 @@ TEST(WindowNearest, VectorFormIsTheScalarFormToTheBit) {
 TEST(WindowNearest, PairFormIsTheScalarFormToTheBit) {
   if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2";
   std::mt19937 rng(11);
-  std::uniform_int_distribution<int> log_odds(-40, 40), byte(0, 255), kind(0, 3);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f), angle(-3.2f, 3.2f);
-  auto random_window = [&](Window* w) {
-    for (auto& row : w->cells) {
-      for (GridCell& c : row) {
-        const int k = kind(rng);
-        const std::int16_t q = k == 0 ? kUnknownQ : static_cast<std::int16_t>(log_odds(rng));
-        c = GridCell{q, static_cast<std::uint8_t>(byte(rng)), static_cast<std::uint8_t>(byte(rng))};
-      }
-    }
-  };
   int matched = 0;
   for (int trial = 0; trial < 20000; ++trial) {
-    Window w0, w1;
-    random_window(&w0);
-    random_window(&w1);
+    const Window w0 = RandomWindow(rng);
+    const Window w1 = RandomWindow(rng);
     const float fu0 = unit(rng), fv0 = unit(rng), fu1 = unit(rng), fv1 = unit(rng);
     const float b0 = angle(rng), b1 = angle(rng);
     const Across a0{std::cos(b0), std::sin(b0), unit(rng)};
