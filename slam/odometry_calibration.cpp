@@ -23,22 +23,58 @@ void OdometryCalibration::Add(double o, const ScanStepEstimate& s, ScaleFit* fit
   fit->scale = std::clamp(k, 1.0 - options_.max_error, 1.0 + options_.max_error);
 }
 
-OdometryDelta OdometryCalibration::Apply(const OdometryDelta& raw) const {
+void OdometryCalibration::AddDrift(double o, double seconds, const ScanStepEstimate& s) {
+  if (!(s.information > 0.0)) return;
+  // The one-step-ahead residual, against the scale and drift before this estimate: its running
+  // weighted mean square is the evidence's variance in units of the stated 1 / information.
+  // Until ten updates have come, the stated information itself (variance 1).
+  constexpr int kMinCount = 10;
+  constexpr double kMinVariance = 1e-4;  // never more than 100 times surer than the scan states
+  const double left = s.value - rotation_.scale * o;  // what the turn's scale leaves
+  const double r = left - drift_.rate * seconds;
+  const double keep = 1.0 - 1.0 / std::max(options_.drift_memory, 1.0);
+  drift_.residual_sum = keep * drift_.residual_sum + s.information * r * r;
+  drift_.residual_count = keep * drift_.residual_count + 1.0;
+  ++drift_.observations;
+  const double variance = drift_.observations >= kMinCount
+                              ? std::max(kMinVariance, drift_.residual_sum / drift_.residual_count)
+                              : 1.0;
+  // Weighted least squares of left = c dt, in the measured units, capped as Add caps.
+  drift_.dd += s.information / variance * seconds * seconds;
+  drift_.ds += s.information / variance * seconds * left;
+  const double cap = 1.0 / (options_.min_drift_sigma * options_.min_drift_sigma);
+  if (drift_.dd > cap) {
+    drift_.ds *= cap / drift_.dd;
+    drift_.dd = cap;
+  }
+  // Posterior mean under the prior N(0, drift_sigma^2).
+  drift_.rate = drift_.ds / (drift_.dd + 1.0 / (options_.drift_sigma * options_.drift_sigma));
+}
+
+OdometryDelta OdometryCalibration::Apply(const OdometryDelta& raw, double seconds) const {
   if (!options_.enabled) return raw;
   // The turn scales; the direction of travel turns by half of what the turn gained (it lies
   // midway through the turn for a base driving an arc). Not rot1 itself: a step backwards, or one
   // of a few millimetres, has a rot1 near pi, and scaling that would swing its direction.
   const double turn = NormalizeAngle(raw.rot1 + raw.rot2);
-  const double extra = (rotation_.scale - 1.0) * turn;
+  const double extra = (rotation_.scale - 1.0) * turn + drift_.rate * seconds;
   const double rot1 = NormalizeAngle(raw.rot1 + 0.5 * extra);
   return {rot1, raw.trans * translation_.scale, NormalizeAngle(turn + extra - rot1)};
 }
 
 void OdometryCalibration::Observe(const OdometryDelta& raw, const ScanStepEstimate& along,
-                                  const ScanStepEstimate& turn) {
+                                  const ScanStepEstimate& turn, double seconds) {
   if (!options_.enabled) return;
   Add(raw.trans, along, &translation_);
-  Add(NormalizeAngle(raw.rot1 + raw.rot2), turn, &rotation_);
+  const double o = NormalizeAngle(raw.rot1 + raw.rot2);
+  if (!(options_.drift_sigma > 0.0)) {
+    Add(o, turn, &rotation_);
+    return;
+  }
+  // The drift from what the scale leaves of the scan's turn, then the scale from what the drift
+  // leaves: the scale keeps its stated evidence (and memory), the drift its measured one.
+  AddDrift(o, seconds, turn);
+  Add(o, {turn.value - drift_.rate * seconds, turn.information}, &rotation_);
 }
 
 }  // namespace testbed::slam

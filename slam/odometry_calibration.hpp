@@ -14,6 +14,19 @@
 // weighted least squares of s = k o, s the scan's estimate, o the odometry's raw step, weight the
 // information, with a Gaussian prior k ~ N(1, scale_sigma^2); the evidence is capped at a posterior
 // sigma of min_scale_sigma, old evidence giving way to new; k stays within 1 +- max_error.
+//
+// A gyro's bias turns the fused heading at a constant rate, on straights as in turns and at a
+// standstill: 0.05 deg/s left after a consumer MEMS gyro's start-up calibration bends a 40 m
+// corridor by 2 deg, more than the narrow scan holds the heading to along it. With drift_sigma > 0
+// the turn is s = k o + c dt (dt the update's seconds, c the drift rate in rad/s, prior
+// N(0, drift_sigma^2)): c is fitted to what k leaves of s, then k to what c leaves, k with its
+// evidence as before. The drift's evidence is scaled by measurement, not assumed: the
+// likelihood's curvature is tempered (the returns are not independent) and says a turn to a
+// couple of degrees, where the scan's estimates scatter by a few hundredths of one about the fit
+// (docs/ROBUSTNESS.md, the gyro's drift). Its information is divided by the variance of the
+// one-step-ahead residuals (each estimate against the fit before it), a running mean over the
+// last drift_memory updates. Fitting k with that information too made k follow each corner's
+// scan (k 0.988-0.990 after the first corner of the corridor loop, against 0.995).
 #pragma once
 
 #include "slam/motion_model.hpp"
@@ -43,6 +56,15 @@ struct OdometryCalibrationOptions {
   double established_travel = 1.0;
   /// |scale - 1| is kept at or below this (0.05: 5 %, beyond a calibrated base's wheels).
   double max_error = 0.05;
+  /// rad/s: the prior's standard deviation of the heading's drift rate (a gyro's bias). 0: no
+  /// drift term, the turn's fit is s = k o with the information as the scan states it.
+  double drift_sigma = 0.0;
+  /// rad/s: the drift's evidence is capped at what makes it this sure, so the estimate follows a
+  /// bias that wanders (as min_scale_sigma; the cap scales the turn fit's sums as a whole).
+  double min_drift_sigma = 1e-4;
+  /// Updates: the memory of the residuals' running variance (exponential, 1 - 1 / memory kept
+  /// per update).
+  double drift_memory = 100.0;
 };
 
 /// The scan's own estimate of one component of an update's motion (metres along the direction
@@ -60,15 +82,19 @@ class OdometryCalibration {
   /// The odometry step with the current scales applied: trans * translation_scale, the turn
   /// rot1 + rot2 * rotation_scale, the direction of travel rot1 turned by half of what the turn
   /// gained. Unchanged when calibration is off.
-  OdometryDelta Apply(const OdometryDelta& raw) const;
+  /// `seconds`: the step's duration, over which the drift rate turns it (drift_sigma > 0).
+  OdometryDelta Apply(const OdometryDelta& raw, double seconds = 0.0) const;
 
-  /// One update: `raw`, the odometry's step (uncalibrated), and the scan's estimates of the same
-  /// motion along raw's direction of travel and of its turn.
+  /// One update: `raw`, the odometry's step (uncalibrated), its duration (seconds), and the scan's
+  /// estimates of the same motion along raw's direction of travel and of its turn.
   void Observe(const OdometryDelta& raw, const ScanStepEstimate& along,
-               const ScanStepEstimate& turn);
+               const ScanStepEstimate& turn, double seconds = 0.0);
 
   double translation_scale() const { return translation_.scale; }  ///< true / odometry distance
   double rotation_scale() const { return rotation_.scale; }        ///< true / odometry turn
+  /// rad/s: the heading's drift learnt (true turn = rotation_scale * odometry turn + this * dt);
+  /// 0 with drift_sigma 0.
+  double drift_rate() const { return drift_.rate; }
 
  private:
   // One scale's fit: information-weighted sums of o o and o s, capped; and the scale.
@@ -77,9 +103,20 @@ class OdometryCalibration {
     double scale = 1.0;
   };
   void Add(double o, const ScanStepEstimate& s, ScaleFit* fit) const;
+  // The drift's fit (drift_sigma > 0): weighted least squares of what the scale leaves of the
+  // scan's turn on the update's seconds, the information divided by the measured variance; and
+  // the residuals' running variance.
+  struct DriftFit {
+    double dd = 0.0, ds = 0.0;
+    double residual_sum = 0.0, residual_count = 0.0;  // running, weighted by drift_memory
+    int observations = 0;
+    double rate = 0.0;  // rad/s
+  };
+  void AddDrift(double o, double seconds, const ScanStepEstimate& s);
 
   OdometryCalibrationOptions options_;
   ScaleFit translation_, rotation_;
+  DriftFit drift_;
 };
 
 }  // namespace testbed::slam

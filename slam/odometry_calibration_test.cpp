@@ -117,6 +117,87 @@ TEST(OdometryCalibration, AppliesTheTurnScaleToTheTurnNotToADirectionBackwards) 
   EXPECT_EQ(u.trans, raw.trans);
 }
 
+// The drift term (drift_sigma > 0): a gyro-fused heading that turns at `bias` rad/s.
+OdometryCalibrationOptions WithDrift() {
+  OdometryCalibrationOptions o = On();
+  o.drift_sigma = 0.00175;  // rad/s: 0.1 deg/s
+  return o;
+}
+
+// Straight steps of 0.25 m each `dt` seconds, the odometry turning by bias * dt, the scan
+// measuring no turn with Gaussian scatter `scatter` (rad) while stating a sigma of `stated`.
+void DriveWithDrift(OdometryCalibration* c, int steps, double bias, double scatter, double stated,
+                    std::mt19937_64* rng, double dt = 0.5) {
+  std::normal_distribution<double> noise(0.0, scatter);
+  for (int i = 0; i < steps; ++i)
+    c->Observe({0.0, 0.25, bias * dt}, {}, {noise(*rng), 1.0 / (stated * stated)}, dt);
+}
+
+TEST(OdometryCalibration, WithoutTheDriftTermTheTurnFitIsTheScaleAlone) {
+  OdometryCalibration c{On()};
+  std::mt19937_64 rng(3);
+  DriveWithDrift(&c, 400, 0.001, 0.0005, 0.0005, &rng);
+  EXPECT_EQ(c.drift_rate(), 0.0);
+  // The scale's fit took the drift for a turn too short (to its 5 % bound, since the scan sees
+  // none): a drift is what that fit cannot tell. The turn is the scale's alone, whatever the step's duration.
+  const OdometryDelta u = c.Apply({0.0, 0.25, 0.0005}, 0.5);
+  EXPECT_NEAR(u.rot1 + u.rot2, c.rotation_scale() * 0.0005, 1e-15);
+}
+
+TEST(OdometryCalibration, LearnsAGyroDriftTheScanDoesNotSee) {
+  // 0.05 deg/s of bias (8.7e-4 rad/s), the scan's turn scattering by 0.03 deg (5.2e-4 rad)
+  // and stating 2 deg, as the tempered likelihood does on the corridor. By the stated
+  // information alone, 400 steps would give c an information of 400 dt^2 / (0.035 rad)^2 =
+  // 8.2e4 against the prior's 1 / 0.00175^2 = 3.3e5: a fifth of the bias. Measured, the
+  // scatter gives 400 dt^2 / (5.2e-4)^2 = 3.7e8, capped at variance / min_drift_sigma^2 (the
+  // cap keeps min_drift_sigma = 1e-4 rad/s): the estimate's sd is at most 1e-4 rad/s; the
+  // tolerance is 3e-4 (3 sd), a third of the bias.
+  OdometryCalibration c{WithDrift()};
+  std::mt19937_64 rng(11);
+  const double bias = 0.05 * M_PI / 180.0;
+  DriveWithDrift(&c, 400, bias, 0.03 * M_PI / 180.0, 2.0 * M_PI / 180.0, &rng);
+  EXPECT_NEAR(c.drift_rate(), -bias, 3e-4);
+  EXPECT_NEAR(c.rotation_scale(), 1.0, 1e-3);  // no turn: the scale stays near its prior
+  // Applied: a 0.5 s step's turn loses the drift's share of it.
+  const OdometryDelta u = c.Apply({0.0, 0.25, bias * 0.5}, 0.5);
+  EXPECT_NEAR(NormalizeAngle(u.rot1 + u.rot2), 0.0, 0.5 * 3e-4);
+  // The direction of travel turns by half of what the turn gained.
+  const double gained = (c.rotation_scale() - 1.0) * bias * 0.5 + c.drift_rate() * 0.5;
+  EXPECT_NEAR(u.rot1, 0.5 * gained, 1e-15);
+}
+
+TEST(OdometryCalibration, SeparatesTheDriftFromTheTurnScale) {
+  // Left and right turns of 0.2 rad (0.5 s each) between straights, the gyro reading turns
+  // 2 % short and drifting by 0.05 deg/s; the scan sees the true turns with 0.03 deg of scatter.
+  OdometryCalibration c{WithDrift()};
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.03 * M_PI / 180.0);
+  const double bias = 0.05 * M_PI / 180.0, k = 1.0 / 0.98, stated = 1.0 / std::pow(0.035, 2);
+  for (int i = 0; i < 800; ++i) {
+    const double truth = i % 4 == 0 ? 0.2 : (i % 4 == 2 ? -0.2 : 0.0);
+    const double odometry = truth / k + bias * 0.5;
+    c.Observe({0.0, 0.25, odometry}, {}, {truth + noise(rng), stated}, 0.5);
+  }
+  // The scale keeps its evidence as the scan states it: 400 turns of 0.2 rad at 816 1/rad^2,
+  // I = 400 x 0.04 x 816, against the prior's 1 / 0.02^2, no cap. Its noise: 0.03 deg of scatter
+  // over sqrt(400) turns of 0.2 rad, a sd of 1.3e-4; tolerance 5e-4.
+  const double information = 400 * 0.04 * stated, prior = 1.0 / (0.02 * 0.02);
+  EXPECT_NEAR(c.rotation_scale(), (information * k + prior) / (information + prior), 5e-4);
+  EXPECT_NEAR(c.drift_rate(), -bias, 3e-4);
+}
+
+TEST(OdometryCalibration, TheDriftFollowsABiasThatChanges) {
+  // The cap (min_drift_sigma) keeps the evidence of the last few hundred updates: after the bias
+  // flips sign, 1,000 more steps bring the estimate to the new one.
+  OdometryCalibration c{WithDrift()};
+  std::mt19937_64 rng(9);
+  const double bias = 0.05 * M_PI / 180.0, scatter = 0.03 * M_PI / 180.0;
+  DriveWithDrift(&c, 1000, bias, scatter, 2.0 * M_PI / 180.0, &rng);
+  ASSERT_NEAR(c.drift_rate(), -bias, 3e-4);
+  DriveWithDrift(&c, 1000, -bias, scatter, 2.0 * M_PI / 180.0, &rng);
+  EXPECT_NEAR(c.drift_rate(), bias, 3e-4);
+}
+
 TEST(OdometryCalibration, OffLeavesEverythingAlone) {
   OdometryCalibration c{OdometryCalibrationOptions{}};
   DriveStraight(&c, 100.0, 1.03);

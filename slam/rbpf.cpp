@@ -71,6 +71,7 @@ void RbpfSlam::Impl::Initialise(const LaserScan& scan, const OdometryReading& od
   n_eff = n;
   if (options.loop.enabled) kept_scans.push_back(scan);
   update_odom = first_odom = odom.pose;
+  update_odom_ns = odom.stamp_ns;
   if (options.match.within_reach) {
     mapped_reach = FarthestReturn(scan, options.scan.max_usable_range);
     if (options.match.reach_history) {
@@ -142,7 +143,7 @@ void RbpfSlam::Impl::ObserveCalibration(const OdometryDelta& raw) {
   };
   report.scan_along = combine(scan_along);
   report.scan_turn = combine(scan_turn);
-  calibration.Observe(raw, report.scan_along, report.scan_turn);
+  calibration.Observe(raw, report.scan_along, report.scan_turn, update_seconds);
 }
 
 void RbpfSlam::Impl::NormaliseAndResample(const OdometryDelta& raw) {
@@ -153,6 +154,7 @@ void RbpfSlam::Impl::NormaliseAndResample(const OdometryDelta& raw) {
   report.odometry_turn = NormalizeAngle(raw.rot1 + raw.rot2);
   report.translation_scale = calibration.translation_scale();
   report.rotation_scale = calibration.rotation_scale();
+  report.drift_rate = calibration.drift_rate();
   // Report: the best particle's own figures, before resampling moves it.
   report.odometry_disagreement_sigma = disagreement[static_cast<std::size_t>(best)];
   report.match_score_fraction = score_fraction[static_cast<std::size_t>(best)];
@@ -273,7 +275,9 @@ bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
   }
   const OdometryDelta raw = DecomposeMotion(m.update_odom, odom.pose);
   m.update_odom = odom.pose;
-  m.Update(scan, m.calibration.Apply(raw), raw);
+  m.update_seconds = 1e-9 * static_cast<double>(odom.stamp_ns - m.update_odom_ns);
+  m.update_odom_ns = odom.stamp_ns;
+  m.Update(scan, m.calibration.Apply(raw, m.update_seconds), raw);
   if (m.options.loop.enabled) m.kept_scans.push_back(scan);  // for a loop's map rebuild
   return true;
 }

@@ -70,6 +70,8 @@ struct UpdateReport {
   /// the scan measures per unit the odometry reports, applied to its steps; 1 with calibration off.
   double translation_scale = 1.0;
   double rotation_scale = 1.0;
+  /// rad/s: the heading's drift rate learnt (a gyro's bias; 0 without calibration.drift_sigma).
+  double drift_rate = 0.0;
   /// The odometry's raw step of this update (before the calibration): metres along its direction
   /// of travel and radians of turn (rot1 + rot2).
   double odometry_trans = 0.0;

@@ -9,7 +9,9 @@
 //   follow its own output);
 // - along a corridor with pillars and exact odometry, with a prior too loose to matter: the scale
 //   the scan's evidence alone gives stays at 1 (the estimate is unbiased); and the evidence each
-//   update reports is the evidence fitted.
+//   update reports is the evidence fitted;
+// - along the same corridor with a heading that drifts as a gyro's bias turns it: the drift term
+//   (calibration.drift_sigma) learns the rate and takes it out.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -88,6 +90,9 @@ TEST(RbpfCalibration, ExactOdometryAlongPillarsTeachesNoScale) {
   RbpfOptions o = DepthCameraEveryScan();
   o.calibration.scale_sigma = 0.5;
   o.calibration.min_scale_sigma = 1e-5;
+  // The scale's evidence alone: the drift term, fed 15 s of 0.1 s steps here, learns -0.03 to
+  // +0.03 deg/s of noise from exact odometry, whose heading corrections move seed 4 to 1.0041.
+  o.calibration.drift_sigma = 0.0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     SCOPED_TRACE(seed);
     RbpfSlam slam(o, seed, 1);
@@ -128,6 +133,44 @@ TEST(RbpfCalibration, ReportsTheEvidenceItFits) {
   const double prior = 1.0 / (0.5 * 0.5);
   EXPECT_DOUBLE_EQ(slam.LastUpdate().translation_scale, (os + prior) / (oo + prior));
   EXPECT_GT(with_evidence, updates / 2);
+}
+
+// 37 m along PillarCorridor() at 0.25 m every half second, the odometry's heading drifting at
+// 0.2 deg/s (a gyro's bias, four times the realistic preset's): 15 deg over the run, on a
+// straight path. With the drift term (calibration.drift_sigma 0.1 deg/s) the filter learns the
+// rate from the scan's turns and takes it out of the steps; the scale's fit alone cannot.
+// Measured, seeds 1-4: without, the path ends 4.5-5.0 deg and 1.42-1.66 m off the corridor's
+// axis; with, the rate learnt is -0.174 to -0.202 deg/s and the path ends 1.0-1.6 deg and
+// 0.44-0.76 m off. Asserted: the rate within 0.04 deg/s (1.5 times the worst seed's error),
+// and the end under 0.6 of the distance off the axis without the term, on every seed.
+TEST(RbpfCalibration, LearnsAGyroDriftAlongPillars) {
+  const SyntheticRoom corridor = PillarCorridor();
+  const double bias = 0.2 * M_PI / 180.0;  // rad/s
+  auto run = [&](double drift_sigma, std::uint64_t seed) {
+    RbpfOptions o = DepthCameraEveryScan();
+    o.calibration.drift_sigma = drift_sigma;
+    RbpfSlam slam(o, seed, 1);
+    Pose2 odometry{0.0, 0.0, 0.0};
+    for (int k = 0; k <= 148; ++k) {
+      const Pose2 truth{k * 0.25, 0.0, 0.0};
+      const std::int64_t stamp = k * 500'000'000LL;
+      if (k > 0) {
+        odometry.x += 0.25 * std::cos(odometry.theta);
+        odometry.y += 0.25 * std::sin(odometry.theta);
+        odometry.theta += bias * 0.5;
+      }
+      slam.AddScan(corridor.Scan(truth, 160, 58.0 * M_PI / 180.0, 4.0, stamp), {stamp, odometry});
+    }
+    return std::make_pair(slam.Estimate(), slam.LastUpdate().drift_rate);
+  };
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    SCOPED_TRACE(seed);
+    const auto [without, no_rate] = run(0.0, seed);
+    const auto [with, rate] = run(0.1 * M_PI / 180.0, seed);
+    EXPECT_EQ(no_rate, 0.0);
+    EXPECT_NEAR(rate, -bias, 0.04 * M_PI / 180.0);
+    EXPECT_LT(std::abs(with.y), 0.6 * std::abs(without.y));
+  }
 }
 
 }  // namespace

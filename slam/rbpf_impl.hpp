@@ -107,7 +107,9 @@ struct RbpfSlam::Impl {
   bool lost_step = false;           // this update's recovery search overruled its odometry
   Pose2 last_motion;                // last update: the motion of the particle best before it
   bool initialised = false;
-  Pose2 update_odom;  // odometry of the last processed scan
+  Pose2 update_odom;                // odometry of the last processed scan
+  std::int64_t update_odom_ns = 0;  // its stamp
+  double update_seconds = 0.0;      // this update's odometry step's duration (the drift's dt)
   // Metres: how far ahead of the robot the scans so far can have mapped walls: the last processed
   // scan's FarthestReturn, or the value before less the distance travelled since, if larger (a
   // scan that sees little does not forget what the ones before it mapped). Only with

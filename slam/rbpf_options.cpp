@@ -63,7 +63,8 @@ std::string SignsError(const RbpfOptions& o) {
                       {"proposal_min_sigma_linear", o.proposal.min_sigma_linear},
                       {"proposal_min_sigma_angular", o.proposal.min_sigma_angular},
                       {"calibration_max_error", o.calibration.max_error},
-                      {"calibration_established_travel", o.calibration.established_travel}};
+                      {"calibration_established_travel", o.calibration.established_travel},
+                      {"calibration_drift_sigma", o.calibration.drift_sigma}};
   for (const auto& f : non_negative) {
     if (!FiniteNonNegative(f.value)) return Bad(f.name, ">= 0", f.value);
   }
@@ -90,7 +91,9 @@ std::string SignsError(const RbpfOptions& o) {
                   {"proposal_step_linear", o.proposal.step_linear},
                   {"proposal_step_angular", o.proposal.step_angular},
                   {"calibration_min_scale_sigma", o.calibration.min_scale_sigma},
-                  {"calibration_scale_sigma", o.calibration.scale_sigma}};
+                  {"calibration_scale_sigma", o.calibration.scale_sigma},
+                  {"calibration_min_drift_sigma", o.calibration.min_drift_sigma},
+                  {"calibration_drift_memory", o.calibration.drift_memory}};
   for (const auto& f : positive) {
     if (!(std::isfinite(f.value) && f.value > 0.0)) return Bad(f.name, "> 0", f.value);
   }

@@ -28,6 +28,9 @@ void VisitRbpfOptions(Options& o, Visitor&& visit) {
   visit("calibration_min_scale_sigma", o.calibration.min_scale_sigma);
   visit("calibration_established_travel", o.calibration.established_travel);
   visit("calibration_scale_sigma", o.calibration.scale_sigma);
+  visit("calibration_drift_sigma", o.calibration.drift_sigma);
+  visit("calibration_min_drift_sigma", o.calibration.min_drift_sigma);
+  visit("calibration_drift_memory", o.calibration.drift_memory);
   visit("calibration_max_error", o.calibration.max_error);
   visit("motion_min_sigma_rot", o.motion.min_sigma_rot);
   visit("motion_min_sigma_trans", o.motion.min_sigma_trans);

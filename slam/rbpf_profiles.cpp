@@ -1,5 +1,7 @@
 #include "slam/rbpf_profiles.hpp"
 
+#include <cmath>
+
 namespace testbed::slam {
 namespace {
 
@@ -46,6 +48,13 @@ RbpfOptions DepthCamera() {
   // in view; between them the wheels' scale error passes into the path. Learn that scale from the
   // stretches the scan fixed (slam/odometry_calibration.hpp).
   o.calibration.enabled = true;
+  // And the heading's drift: a gyro's bias turns the fused heading at a constant rate, 0.05 deg/s
+  // after a consumer MEMS gyro's start-up calibration (3 deg/min; sim/README.md has the sources),
+  // which the narrow scan cannot hold along a corridor. The prior's sigma is twice that; the
+  // evidence is capped at 0.006 deg/s, under a MEMS gyro's in-run bias stability (0.007 deg/s
+  // over 100 s). Seeds 1-8 chose nothing but the form; seeds 160-167 (used for no choice):
+  // docs/ROBUSTNESS.md, the gyro's drift.
+  o.calibration.drift_sigma = 0.1 * M_PI / 180.0;  // rad/s
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
   o.loop.enabled = true;
   // Eq. (16) draws at half the fitted spread. Where the 58-degree scan says little (a heading

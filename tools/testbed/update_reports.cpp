@@ -13,7 +13,7 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
       "spread_theta_rad,fallbacks,search_score_fraction,search_score_average,recovery_searched,"
       "recovery_score_fraction,recovered,widen_searched,widened,odometry_frozen,"
       "free_space_returns,translation_scale,rotation_scale,odometry_trans_m,odometry_turn_rad,"
-      "scan_along_m,scan_along_information,scan_turn_rad,scan_turn_information\n";
+      "scan_along_m,scan_along_information,scan_turn_rad,scan_turn_information,drift_rate_rad_s\n";
   for (const slam::UpdateReport& r : reports) {
     out += FormatDouble(static_cast<double>(r.stamp_ns) * 1e-9) + ',' + FormatDouble(r.n_eff) +
            ',' + (r.resampled ? "1" : "0") + ',' + FormatDouble(r.odometry_disagreement_sigma) +
@@ -27,7 +27,7 @@ std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports) {
            FormatDouble(r.rotation_scale) + ',' + FormatDouble(r.odometry_trans) + ',' +
            FormatDouble(r.odometry_turn) + ',' + FormatDouble(r.scan_along.value) + ',' +
            FormatDouble(r.scan_along.information) + ',' + FormatDouble(r.scan_turn.value) + ',' +
-           FormatDouble(r.scan_turn.information) + '\n';
+           FormatDouble(r.scan_turn.information) + ',' + FormatDouble(r.drift_rate) + '\n';
   }
   return out;
 }
@@ -79,7 +79,9 @@ std::string UpdateReportsJson(const std::vector<slam::UpdateReport>& reports) {
          ", \"odometry_translation_scale\": " +
          FormatDouble(reports.empty() ? 1.0 : reports.back().translation_scale) +
          ", \"odometry_rotation_scale\": " +
-         FormatDouble(reports.empty() ? 1.0 : reports.back().rotation_scale) + "}";
+         FormatDouble(reports.empty() ? 1.0 : reports.back().rotation_scale) +
+         ", \"odometry_drift_rate_rad_s\": " +
+         FormatDouble(reports.empty() ? 0.0 : reports.back().drift_rate) + "}";
 }
 
 }  // namespace testbed::cli

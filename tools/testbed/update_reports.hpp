@@ -17,9 +17,9 @@ constexpr double kDisagreementSigma = 4.0;
 /// spread_xy_m,spread_theta_rad,fallbacks,search_score_fraction,search_score_average,
 /// recovery_searched,recovery_score_fraction,recovered,widen_searched,widened,odometry_frozen,
 /// free_space_returns,translation_scale,rotation_scale,odometry_trans_m,odometry_turn_rad,
-/// scan_along_m,scan_along_information,scan_turn_rad,scan_turn_information` per report (t in
-/// seconds; the scales are the odometry calibration's after the update, the last six the raw
-/// step and the scan's evidence for it, slam::UpdateReport).
+/// scan_along_m,scan_along_information,scan_turn_rad,scan_turn_information,drift_rate_rad_s` per
+/// report (t in seconds; the scales are the odometry calibration's after the update, the last six
+/// the raw step and the scan's evidence for it, slam::UpdateReport).
 std::string UpdateReportsCsv(const std::vector<slam::UpdateReport>& reports);
 
 /// `"updates": {...}` for metrics.json (no trailing comma): the number of updates, N_eff mean and
