@@ -54,7 +54,7 @@ RbpfOptions DepthCamera() {
   // evidence is capped at 0.006 deg/s, under a MEMS gyro's in-run bias stability (0.007 deg/s
   // over 100 s). Seeds 1-8 chose nothing but the form; seeds 160-167 (used for no choice):
   // docs/ROBUSTNESS.md, the gyro's drift.
-  o.calibration.drift_sigma = 0.1 * M_PI / 180.0;  // rad/s
+  o.calibration.drift_sigma = 0.00175;  // rad/s, 0.100 deg/s
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
   o.loop.enabled = true;
   // Eq. (16) draws at half the fitted spread. Where the 58-degree scan says little (a heading

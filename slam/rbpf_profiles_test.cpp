@@ -46,7 +46,7 @@ TEST(RbpfProfile, LidarIsTheDefaultsAndDepthCameraChangesItsOwnOptions) {
                                                           {"match_along_weight", 0.0},
                                                           {"match_free_space_log_odds", -2.0},
                                                           {"odometry_calibration", 1.0},
-                                                          {"calibration_drift_sigma", 0.1 * M_PI / 180.0},
+                                                          {"calibration_drift_sigma", 0.00175},
                                                           {"loop_closure", 1.0},
                                                           {"proposal_sample_scale", 0.5}};
   std::map<std::string, double> expected = Values(RbpfOptions{});
