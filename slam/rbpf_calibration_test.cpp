@@ -36,8 +36,10 @@ RbpfOptions DepthCameraEveryScan() {
 // The odometry reads distance 1 % long and turns 1 % short: the truth is 0.990 and 1.010. Over
 // 400 steps (about 40 m and three turns) the estimate moves part of the way, pulled by its prior
 // (sigma 2 %) and by a scan whose information is tempered. Measured, seeds 1-4: translation
-// 0.9966 / 1.0004 / 0.9948 / 0.9993 (mean 0.9978), rotation 0.9983 / 0.9993 / 1.0032 / 1.0038
-// (mean 1.0012). Asserted: each translation scale between the truth and 1 (with 0.001 either
+// 0.9957 / 0.9997 / 0.9945 / 0.9985 (mean 0.9971), rotation 0.9966 / 1.0008 / 1.0023 / 1.0044
+// (mean 1.0010); the drift term, on in the profile, learns -0.04 to +0.16 deg/s from this
+// odometry's random heading noise (0.1 deg a step, 0.1 s apart: about 0.06 deg/s of noise in
+// the mean rate over the run). Asserted: each translation scale between the truth and 1 (with 0.001 either
 // side), the means on the truth's side of 1.
 TEST(RbpfCalibration, LearnsTheScalesWhereTheScanFixesThePose) {
   double translation = 0.0, rotation = 0.0;
