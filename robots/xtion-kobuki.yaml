@@ -35,7 +35,7 @@ slam:
   # prior and does not sweep headings, returns matched only where the last scan or the map
   # reaches (slam/reachable_returns.hpp), those at the end of the range scored across their wall
   # (slam/scan_normals.hpp), returns in seen free space (people walking by) set aside
-  # (slam/free_space_returns.hpp), the odometry's scale learnt from the scan
+  # (slam/free_space_returns.hpp), the odometry's scale and the gyro's drift learnt from the scan
   # (slam/odometry_calibration.hpp), loop closure from the color images (docs/LOOP_CLOSURE.md;
   # `--set slam.loop_closure=false` to compare). One place for the four Xtion + Kobuki robot
   # files; keys given here go on top of it. On the simulated restaurant with the realistic sensor

@@ -60,7 +60,7 @@ struct OdometryCalibrationOptions {
   /// drift term, the turn's fit is s = k o with the information as the scan states it.
   double drift_sigma = 0.0;
   /// rad/s: the drift's evidence is capped at what makes it this sure, so the estimate follows a
-  /// bias that wanders (as min_scale_sigma; the cap scales the turn fit's sums as a whole).
+  /// bias that wanders (as min_scale_sigma does for the scales).
   double min_drift_sigma = 1e-4;
   /// Updates: the memory of the residuals' running variance (exponential, 1 - 1 / memory kept
   /// per update).

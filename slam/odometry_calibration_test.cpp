@@ -139,7 +139,8 @@ TEST(OdometryCalibration, WithoutTheDriftTermTheTurnFitIsTheScaleAlone) {
   DriveWithDrift(&c, 400, 0.001, 0.0005, 0.0005, &rng);
   EXPECT_EQ(c.drift_rate(), 0.0);
   // The scale's fit took the drift for a turn too short (to its 5 % bound, since the scan sees
-  // none): a drift is what that fit cannot tell. The turn is the scale's alone, whatever the step's duration.
+  // none): a drift is what that fit cannot tell. The turn is the scale's alone, whatever the step's
+  // duration.
   const OdometryDelta u = c.Apply({0.0, 0.25, 0.0005}, 0.5);
   EXPECT_NEAR(u.rot1 + u.rot2, c.rotation_scale() * 0.0005, 1e-15);
 }
@@ -149,9 +150,9 @@ TEST(OdometryCalibration, LearnsAGyroDriftTheScanDoesNotSee) {
   // and stating 2 deg, as the tempered likelihood does on the corridor. By the stated
   // information alone, 400 steps would give c an information of 400 dt^2 / (0.035 rad)^2 =
   // 8.2e4 against the prior's 1 / 0.00175^2 = 3.3e5: a fifth of the bias. Measured, the
-  // scatter gives 400 dt^2 / (5.2e-4)^2 = 3.7e8, capped at variance / min_drift_sigma^2 (the
-  // cap keeps min_drift_sigma = 1e-4 rad/s): the estimate's sd is at most 1e-4 rad/s; the
-  // tolerance is 3e-4 (3 sd), a third of the bias.
+  // scatter gives 400 dt^2 / (5.2e-4)^2 = 3.7e8, capped at 1 / min_drift_sigma^2 = 1e8: the
+  // cap keeps the evidence of the last 110 steps or so, whose scatter gives the estimate a sd of
+  // about 1e-4 rad/s (7e-5 measured over 300 seeds); the tolerance is 3e-4, a third of the bias.
   OdometryCalibration c{WithDrift()};
   std::mt19937_64 rng(11);
   const double bias = 0.05 * M_PI / 180.0;
@@ -184,6 +185,47 @@ TEST(OdometryCalibration, SeparatesTheDriftFromTheTurnScale) {
   const double information = 400 * 0.04 * stated, prior = 1.0 / (0.02 * 0.02);
   EXPECT_NEAR(c.rotation_scale(), (information * k + prior) / (information + prior), 5e-4);
   EXPECT_NEAR(c.drift_rate(), -bias, 3e-4);
+}
+
+TEST(OdometryCalibration, TurnsOneWayAreNotADrift) {
+  // A loop: every turn to the left (0.2 rad every fourth step of 0.5 s), the gyro reading turns
+  // 2 % short. The scale is learnt slowly (its evidence as stated: 1.0145 after 800 steps, for
+  // 1.020), and until then each turn leaves 0.2 x its error, which a drift fitted to what the
+  // scale leaves would take for a rate: 1.1e-3 rad/s (0.065 deg/s) with no bias at all, when
+  // every update weighs alike. Weighed by the scale's own uncertainty (scale_part), the turns
+  // count 10-60 times less than the straights, and what the scale's error still puts into the
+  // rate is about 4e-5 rad/s; with the drift's own noise (sd 7e-5 rad/s at the cap), 2.5e-4 is
+  // over 3 sd of both. Measured: 9.0e-5 with no bias, -7.9e-4 for -8.7e-4.
+  const double k = 1.0 / 0.98, stated = 1.0 / std::pow(0.035, 2);
+  for (const double bias : {0.0, 0.05 * M_PI / 180.0}) {
+    SCOPED_TRACE(bias);
+    OdometryCalibration c{WithDrift()};
+    std::mt19937_64 rng(13);
+    std::normal_distribution<double> noise(0.0, 0.03 * M_PI / 180.0);
+    for (int i = 0; i < 800; ++i) {
+      const double truth = i % 4 == 0 ? 0.2 : 0.0;
+      c.Observe({0.0, 0.25, truth / k + bias * 0.5}, {}, {truth + noise(rng), stated}, 0.5);
+    }
+    EXPECT_NEAR(c.drift_rate(), -bias, 2.5e-4);
+    EXPECT_GT(c.rotation_scale(), 1.01);  // learning towards 1.020, not held by the drift
+  }
+}
+
+TEST(OdometryCalibration, NoDriftEvidenceWithoutDurationOrAcrossAPause) {
+  OdometryCalibration c{WithDrift()};
+  std::mt19937_64 rng(17);
+  const double bias = 0.05 * M_PI / 180.0, scatter = 0.03 * M_PI / 180.0;
+  DriveWithDrift(&c, 400, bias, scatter, 2.0 * M_PI / 180.0, &rng);
+  const double rate = c.drift_rate();
+  // Equal or reversed stamps, and a 10-minute stop whose heading did not drift (a base that
+  // detects standstill): none of them moves the rate.
+  c.Observe({0.0, 0.25, 0.01}, {}, {0.0, 1e6}, 0.0);
+  c.Observe({0.0, 0.25, 0.01}, {}, {0.0, 1e6}, -0.5);
+  c.Observe({0.0, 0.0, 0.0}, {}, {0.0, 1e6}, 600.0);
+  EXPECT_EQ(c.drift_rate(), rate);
+  // A scan estimate that is not a number is no evidence either.
+  c.Observe({0.0, 0.25, 0.0}, {}, {std::nan(""), 1e6}, 0.5);
+  EXPECT_EQ(c.drift_rate(), rate);
 }
 
 TEST(OdometryCalibration, TheDriftFollowsABiasThatChanges) {

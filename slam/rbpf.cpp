@@ -275,7 +275,8 @@ bool RbpfSlam::AddScan(const LaserScan& scan, const OdometryReading& odom) {
   }
   const OdometryDelta raw = DecomposeMotion(m.update_odom, odom.pose);
   m.update_odom = odom.pose;
-  m.update_seconds = 1e-9 * static_cast<double>(odom.stamp_ns - m.update_odom_ns);
+  // Out of order (the mapping loops drop such readings): no time, no drift.
+  m.update_seconds = std::max(0.0, 1e-9 * static_cast<double>(odom.stamp_ns - m.update_odom_ns));
   m.update_odom_ns = odom.stamp_ns;
   m.Update(scan, m.calibration.Apply(raw, m.update_seconds), raw);
   if (m.options.loop.enabled) m.kept_scans.push_back(scan);  // for a loop's map rebuild

@@ -36,11 +36,11 @@ RbpfOptions DepthCameraEveryScan() {
 // The odometry reads distance 1 % long and turns 1 % short: the truth is 0.990 and 1.010. Over
 // 400 steps (about 40 m and three turns) the estimate moves part of the way, pulled by its prior
 // (sigma 2 %) and by a scan whose information is tempered. Measured, seeds 1-4: translation
-// 0.9957 / 0.9997 / 0.9945 / 0.9985 (mean 0.9971), rotation 0.9966 / 1.0008 / 1.0023 / 1.0044
-// (mean 1.0010); the drift term, on in the profile, learns -0.04 to +0.16 deg/s from this
-// odometry's random heading noise (0.1 deg a step, 0.1 s apart: about 0.06 deg/s of noise in
-// the mean rate over the run). Asserted: each translation scale between the truth and 1 (with 0.001 either
-// side), the means on the truth's side of 1.
+// 0.9955 / 0.9987 / 0.9940 / 0.9984 (mean 0.9967), rotation 0.9996 / 0.9993 / 1.0028 / 1.0061
+// (mean 1.0020); the drift term, on in the profile, learns -0.07 to +0.20 deg/s from this
+// odometry's random heading noise (about 0.1 deg a step, 0.1 s apart: some 0.05 deg/s of noise
+// in the mean rate over the run). Asserted: each translation scale between the truth and 1 (with
+// 0.001 either side), the means on the truth's side of 1.
 TEST(RbpfCalibration, LearnsTheScalesWhereTheScanFixesThePose) {
   double translation = 0.0, rotation = 0.0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -92,8 +92,9 @@ TEST(RbpfCalibration, ExactOdometryAlongPillarsTeachesNoScale) {
   RbpfOptions o = DepthCameraEveryScan();
   o.calibration.scale_sigma = 0.5;
   o.calibration.min_scale_sigma = 1e-5;
-  // The scale's evidence alone: the drift term, fed 15 s of 0.1 s steps here, learns -0.03 to
-  // +0.03 deg/s of noise from exact odometry, whose heading corrections move seed 4 to 1.0041.
+  // The scale's evidence alone: the drift term, fed 15 s of 0.1 s steps here, learns -0.033 to
+  // +0.033 deg/s of noise from exact odometry, whose heading corrections move the scales to
+  // 1.0015 / 1.0003 / 1.0008 / 1.0034.
   o.calibration.drift_sigma = 0.0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     SCOPED_TRACE(seed);

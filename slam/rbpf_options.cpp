@@ -92,8 +92,7 @@ std::string SignsError(const RbpfOptions& o) {
                   {"proposal_step_angular", o.proposal.step_angular},
                   {"calibration_min_scale_sigma", o.calibration.min_scale_sigma},
                   {"calibration_scale_sigma", o.calibration.scale_sigma},
-                  {"calibration_min_drift_sigma", o.calibration.min_drift_sigma},
-                  {"calibration_drift_memory", o.calibration.drift_memory}};
+                  {"calibration_min_drift_sigma", o.calibration.min_drift_sigma}};
   for (const auto& f : positive) {
     if (!(std::isfinite(f.value) && f.value > 0.0)) return Bad(f.name, "> 0", f.value);
   }
@@ -102,6 +101,8 @@ std::string SignsError(const RbpfOptions& o) {
 
 // Ranges between fields, the grid's fixed point, and the counts.
 std::string ConsistencyError(const RbpfOptions& o) {
+  if (!(o.calibration.drift_memory >= 1.0))  // updates; NaN fails too
+    return Bad("calibration_drift_memory", ">= 1", o.calibration.drift_memory);
   if (o.calibration.max_error >= 1.0)
     return Bad("calibration_max_error", "< 1", o.calibration.max_error);
   if (o.search.widen_ratio > 1.0) return Bad("search_widen_ratio", "<= 1", o.search.widen_ratio);

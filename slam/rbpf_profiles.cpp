@@ -1,7 +1,5 @@
 #include "slam/rbpf_profiles.hpp"
 
-#include <cmath>
-
 namespace testbed::slam {
 namespace {
 
