@@ -33,34 +33,27 @@ void OdometryCalibration::AddDrift(double o, double seconds, const ScanStepEstim
       seconds > kMaxSeconds) {
     return;
   }
-  // The measured variance, in units of the stated 1 / information: the running weighted mean
-  // square of the one-step-ahead residuals (against the scale and drift before this estimate).
+  // The one-step-ahead residual, against the scale and drift before this estimate: its running
+  // weighted mean square is the evidence's variance in units of the stated 1 / information.
   // Until ten updates have come, the stated information itself (variance 1).
   constexpr int kMinCount = 10;
   constexpr double kMinVariance = 1e-4;  // never more than 100 times surer than the scan states
+  // What the turn's scale leaves, turns included: on a loop the turns go one way, and what the
+  // scale, learnt slowly, has not yet taken out of them goes into the rate, so that the two
+  // together turn each stretch of the loop by what the scan saw (docs/ROBUSTNESS.md, the gyro's
+  // drift: weighing the turns down by the scale's uncertainty lost on held-out seeds).
+  const double left = s.value - rotation_.scale * o;
+  const double r = left - drift_.rate * seconds;
+  const double keep = 1.0 - 1.0 / options_.drift_memory;
+  drift_.residual_sum = keep * drift_.residual_sum + s.information * r * r;
+  drift_.residual_count = keep * drift_.residual_count + 1.0;
+  ++drift_.observations;
   const double variance = drift_.observations >= kMinCount
                               ? std::max(kMinVariance, drift_.residual_sum / drift_.residual_count)
                               : 1.0;
-  const double left = s.value - rotation_.scale * o;  // what the turn's scale leaves
-  // The scale's own uncertainty (its posterior variance, as its fit states it) times the turn:
-  // what an error of the scale adds to `left`. On a loop the turns go one way, and a scale error
-  // would otherwise read as a drift (0.12 deg/s for a gyro 2 % short, every turn to the left).
-  const double prior_k = 1.0 / (options_.scale_sigma * options_.scale_sigma);
-  const double scale_part = o * o / (rotation_.oo + prior_k);
-  const double noise = variance / s.information;
-  // The variance from the updates where the scale's part is under the noise (straights, mostly).
-  if (scale_part <= noise) {
-    const double r = left - drift_.rate * seconds;
-    const double keep = 1.0 - 1.0 / options_.drift_memory;
-    drift_.residual_sum = keep * drift_.residual_sum + s.information * r * r;
-    drift_.residual_count = keep * drift_.residual_count + 1.0;
-    ++drift_.observations;
-  }
-  // Weighted least squares of left = c dt, each update weighed by 1 / (noise + scale_part),
-  // capped as Add caps.
-  const double weight = 1.0 / (noise + scale_part);
-  drift_.dd += weight * seconds * seconds;
-  drift_.ds += weight * seconds * left;
+  // Weighted least squares of left = c dt, in the measured units, capped as Add caps.
+  drift_.dd += s.information / variance * seconds * seconds;
+  drift_.ds += s.information / variance * seconds * left;
   const double cap = 1.0 / (options_.min_drift_sigma * options_.min_drift_sigma);
   if (drift_.dd > cap) {
     drift_.ds *= cap / drift_.dd;

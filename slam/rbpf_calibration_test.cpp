@@ -11,7 +11,7 @@
 //   the scan's evidence alone gives stays at 1 (the estimate is unbiased); and the evidence each
 //   update reports is the evidence fitted;
 // - along the same corridor with a heading that drifts as a gyro's bias turns it: the drift term
-//   (calibration.drift_sigma) learns the rate and takes it out.
+//   (calibration.drift_sigma, an option) learns the rate and takes it out.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,11 +36,9 @@ RbpfOptions DepthCameraEveryScan() {
 // The odometry reads distance 1 % long and turns 1 % short: the truth is 0.990 and 1.010. Over
 // 400 steps (about 40 m and three turns) the estimate moves part of the way, pulled by its prior
 // (sigma 2 %) and by a scan whose information is tempered. Measured, seeds 1-4: translation
-// 0.9955 / 0.9987 / 0.9940 / 0.9984 (mean 0.9967), rotation 0.9996 / 0.9993 / 1.0028 / 1.0061
-// (mean 1.0020); the drift term, on in the profile, learns -0.07 to +0.20 deg/s from this
-// odometry's random heading noise (about 0.1 deg a step, 0.1 s apart: some 0.05 deg/s of noise
-// in the mean rate over the run). Asserted: each translation scale between the truth and 1 (with
-// 0.001 either side), the means on the truth's side of 1.
+// 0.9966 / 1.0004 / 0.9948 / 0.9993 (mean 0.9978), rotation 0.9983 / 0.9993 / 1.0032 / 1.0038
+// (mean 1.0012). Asserted: each translation scale between the truth and 1 (with 0.001 either
+// side), the means on the truth's side of 1.
 TEST(RbpfCalibration, LearnsTheScalesWhereTheScanFixesThePose) {
   double translation = 0.0, rotation = 0.0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -92,10 +90,6 @@ TEST(RbpfCalibration, ExactOdometryAlongPillarsTeachesNoScale) {
   RbpfOptions o = DepthCameraEveryScan();
   o.calibration.scale_sigma = 0.5;
   o.calibration.min_scale_sigma = 1e-5;
-  // The scale's evidence alone: the drift term, fed 15 s of 0.1 s steps here, learns -0.033 to
-  // +0.033 deg/s of noise from exact odometry, whose heading corrections move the scales to
-  // 1.0015 / 1.0003 / 1.0008 / 1.0034.
-  o.calibration.drift_sigma = 0.0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     SCOPED_TRACE(seed);
     RbpfSlam slam(o, seed, 1);
@@ -140,12 +134,12 @@ TEST(RbpfCalibration, ReportsTheEvidenceItFits) {
 
 // 37 m along PillarCorridor() at 0.25 m every half second, the odometry's heading drifting at
 // 0.2 deg/s (a gyro's bias, four times the realistic preset's): 15 deg over the run, on a
-// straight path. With the drift term (calibration.drift_sigma 0.1 deg/s) the filter learns the
-// rate from the scan's turns and takes it out of the steps; the scale's fit alone cannot.
-// Measured, seeds 1-4: without, the path ends 4.5-5.0 deg and 1.42-1.66 m off the corridor's
-// axis; with, the rate learnt is -0.174 to -0.202 deg/s and the path ends 1.0-1.6 deg and
-// 0.44-0.76 m off. Asserted: the rate within 0.04 deg/s (1.5 times the worst seed's error),
-// and the end under 0.6 of the distance off the axis without the term, on every seed.
+// straight path. With the drift term (calibration.drift_sigma 0.1 deg/s, an option) the filter
+// learns the rate from the scan's turns and takes it out of the steps; the scale's fit alone
+// cannot. Measured, seeds 1-4: without, the path ends 4.5-5.0 deg and 1.42-1.66 m off the
+// corridor's axis; with, the rate learnt is -0.176 to -0.199 deg/s and the path ends 1.2-1.8 deg
+// and 0.38-0.83 m off. Asserted: the rate within 0.04 deg/s (1.7 times the worst seed's error), and
+// the end under 0.6 of the distance off the axis without the term (0.50 at worst), on every seed.
 TEST(RbpfCalibration, LearnsAGyroDriftAlongPillars) {
   const SyntheticRoom corridor = PillarCorridor();
   const double bias = 0.2 * M_PI / 180.0;  // rad/s

@@ -50,8 +50,8 @@ RbpfOptions DepthCamera() {
   // after a consumer MEMS gyro's start-up calibration (3 deg/min; sim/README.md has the sources),
   // which the narrow scan cannot hold along a corridor. The prior's sigma is twice that; the
   // evidence is capped at 0.006 deg/s, under a MEMS gyro's in-run bias stability (0.007 deg/s
-  // over 100 s). Seeds 1-8 chose nothing but the form; seeds 160-167 (used for no choice):
-  // docs/ROBUSTNESS.md, the gyro's drift.
+  // over 100 s). Seeds 1-8 chose nothing but the form; seeds 160-167 and 170-177 (used for no
+  // choice of it): docs/ROBUSTNESS.md, the gyro's drift.
   o.calibration.drift_sigma = 0.00175;  // rad/s, 0.100 deg/s
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
   o.loop.enabled = true;
