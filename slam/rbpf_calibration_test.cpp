@@ -11,7 +11,7 @@
 //   the scan's evidence alone gives stays at 1 (the estimate is unbiased); and the evidence each
 //   update reports is the evidence fitted;
 // - along the same corridor with a heading that drifts as a gyro's bias turns it: the drift term
-//   (calibration.drift_sigma, an option) learns the rate and takes it out.
+//   (calibration.drift_sigma) learns the rate and takes it out.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -36,9 +36,11 @@ RbpfOptions DepthCameraEveryScan() {
 // The odometry reads distance 1 % long and turns 1 % short: the truth is 0.990 and 1.010. Over
 // 400 steps (about 40 m and three turns) the estimate moves part of the way, pulled by its prior
 // (sigma 2 %) and by a scan whose information is tempered. Measured, seeds 1-4: translation
-// 0.9966 / 1.0004 / 0.9948 / 0.9993 (mean 0.9978), rotation 0.9983 / 0.9993 / 1.0032 / 1.0038
-// (mean 1.0012). Asserted: each translation scale between the truth and 1 (with 0.001 either
-// side), the means on the truth's side of 1.
+// 0.9957 / 0.9997 / 0.9945 / 0.9985 (mean 0.9971), rotation 0.9966 / 1.0008 / 1.0023 / 1.0044
+// (mean 1.0010); the drift term, on in the profile, learns -0.04 to +0.16 deg/s from this
+// odometry's random heading noise (about 0.1 deg a step, 0.1 s apart: some 0.05 deg/s of noise
+// in the mean rate over the run). Asserted: each translation scale between the truth and 1 (with
+// 0.001 either side), the means on the truth's side of 1.
 TEST(RbpfCalibration, LearnsTheScalesWhereTheScanFixesThePose) {
   double translation = 0.0, rotation = 0.0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
@@ -81,7 +83,9 @@ TEST(RbpfCalibration, AFeaturelessCorridorTeachesNothing) {
 
 // 37 m along PillarCorridor() at 0.25 m a step, the odometry exact, the prior's sigma 50 % and
 // no cap on the evidence: the scale learnt is what the scan's estimates of the steps say, so its
-// distance from 1 is their bias. Measured, seeds 1-4: 1.0013 / 1.0012 / 1.0015 / 1.0019; before
+// distance from 1 is their bias. Measured, seeds 1-4: 1.0013 / 1.0012 / 1.0015 / 1.0019 without
+// the drift term; with it (the profile's), 1.0031 / 1.0002 / 1.0006 / 1.0031, the rate learnt
+// from exact odometry -0.053 to +0.024 deg/s of noise over 15 s of 0.1 s steps; before
 // the estimate kept only updates where the log-likelihood is quadratic at the scale of its
 // offsets (slam/rbpf_update.cpp, EstimateScanStep), 1.0124 / 1.0137 / 1.0140 / 1.0130. Asserted:
 // within 0.4 % of 1 on every seed, twice the calibration's own floor (min_scale_sigma, 0.2 %).
@@ -134,12 +138,12 @@ TEST(RbpfCalibration, ReportsTheEvidenceItFits) {
 
 // 37 m along PillarCorridor() at 0.25 m every half second, the odometry's heading drifting at
 // 0.2 deg/s (a gyro's bias, four times the realistic preset's): 15 deg over the run, on a
-// straight path. With the drift term (calibration.drift_sigma 0.1 deg/s, an option) the filter
+// straight path. With the drift term (calibration.drift_sigma 0.1 deg/s, the profile's) the filter
 // learns the rate from the scan's turns and takes it out of the steps; the scale's fit alone
 // cannot. Measured, seeds 1-4: without, the path ends 4.5-5.0 deg and 1.42-1.66 m off the
-// corridor's axis; with, the rate learnt is -0.176 to -0.199 deg/s and the path ends 1.2-1.8 deg
-// and 0.38-0.83 m off. Asserted: the rate within 0.04 deg/s (1.7 times the worst seed's error), and
-// the end under 0.6 of the distance off the axis without the term (0.50 at worst), on every seed.
+// corridor's axis; with, the rate learnt is -0.174 to -0.202 deg/s and the path ends 1.0-1.6 deg
+// and 0.44-0.76 m off. Asserted: the rate within 0.04 deg/s (1.5 times the worst seed's error), and
+// the end under 0.6 of the distance off the axis without the term (0.46 at worst), on every seed.
 TEST(RbpfCalibration, LearnsAGyroDriftAlongPillars) {
   const SyntheticRoom corridor = PillarCorridor();
   const double bias = 0.2 * M_PI / 180.0;  // rad/s
