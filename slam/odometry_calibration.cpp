@@ -5,17 +5,26 @@
 
 namespace testbed::slam {
 
+namespace {
+
+// Never surer than min_sigma: beyond an information of 1 / min_sigma^2 the old evidence is scaled
+// down (forgotten in proportion to the new evidence, not to the travel: a long corridor that says
+// nothing keeps what the last pillars taught). `information` and `moment` are a fit's sums of
+// x x and x y, weighted alike.
+void CapEvidence(double min_sigma, double* information, double* moment) {
+  const double cap = 1.0 / (min_sigma * min_sigma);
+  if (*information > cap) {
+    *moment *= cap / *information;
+    *information = cap;
+  }
+}
+
+}  // namespace
+
 void OdometryCalibration::Add(double o, const ScanStepEstimate& s, ScaleFit* fit) const {
   fit->oo += s.information * o * o;
   fit->os += s.information * o * s.value;
-  // Never surer than min_scale_sigma: beyond, the old evidence is scaled down (forgotten in
-  // proportion to the new evidence, not to the travel: a long corridor that says nothing keeps
-  // what the last pillars taught).
-  const double cap = 1.0 / (options_.min_scale_sigma * options_.min_scale_sigma);
-  if (fit->oo > cap) {
-    fit->os *= cap / fit->oo;
-    fit->oo = cap;
-  }
+  CapEvidence(options_.min_scale_sigma, &fit->oo, &fit->os);
   // Posterior mean of k under the prior N(1, scale_sigma^2): the prior adds 1 / scale_sigma^2 to
   // both sums (the information of o o is dimensionless).
   const double prior = 1.0 / (options_.scale_sigma * options_.scale_sigma);
@@ -51,14 +60,10 @@ void OdometryCalibration::AddDrift(double o, double seconds, const ScanStepEstim
   const double variance = drift_.observations >= kMinCount
                               ? std::max(kMinVariance, drift_.residual_sum / drift_.residual_count)
                               : 1.0;
-  // Weighted least squares of left = c dt, in the measured units, capped as Add caps.
+  // Weighted least squares of left = c dt, in the measured units, capped as the scales are.
   drift_.dd += s.information / variance * seconds * seconds;
   drift_.ds += s.information / variance * seconds * left;
-  const double cap = 1.0 / (options_.min_drift_sigma * options_.min_drift_sigma);
-  if (drift_.dd > cap) {
-    drift_.ds *= cap / drift_.dd;
-    drift_.dd = cap;
-  }
+  CapEvidence(options_.min_drift_sigma, &drift_.dd, &drift_.ds);
   // Posterior mean under the prior N(0, drift_sigma^2).
   drift_.rate = drift_.ds / (drift_.dd + 1.0 / (options_.drift_sigma * options_.drift_sigma));
 }
