@@ -60,13 +60,14 @@ endif()
 if(TESTBED_BUILD_SIM)
   add_library(testbed_sweep STATIC
     testbed/sweep_spec.cpp testbed/sweep_grid.cpp testbed/sweep_jobs.cpp testbed/sweep_local.cpp
-    testbed/sweep_summary.cpp testbed/sweep_html.cpp)
+    testbed/sweep_summary.cpp testbed/sweep_html.cpp testbed/sweep_compare.cpp)
   target_include_directories(testbed_sweep PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(testbed_sweep PUBLIC testbed::config testbed::hal PRIVATE testbed::flags)
   target_sources(testbed PRIVATE testbed/cmd_sweep.cpp)
   target_link_libraries(testbed PRIVATE testbed_sweep)
   testbed_add_test(sweep_tests
     SOURCES testbed/sweep_spec_test.cpp testbed/sweep_jobs_test.cpp testbed/sweep_summary_test.cpp
+            testbed/sweep_compare_test.cpp
     LIBS testbed_sweep)
 endif()
 

@@ -13,6 +13,7 @@
 #include "hal/atomic_file.hpp"
 #include "tools/testbed/args.hpp"
 #include "tools/testbed/commands.hpp"
+#include "tools/testbed/sweep_compare.hpp"
 #include "tools/testbed/sweep_grid.hpp"
 #include "tools/testbed/sweep_jobs.hpp"
 #include "tools/testbed/sweep_local.hpp"
@@ -59,6 +60,10 @@ constexpr char kDescription[] =
     "figures (wall_seconds, real_time_factor, update_ms_mean/p95, peak_rss_mb) go to\n"
     "DIR/timing.csv and DIR/index.html (a self-contained page: each run's figures, report.png and\n"
     "log, failures highlighted). Runs in DIR/runs/ that are not in DIR/grid.yaml are ignored.\n"
+    "With swept values, DIR/comparison.csv (also printed, and at the top of index.html) pairs\n"
+    "each value's runs with the first value's on the same scenario, seed and other swept values:\n"
+    "per scenario and over all, the mean ATE of both, on how many pairs the value was lower and\n"
+    "the geometric mean of the per-run ATE ratios with two standard errors (below 1: better).\n"
     "Exit: 0 every run passed; 3 an expectation failed and no run errored; 1 a run errored, is\n"
     "missing or was interrupted; 2 usage or spec error. --collect exits the same way.";
 
@@ -97,6 +102,11 @@ int Collect(const std::string& dir, const SweepGrid& grid) {
   const SweepTally tally = Tally(outcomes);
   std::printf("testbed sweep: wrote %s/summary.csv (and timing.csv, index.html)\n", dir.c_str());
   std::printf("testbed sweep: %s: %s\n", grid.name.c_str(), TallyText(tally).c_str());
+  const std::vector<PairedComparison> comparisons = CompareSweptValues(grid, outcomes);
+  if (!comparisons.empty()) {
+    std::printf("testbed sweep: wrote %s/comparison.csv\n%s", dir.c_str(),
+                ComparisonText(comparisons).c_str());
+  }
   return SweepExitCode(tally);
 }
 

@@ -22,6 +22,8 @@ constexpr char kStyle[] =
     "tr.expectation td{background:#fff1cc}\n"
     "tr.error td{background:#fcdcdc}\n"
     "tr.missing td{background:#eee;color:#777}\n"
+    "tr.all td{font-weight:bold}\n"
+    "h2{font-size:1.1em;margin:1.2em 0 .2em}\n"
     "img{width:160px;display:block}\n";
 
 // A table column: its heading and the metrics.json key it shows (the heading's tooltip).
@@ -123,6 +125,40 @@ std::string FailedCell(const RunOutcome& o) {
   return cell;
 }
 
+// The paired comparison of the swept values (sweep_compare.hpp), "all" first in each group.
+std::string ComparisonTable(const std::vector<PairedComparison>& comparisons) {
+  if (comparisons.empty()) return "";
+  std::string h =
+      "<h2>Each swept value against the first, run by run</h2>\n<p>Paired by scenario, seed and "
+      "the other swept values (<a href=\"comparison.csv\">comparison.csv</a>): the mean ATE of "
+      "both, on how many pairs the value was lower, and the geometric mean of the per-run ATE "
+      "ratios with its two-standard-error range (below 1: the value is better).</p>\n<table>\n"
+      "<thead><tr><th>key</th><th>value</th><th>against</th><th>scenario</th><th>pairs</th>"
+      "<th>ATE m</th><th>lower on</th><th>ratio</th><th>2 SE range</th><th>passed</th>"
+      "<th>prec. 2</th><th>unpaired</th></tr></thead>\n<tbody>\n";
+  const auto fixed = [](double v, int digits) {
+    char out[32];
+    std::snprintf(out, sizeof out, "%.*f", digits, v);
+    return std::string(out);
+  };
+  for (const PairedComparison& c : comparisons) {
+    const bool any = c.pairs > 0;
+    h += std::string(c.scenario == "all" ? "<tr class=\"all\">" : "<tr>") +
+         Td(HtmlEscape(c.key), true) + Td(HtmlEscape(c.value), true) +
+         Td(HtmlEscape(c.baseline), true) + Td(HtmlEscape(c.scenario), true) +
+         Td(std::to_string(c.pairs)) +
+         Td(any ? fixed(c.ate_baseline_mean_m, 3) + " &rarr; " + fixed(c.ate_mean_m, 3) : "") +
+         Td(std::to_string(c.lower)) + Td(any ? fixed(c.ratio_geomean, 3) : "") +
+         Td(c.ratio_range_valid ? fixed(c.ratio_low, 3) + "-" + fixed(c.ratio_high, 3) : "") +
+         Td(std::to_string(c.passed_baseline) + " &rarr; " + std::to_string(c.passed)) +
+         Td(c.precision_pairs > 0
+                ? fixed(c.precision_baseline_mean, 3) + " &rarr; " + fixed(c.precision_mean, 3)
+                : "") +
+         Td(c.unpaired > 0 ? std::to_string(c.unpaired) : "") + "</tr>\n";
+  }
+  return h + "</tbody>\n</table>\n<h2>Every run</h2>\n";
+}
+
 }  // namespace
 
 std::string HtmlEscape(const std::string& text) {
@@ -155,7 +191,7 @@ std::string SweepIndexHtml(const SweepGrid& grid, const std::vector<RunOutcome>&
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>sweep " +
       HtmlEscape(grid.name) + "</title>\n<style>\n" + kStyle + "</style>\n</head>\n<body>\n" +
-      Header(grid, outcomes);
+      Header(grid, outcomes) + ComparisonTable(CompareSweptValues(grid, outcomes));
   html += "<table>\n<thead><tr><th>#</th><th>report</th><th>run</th><th>scenario</th><th>seed</th>";
   for (const std::string& k : grid.swept_keys) html += "<th>" + HtmlEscape(k) + "</th>";
   html += "<th>status</th><th>exit</th>";

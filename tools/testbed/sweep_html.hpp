@@ -1,5 +1,6 @@
 // DIR/index.html of a sweep: one self-contained page (inline CSS, no script, relative links) with
-// the sweep's name, run count and tally, then a table of every run: report.png thumbnail, swept
+// the sweep's name, run count and tally, the paired comparison of the swept values when option
+// values are swept (sweep_compare.hpp), then a table of every run: report.png thumbnail, swept
 // values, status, the summary.csv figures, failed expectations (value vs limit), timing and the
 // log.
 #pragma once
@@ -7,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/testbed/sweep_compare.hpp"
 #include "tools/testbed/sweep_spec.hpp"
 #include "tools/testbed/sweep_summary.hpp"
 

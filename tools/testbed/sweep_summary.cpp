@@ -8,6 +8,7 @@
 
 #include "config/yaml_fields.hpp"
 #include "hal/atomic_file.hpp"
+#include "tools/testbed/sweep_compare.hpp"
 #include "tools/testbed/sweep_html.hpp"
 #include "tools/testbed/sweep_jobs.hpp"
 
@@ -67,6 +68,14 @@ std::string Metric(const RunOutcome& o, const std::string& key) {
   return it == o.metrics.end() ? std::string() : it->second;
 }
 
+std::string SetValue(const SweepRun& run, const std::string& key) {
+  for (const auto& [k, v] : run.set)
+    if (k == key) return v;
+  return "";
+}
+
+}  // namespace
+
 std::string CsvField(const std::string& text) {
   if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
   std::string out = "\"";
@@ -79,14 +88,6 @@ std::string CsvRow(const std::vector<std::string>& fields) {
   for (std::size_t i = 0; i < fields.size(); ++i) row += (i ? "," : "") + CsvField(fields[i]);
   return row + "\n";
 }
-
-std::string SetValue(const SweepRun& run, const std::string& key) {
-  for (const auto& [k, v] : run.set)
-    if (k == key) return v;
-  return "";
-}
-
-}  // namespace
 
 const char* StatusText(RunStatus status) {
   switch (status) {
@@ -233,9 +234,14 @@ std::string TimingCsv(const SweepGrid& grid, const std::vector<RunOutcome>& outc
 
 bool WriteSweepSummary(const std::string& dir, const SweepGrid& grid,
                        const std::vector<RunOutcome>& outcomes, std::string* error) {
-  return hal::WriteFileAtomically(dir + "/summary.csv", SummaryCsv(grid, outcomes), error) &&
-         hal::WriteFileAtomically(dir + "/timing.csv", TimingCsv(grid, outcomes), error) &&
-         hal::WriteFileAtomically(dir + "/index.html", SweepIndexHtml(grid, outcomes), error);
+  if (!hal::WriteFileAtomically(dir + "/summary.csv", SummaryCsv(grid, outcomes), error) ||
+      !hal::WriteFileAtomically(dir + "/timing.csv", TimingCsv(grid, outcomes), error) ||
+      !hal::WriteFileAtomically(dir + "/index.html", SweepIndexHtml(grid, outcomes), error))
+    return false;
+  // A sweep over option values: each value against the first, run by run (sweep_compare.hpp).
+  const std::vector<PairedComparison> comparisons = CompareSweptValues(grid, outcomes);
+  return comparisons.empty() ||
+         hal::WriteFileAtomically(dir + "/comparison.csv", ComparisonCsv(comparisons), error);
 }
 
 }  // namespace testbed::cli

@@ -61,12 +61,18 @@ int SweepExitCode(const SweepTally& tally);
 /// The names of the failed expectations, space-separated, file order.
 std::string FailedExpectations(const RunOutcome& outcome);
 
+/// One RFC 4180 field: quoted (inner quotes doubled) when it holds a comma, a quote or a newline.
+std::string CsvField(const std::string& text);
+/// The fields as one CSV line, "\n"-terminated.
+std::string CsvRow(const std::vector<std::string>& fields);
+
 /// summary.csv (RFC 4180; missing values empty).
 std::string SummaryCsv(const SweepGrid& grid, const std::vector<RunOutcome>& outcomes);
 /// timing.csv: name, status, then TimingFields().
 std::string TimingCsv(const SweepGrid& grid, const std::vector<RunOutcome>& outcomes);
 
-/// Writes DIR/summary.csv, DIR/timing.csv and DIR/index.html atomically. False with *error.
+/// Writes DIR/summary.csv, DIR/timing.csv, DIR/index.html and, when option values are swept,
+/// DIR/comparison.csv (sweep_compare.hpp) atomically. False with *error.
 bool WriteSweepSummary(const std::string& dir, const SweepGrid& grid,
                        const std::vector<RunOutcome>& outcomes, std::string* error);
 
