@@ -1,7 +1,7 @@
 // `testbed sweep` from the command line over real `testbed run`s (3 s of the simulated restaurant
 // at 320x240): a local sweep's statuses and exit code, the same spec's jobs.txt run by bash (as
-// GNU parallel runs each line) then `--collect` giving a byte-identical summary.csv, and the
-// usage and spec errors.
+// GNU parallel runs each line) then `--collect` giving a byte-identical summary.csv and
+// comparison.csv, and the usage and spec errors.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -65,6 +65,12 @@ TEST(SweepCli, LocalSweepAndJobsTxtGiveTheSameSummary) {
   EXPECT_NE(summary.find("\nstrict__seed1__particles=0,strict.yaml,1,0,error,2,"),
             std::string::npos)
       << summary;
+  // particles=0 against 5: both of its runs errored, so nothing pairs.
+  const std::string comparison = ReadAll(dir + "/local/comparison.csv");
+  EXPECT_NE(comparison.find("\nparticles,5,0,all,0,2,,,0,,,,0,0,0,,\n"), std::string::npos)
+      << comparison;
+  EXPECT_NE(r.output.find("particles=0 against 5 (paired by scenario and seed"), std::string::npos)
+      << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir + "/local/runs/strict__seed1__particles=5/report.png"));
   const std::string html = ReadAll(dir + "/local/index.html");
   EXPECT_NE(html.find("<h1>Sweep cli</h1>"), std::string::npos);
@@ -87,6 +93,7 @@ TEST(SweepCli, LocalSweepAndJobsTxtGiveTheSameSummary) {
   r = RunTestbed("sweep --collect " + dir + "/emitted");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_EQ(ReadAll(dir + "/emitted/summary.csv"), summary);
+  EXPECT_EQ(ReadAll(dir + "/emitted/comparison.csv"), comparison);
 }
 
 TEST(SweepCli, CollectsWhatFinished) {

@@ -196,5 +196,22 @@ TEST(SweepGridFile, RoundTrips) {
   EXPECT_NE(error.find("not a sweep folder"), std::string::npos) << error;
 }
 
+// Every spec shipped in scenarios/sweeps/ loads (its `set` keys are --set keys) and names
+// scenarios that exist. Tests run in the source tree (CMake's WORKING_DIRECTORY).
+TEST(SweepSpec, EveryShippedSpecLoads) {
+  int specs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("scenarios/sweeps")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++specs;
+    SweepSpec spec;
+    std::string error;
+    ASSERT_TRUE(LoadSweepSpec(entry.path().string(), &spec, &error)) << error;
+    for (const std::string& path : spec.scenario_paths)
+      EXPECT_TRUE(std::filesystem::exists(path)) << entry.path() << ": " << path;
+    EXPECT_FALSE(ExpandSweep(spec).runs.empty()) << entry.path();
+  }
+  EXPECT_GE(specs, 2);
+}
+
 }  // namespace
 }  // namespace testbed::cli
