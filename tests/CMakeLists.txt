@@ -59,6 +59,12 @@ if(TESTBED_BUILD_SIM)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_slurm_test.sh $<TARGET_FILE:testbed>
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(sweep_slurm PROPERTIES LABELS slurm TIMEOUT 180 SKIP_RETURN_CODE 77)
+  # A 2-run sweep's index.html loaded in headless Chromium: tables, rows, thumbnails decoded
+  # (label html, skipped (77) without chromium).
+  add_test(NAME sweep_html_chromium
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_html_chromium_test.sh
+                   $<TARGET_FILE:testbed> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(sweep_html_chromium PROPERTIES LABELS html TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()
 
 # Ground-truth error tests (label `groundtruth`; alone: ctest -L groundtruth): every shipped
