@@ -55,13 +55,18 @@ RbpfOptions DepthCamera() {
   o.calibration.drift_sigma = 0.00175;  // rad/s, 0.100 deg/s
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
   o.loop.enabled = true;
-  // Eq. (16) draws at half the fitted spread. Where the 58-degree scan says little (a heading
-  // within a fraction of a degree, a distance along a wall), the fitted Gaussian is the motion
-  // model's, whose sigmas are three times and more a gyro-fused base's real error; a draw that
-  // wide walks every particle's heading and path by as much at each update, with perfect sensors
-  // too (docs/ROBUSTNESS_TRIED_DEPTH.md, the filter's own floor). Chosen among 1, 1/2 and 1/3 on
-  // seeds 1-4 of four scenarios; seeds 98-105 (used for no choice): docs/ROBUSTNESS.md.
-  o.proposal.sample_scale = 0.5;
+  // Eq. (16) draws at a tenth of the fitted spread, with floors of 0.01 deg and 1 mm (about a
+  // MEMS gyro's angle noise and the encoders' over one update): each particle's pose is in effect
+  // its fitted mean, and the particles differ by where the motion model's draw of eq. (2) started
+  // their climbs. Where the 58-degree scan says little (a heading within a fraction of a degree,
+  // a distance along a wall) the fitted Gaussian is the motion model's, three times and more a
+  // gyro-fused base's real error, and a draw of it, or of the lidar's floors (0.11 deg, 5 mm),
+  // walked every particle's heading by 0.14 deg an update along the corridor with perfect sensors
+  // too (0.024 deg with this draw). One form tried, on seeds 1-4; seeds 220-227 and 230-237 (used
+  // for no choice): docs/ROBUSTNESS.md, the proposal's draw.
+  o.proposal.sample_scale = 0.1;
+  o.proposal.min_sigma_angular = 0.0002;  // rad
+  o.proposal.min_sigma_linear = 0.001;    // m
   return o;
 }
 

@@ -46,7 +46,9 @@ TEST(RbpfProfile, LidarIsTheDefaultsAndDepthCameraChangesItsOwnOptions) {
                                                           {"odometry_calibration", 1.0},
                                                           {"calibration_drift_sigma", 0.00175},
                                                           {"loop_closure", 1.0},
-                                                          {"proposal_sample_scale", 0.5}};
+                                                          {"proposal_sample_scale", 0.1},
+                                                          {"proposal_min_sigma_angular", 0.0002},
+                                                          {"proposal_min_sigma_linear", 0.001}};
   std::map<std::string, double> expected = Values(RbpfOptions{});
   for (const auto& [key, value] : expected_changes) expected.at(key) = value;
   EXPECT_EQ(Values(o), expected);

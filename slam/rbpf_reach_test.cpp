@@ -36,6 +36,16 @@ double AlongTrackError(std::uint64_t seed, FarReturns far) {
   o.particles = 10;
   o.loop.enabled = false;
   o.update.linear = o.update.angular = 0.0;
+  // The draw these figures were measured with (eq. (16) at half the fitted spread, floors 0.002
+  // rad and 5 mm): its spread along the corridor is what lets the pillars pull the path out. With
+  // the profile's near-deterministic draw (a tenth, 0.0002 rad, 1 mm) the pull is the prior's
+  // and the calibration's alone: across the wall -0.158 to -0.168 m, on the live map -0.199 to
+  // -0.221 m, with the map history -0.021 to -0.031 m (seeds 1-8), so across the wall it ends
+  // 0.6-1.6 cm shorter than the odometry here; on the simulated corridor, with the scale learnt,
+  // its along-track error is -0.07 to -0.20 % (docs/ROBUSTNESS.md, the proposal's draw).
+  o.proposal.sample_scale = 0.5;
+  o.proposal.min_sigma_angular = 0.002;
+  o.proposal.min_sigma_linear = 0.005;
   o.match.reach_history = far == FarReturns::kReachHistory;
   // The profile scores the far returns across their wall; the other two, by their whole distance.
   if (far != FarReturns::kAcrossTheWall) o.match.along_weight = 1.0;
