@@ -32,8 +32,8 @@ slam:
   # (slam/odometry_calibration.hpp), loop closure from the color images (docs/LOOP_CLOSURE.md;
   # `--set slam.loop_closure=false` to compare). One place for the four Xtion + Kobuki robot
   # files; keys given here go on top of it. On the simulated restaurant with the realistic sensor
-  # errors it scores ATE 0.039-0.066 m against 0.16-0.19 m for odometry alone on restaurant_loop,
-  # 0.056-0.081 m against 0.23-0.26 m with the people of restaurant_busy (`testbed run`, seeds 1-5,
-  # 2026-12-24).
+  # errors it scores ATE 0.017-0.036 m against 0.17-0.20 m for odometry alone on restaurant_loop,
+  # 0.048-0.071 m against 0.24-0.26 m with the people of restaurant_busy (`testbed run`, seeds 1-5,
+  # 2026-12-25).
   # Re-measure the motion noise on a recording of your own base.
   profile: depth-camera

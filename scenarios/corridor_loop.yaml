@@ -14,19 +14,19 @@ route:
     - [0.0, -8.75]
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds 1-8
-# with robots/sim-restaurant.yaml (realistic errors; the defaults of 2026-12-25 evening: the
-# calibration's evidence only where the likelihood is quadratic, docs/ROBUSTNESS.md) gave ATE <=
-# 0.158 m, final error <= 0.238 m, map precision >= 0.792 and recall >= 0.914 (within 2 cells); the
+# with robots/sim-restaurant.yaml (realistic errors; the defaults of 2026-12-25 afternoon: the
+# proposal's draw nearly at its mean, docs/ROBUSTNESS.md) gave ATE <=
+# 0.052 m, final error <= 0.052 m, map precision >= 0.998 and recall >= 0.975 (within 2 cells); the
 # limits leave 50 % on the errors and 0.1 on the map fractions. No cell was mapped occupied over 0.5
 # m from every true wall on any of the 8. The loop is closed (one corridor, docs/LOOP_CLOSURE.md)
-# and every loop used is true on all 8 (9-11 a run). The defaults of that morning (the odometry at
-# the frame's time) gave ATE <= 0.195 m, final error <= 0.206 m, map precision >= 0.807 and recall
-# >= 0.886 on the same seeds.
+# and every loop used is true on all 8 (8-12 a run). With the draw at half its spread before, ATE
+# <= 0.168 m and map precision >= 0.861 (the gyro's drift learnt); earlier that day ATE <= 0.158 m,
+# precision >= 0.792.
 expect:
-  ate_rmse_max_m: 0.24
-  final_error_max_m: 0.36
-  map_precision_min: 0.69
-  map_recall_min: 0.81
+  ate_rmse_max_m: 0.08
+  final_error_max_m: 0.08
+  map_precision_min: 0.89
+  map_recall_min: 0.87
   far_occupied_cells_max: 0   # one corridor: no cell mapped over 0.5 m from every true wall
   false_loops_max: 0
   true_loops_min: 1

@@ -19,16 +19,16 @@ people:
     pingpong: true
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds 1-8
-# with robots/sim-restaurant.yaml (realistic errors; the defaults of 2026-12-25 evening: the
-# calibration's evidence only where the likelihood is quadratic, docs/ROBUSTNESS.md) gave ATE <=
-# 0.127 m, final error <= 0.397 m, map precision >= 0.927 and recall >= 0.830 (within 2 cells); the
-# limits leave 50 % on the errors and 0.1 on the map fractions. The defaults of that morning (the
-# odometry at the frame's time) gave ATE <= 0.126 m, final error <= 0.396 m, map precision >= 0.974
-# and recall >= 0.834 on the same seeds.
+# with robots/sim-restaurant.yaml (realistic errors; the defaults of 2026-12-25 afternoon: the
+# proposal's draw nearly at its mean, docs/ROBUSTNESS.md) gave ATE <=
+# 0.046 m, final error <= 0.039 m, map precision >= 1.000 and recall >= 0.916 (within 2 cells); the
+# limits leave 50 % on the errors and 0.1 on the map fractions. With the draw at half its spread
+# before (the gyro's drift learnt), ATE <= 0.056 m, final error <= 0.074 m; earlier that day ATE <=
+# 0.127 m, final error <= 0.397 m.
 expect:
-  ate_rmse_max_m: 0.20
-  final_error_max_m: 0.60
-  map_precision_min: 0.82
-  map_recall_min: 0.72
+  ate_rmse_max_m: 0.07
+  final_error_max_m: 0.06
+  map_precision_min: 0.90
+  map_recall_min: 0.81
   far_occupied_cells_max: 0   # no cell mapped over 0.5 m from every true wall (seeds 1-8: 0)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

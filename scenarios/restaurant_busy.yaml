@@ -40,18 +40,18 @@ faults:
     to_s: 33
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds 1-8
-# with robots/sim-restaurant.yaml (realistic errors; the defaults of 2026-12-25 evening: the
-# calibration's evidence only where the likelihood is quadratic, docs/ROBUSTNESS.md) gave ATE <=
-# 0.193 m, final error <= 0.149 m, map precision >= 0.847 and recall >= 0.800 (within 2 cells); the
-# limits leave 50 % on the errors and 0.1 on the map fractions. The defaults of that morning (the
-# odometry at the frame's time) gave ATE <= 0.131 m, final error <= 0.118 m, map precision >= 0.889
-# and recall >= 0.830 on the same seeds.
+# with robots/sim-restaurant.yaml (realistic errors; the defaults of 2026-12-25 afternoon: the
+# proposal's draw nearly at its mean, docs/ROBUSTNESS.md) gave ATE <=
+# 0.122 m, final error <= 0.115 m, map precision >= 0.895 and recall >= 0.864 (within 2 cells); the
+# limits leave 50 % on the errors and 0.1 on the map fractions. With the draw at half its spread
+# before (the gyro's drift learnt), ATE <= 0.136 m, final error <= 0.111 m; earlier that day ATE <=
+# 0.193 m.
 # Before the people's returns were set aside, seed 1 was 0.332 m (the people in front of the
 # 58-degree scan turned its heading).
 expect:
-  ate_rmse_max_m: 0.29
-  final_error_max_m: 0.23
-  map_precision_min: 0.74
-  map_recall_min: 0.70
-  far_occupied_cells_max: 42  # cells mapped over 0.5 m from every true wall (seeds 1-8: 12-28)
+  ate_rmse_max_m: 0.19
+  final_error_max_m: 0.18
+  map_precision_min: 0.79
+  map_recall_min: 0.76
+  far_occupied_cells_max: 30  # cells mapped over 0.5 m from every true wall (seeds 1-8: 10-20)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -17,16 +17,16 @@ route:
     - [0.0, -1.65]
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds 1-8
-# with robots/sim-restaurant.yaml (realistic errors; the defaults of 2026-12-25 evening: the
-# calibration's evidence only where the likelihood is quadratic, docs/ROBUSTNESS.md) gave ATE <=
-# 0.051 m, final error <= 0.054 m, map precision >= 0.962 and recall >= 0.918 (within 2 cells); the
-# limits leave 50 % on the errors and 0.1 on the map fractions. The defaults of that morning (the
-# odometry at the frame's time) gave ATE <= 0.054 m, final error <= 0.091 m, map precision >= 0.954
-# and recall >= 0.906 on the same seeds.
+# with robots/sim-restaurant.yaml (realistic errors; the defaults of 2026-12-25 afternoon: the
+# proposal's draw nearly at its mean, docs/ROBUSTNESS.md) gave ATE <=
+# 0.036 m, final error <= 0.041 m, map precision >= 0.961 and recall >= 0.904 (within 2 cells); the
+# limits leave 50 % on the errors and 0.1 on the map fractions. With the draw at half its spread
+# before (the gyro's drift learnt), ATE <= 0.045 m, final error <= 0.056 m; earlier that day ATE <=
+# 0.051 m.
 expect:
-  ate_rmse_max_m: 0.08
-  final_error_max_m: 0.09
+  ate_rmse_max_m: 0.06
+  final_error_max_m: 0.07
   map_precision_min: 0.86
-  map_recall_min: 0.81
-  far_occupied_cells_max: 41  # cells mapped over 0.5 m from every true wall (seeds 1-8: 21-27)
+  map_recall_min: 0.80
+  far_occupied_cells_max: 41  # cells mapped over 0.5 m from every true wall (seeds 1-8: 24-27)
   false_loops_max: 0   # no false loop used (docs/LOOP_CLOSURE.md)

@@ -22,8 +22,8 @@ route:
     - [0.0, -1.65]
 
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth); seeds 1-8
-# with robots/sim-restaurant.yaml, the defaults of 2026-12-25 evening (the calibration's evidence
-# only where the likelihood is quadratic): no false loop, 15-18 true.
+# with robots/sim-restaurant.yaml, the defaults of 2026-12-25 afternoon (the proposal's draw nearly
+# at its mean): no false loop, 15-18 true; ATE 0.015-0.037 m (odometry alone 0.27-0.32 m).
 expect:
   false_loops_max: 0   # the identical table sets must not close a false loop (docs/LOOP_CLOSURE.md)
-  far_occupied_cells_max: 47  # cells mapped over 0.5 m from every true wall (seeds 1-8: 27-31)
+  far_occupied_cells_max: 45  # cells mapped over 0.5 m from every true wall (seeds 1-8: 23-30)
