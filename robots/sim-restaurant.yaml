@@ -33,8 +33,9 @@ slam:
   # (slam/scan_normals.hpp), returns in seen free space (people walking by) set aside
   # (slam/free_space_returns.hpp), the odometry's scale and the gyro's drift learnt from the scan
   # (slam/odometry_calibration.hpp), loop closure from the color images (docs/LOOP_CLOSURE.md;
-  # `--set slam.loop_closure=false` to compare). One place for the four Xtion + Kobuki robot
-  # files; keys given here go on top of it. On the simulated restaurant with the realistic sensor
+  # `--set slam.loop_closure=false` to compare), and each particle's pose drawn nearly at the
+  # mean of its proposal (eq. (16)). One place for the four Xtion + Kobuki robot files; keys given
+  # here go on top of it. On the simulated restaurant with the realistic sensor
   # errors it scores ATE 0.017-0.036 m against 0.17-0.20 m for odometry alone on restaurant_loop,
   # 0.048-0.071 m against 0.24-0.26 m with the people of restaurant_busy (`testbed run`, seeds 1-5,
   # 2026-12-25).
