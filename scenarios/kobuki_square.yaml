@@ -16,8 +16,8 @@ route:
 # What `testbed run` checks (tests/CMakeLists.txt runs it with seed 1, label groundtruth). Seeds 1-8
 # with robots/sim-restaurant.yaml (realistic errors, the defaults of 2026-12-25 afternoon) gave ATE
 # <= 0.179 m, final error <= 0.347 m (the same as with the draw at half its spread before; odometry
-# alone 0.073-0.084 m: no wall to match); the limits leave 50 % on the errors. The empty floor has no walls: no
-# map limits.
+# alone 0.073-0.084 m); the limits leave 50 % on the errors. The empty floor has no walls to match
+# and no map limits.
 expect:
   ate_rmse_max_m: 0.27
   final_error_max_m: 0.52

@@ -55,14 +55,15 @@ RbpfOptions DepthCamera() {
   o.calibration.drift_sigma = 0.00175;  // rad/s, 0.100 deg/s
   // The color image closes loops the narrow scan cannot (docs/LOOP_CLOSURE.md).
   o.loop.enabled = true;
-  // Eq. (16) draws at a tenth of the fitted spread, with floors of 0.01 deg and 1 mm (about a
-  // MEMS gyro's angle noise and the encoders' over one update): each particle's pose is in effect
-  // its fitted mean, and the particles differ by where the motion model's draw of eq. (2) started
-  // their climbs. Where the 58-degree scan says little (a heading within a fraction of a degree,
-  // a distance along a wall) the fitted Gaussian is the motion model's, three times and more a
-  // gyro-fused base's real error, and a draw of it, or of the lidar's floors (0.11 deg, 5 mm),
-  // walked every particle's heading by 0.14 deg an update along the corridor with perfect sensors
-  // too (0.024 deg with this draw). One form tried, on seeds 1-4; seeds 220-227 and 230-237 (used
+  // Eq. (16) draws at a tenth of the fitted spread, with floors of 0.01 deg (a third to a half of
+  // a MEMS gyro's angle noise over one update) and 1 mm that only keep the Gaussian proper: each
+  // particle's pose is in effect its fitted mean, and the particles differ by where the motion
+  // model's draw of eq. (2) started their climbs. Where the 58-degree scan says little (a heading
+  // within a fraction of a degree, a distance along a wall) the fitted Gaussian is the motion
+  // model's, three times and more a gyro-fused base's real error, and a draw of half of it plus
+  // the lidar's floors (0.11 deg, 5 mm) walked the corridor's heading by 0.14 deg an update
+  // against the truth, with realistic and perfect sensors alike (0.03 and 0.024 deg with this
+  // draw). One form tried, on seeds 1-4; seeds 220-227 and 230-237 (used
   // for no choice): docs/ROBUSTNESS.md, the proposal's draw.
   o.proposal.sample_scale = 0.1;
   o.proposal.min_sigma_angular = 0.0002;  // rad

@@ -8,7 +8,8 @@
 // a wall the map held a max range of travel ago, or where a recent scan saw it well inside its
 // range and field of view: no such return counts. With match.along_weight 0 (the profile's), such
 // returns count by their distance across their wall only, which a pose moved back along the wall
-// does not shorten.
+// does not shorten. The last test runs with the draw the profile had before (Draw::kHalf): what it
+// asserts holds only with that draw.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -28,24 +29,24 @@ constexpr double kStep = 0.2537;  // m: not a multiple of the 5 cm cells
 // by their whole distance, or on the live map across their wall (the profile's default).
 enum class FarReturns { kLiveMap, kReachHistory, kAcrossTheWall };
 
+// Eq. (16)'s draw: the profile's (nearly at the fitted mean) or the one it had before (half the
+// fitted spread, floors 0.002 rad and 5 mm), whose spread along the corridor let the pillars pull
+// the path out where the profile's leaves it to the prior and the calibration.
+enum class Draw { kProfile, kHalf };
+
 // The estimate's error along the corridor at the end (m; < 0: short).
-double AlongTrackError(std::uint64_t seed, FarReturns far) {
+double AlongTrackError(std::uint64_t seed, FarReturns far, Draw draw = Draw::kProfile) {
   const SyntheticRoom corridor = PillarCorridor();
   RbpfOptions o;
   EXPECT_TRUE(RbpfProfile("depth-camera", &o));
   o.particles = 10;
   o.loop.enabled = false;
   o.update.linear = o.update.angular = 0.0;
-  // The draw these figures were measured with (eq. (16) at half the fitted spread, floors 0.002
-  // rad and 5 mm): its spread along the corridor is what lets the pillars pull the path out. With
-  // the profile's near-deterministic draw (a tenth, 0.0002 rad, 1 mm) the pull is the prior's
-  // and the calibration's alone: across the wall -0.158 to -0.168 m, on the live map -0.199 to
-  // -0.221 m, with the map history -0.021 to -0.031 m (seeds 1-8), so across the wall it ends
-  // 0.6-1.6 cm shorter than the odometry here; on the simulated corridor, with the scale learnt,
-  // its along-track error is -0.07 to -0.20 % (docs/ROBUSTNESS.md, the proposal's draw).
-  o.proposal.sample_scale = 0.5;
-  o.proposal.min_sigma_angular = 0.002;
-  o.proposal.min_sigma_linear = 0.005;
+  if (draw == Draw::kHalf) {
+    o.proposal.sample_scale = 0.5;
+    o.proposal.min_sigma_angular = 0.002;
+    o.proposal.min_sigma_linear = 0.005;
+  }
   o.match.reach_history = far == FarReturns::kReachHistory;
   // The profile scores the far returns across their wall; the other two, by their whole distance.
   if (far != FarReturns::kAcrossTheWall) o.match.along_weight = 1.0;
@@ -60,10 +61,11 @@ double AlongTrackError(std::uint64_t seed, FarReturns far) {
 }
 
 // The odometry ends 0.152 m short. The filter is asked to remove at least half of that, on the
-// mean of eight seeds: within 0.076 m. Measured: seeds 1-8 +0.006 / -0.022 / +0.019 / -0.037 /
-// -0.064 / +0.016 / -0.053 / -0.034 m (mean -0.021); the rule on the live map
-// (match_reach_history false) gave -0.165 / -0.185 / -0.138 / -0.183 / -0.218 / -0.156 / -0.214 /
-// -0.197 m (mean -0.182, shorter than the odometry).
+// mean of eight seeds: within 0.076 m. Measured with the profile's draw: seeds 1-8 -0.026 / -0.025
+// / -0.024 / -0.026 / -0.031 / -0.021 / -0.027 / -0.027 m (mean -0.026; with the half draw before
+// it, +0.006 to -0.064, mean -0.021); the rule on the live map (match_reach_history false) gave
+// -0.221 / -0.220 / -0.203 / -0.213 / -0.217 / -0.202 / -0.221 / -0.199 m (mean -0.212, shorter
+// than the odometry; -0.181 with the half draw).
 TEST(RbpfReach, ACorridorDoesNotComeOutShort) {
   double sum = 0.0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
@@ -82,17 +84,28 @@ TEST(RbpfReach, OnTheLiveMapAloneTheCorridorComesOutShort) {
 }
 
 // The far returns at the end of the range scored across their wall only (the profile's default,
-// match.along_weight 0): on every seed less short than on the live map alone, and on the mean less
-// short than the odometry (it adds no pull of its own). Measured: seeds 1-8 -0.096 / -0.105 /
-// -0.076 / -0.114 / -0.159 / -0.092 / -0.136 / -0.106 m (mean -0.111, standard deviation 0.026: the
-// odometry's -0.152 m is 4.5 standard errors of the mean away), each 0.03-0.06 m above the live
-// map's figure above.
-TEST(RbpfReach, FarReturnsAcrossTheirWallDoNotPullTheCorridorShort) {
+// match.along_weight 0): on every seed less short than on the live map alone. Measured with the
+// profile's draw: seeds 1-8 -0.160 / -0.158 / -0.168 / -0.166 / -0.166 / -0.161 / -0.168 / -0.158 m
+// (mean -0.163), each 0.035-0.063 m above the live map's figure above.
+TEST(RbpfReach, FarReturnsAcrossTheirWallAreLessShortThanOnTheLiveMap) {
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    SCOPED_TRACE(seed);
+    EXPECT_GT(AlongTrackError(seed, FarReturns::kAcrossTheWall),
+              AlongTrackError(seed, FarReturns::kLiveMap));
+  }
+}
+
+// With the half draw they also end less short than the odometry on the mean (they add no pull of
+// their own). Measured: seeds 1-8 -0.101 / -0.115 / -0.094 / -0.123 / -0.139 / -0.105 / -0.142 /
+// -0.124 m (mean -0.118), each 0.053-0.074 m above the live map's figure with that draw. With the
+// profile's draw this does not hold: mean -0.163 m, 1.1 cm beyond the odometry (above;
+// docs/ROBUSTNESS.md, the proposal's draw nearly at its mean).
+TEST(RbpfReach, WithTheHalfDrawFarReturnsAcrossTheirWallAddNoPull) {
   double sum = 0.0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     SCOPED_TRACE(seed);
-    const double across = AlongTrackError(seed, FarReturns::kAcrossTheWall);
-    EXPECT_GT(across, AlongTrackError(seed, FarReturns::kLiveMap));
+    const double across = AlongTrackError(seed, FarReturns::kAcrossTheWall, Draw::kHalf);
+    EXPECT_GT(across, AlongTrackError(seed, FarReturns::kLiveMap, Draw::kHalf));
     sum += across;
   }
   EXPECT_GT(sum / 8.0, -0.152);

@@ -69,7 +69,7 @@ TEST(SweepCli, LocalSweepAndJobsTxtGiveTheSameSummary) {
   const std::string comparison = ReadAll(dir + "/local/comparison.csv");
   EXPECT_NE(comparison.find("\nparticles,5,0,all,0,2,,,0,,,,0,0,0,,\n"), std::string::npos)
       << comparison;
-  EXPECT_NE(r.output.find("particles=0 against 5 (paired by scenario and seed"), std::string::npos)
+  EXPECT_NE(r.output.find("particles=0 against 5 (paired by scenario, seed"), std::string::npos)
       << r.output;
   EXPECT_TRUE(std::filesystem::exists(dir + "/local/runs/strict__seed1__particles=5/report.png"));
   const std::string html = ReadAll(dir + "/local/index.html");

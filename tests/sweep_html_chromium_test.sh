@@ -36,19 +36,22 @@ seeds: [1]
 duration: 3
 set: {sim.camera.width: 320, sim.camera.height: 240, particles: [5, 8]}
 EOF
-"$testbed" sweep "$tmp/spec.yaml" --out "$tmp/sweep" --jobs 2 > "$tmp/sweep.log" 2>&1 ||
-  fail "the sweep failed: $(tail -3 "$tmp/sweep.log")"
+# Exit 3 (an expectation of the scenario missed on a 3 s run) still writes every output.
+status=0
+"$testbed" sweep "$tmp/spec.yaml" --out "$tmp/sweep" --jobs 2 > "$tmp/sweep.log" 2>&1 || status=$?
+[[ $status -eq 0 || $status -eq 3 ]] || fail "the sweep failed ($status): $(tail -3 "$tmp/sweep.log")"
 [[ -f $tmp/sweep/index.html ]] || fail "no index.html"
 
-# The checking page: reads the iframe's document once it has loaded (file:// pages may read each
-# other only with --allow-file-access-from-files) and writes what it found into its own body.
+# The checking page: once the window has loaded (its iframe and the iframe's images included),
+# reads the iframe's document (file:// pages may read each other only with
+# --allow-file-access-from-files) and writes what it found into its own body.
 cat > "$tmp/sweep/check.html" <<'EOF'
 <!DOCTYPE html>
 <html><body><iframe id="f" src="index.html" width="1400" height="900"></iframe>
 <pre id="out">not loaded</pre>
 <script>
-document.getElementById('f').addEventListener('load', function () {
-  var d = this.contentDocument;
+window.addEventListener('load', function () {
+  var d = document.getElementById('f').contentDocument;
   var images = Array.prototype.slice.call(d.images);
   var decoded = images.filter(function (i) { return i.complete && i.naturalWidth > 0; });
   var tables = d.querySelectorAll('table');

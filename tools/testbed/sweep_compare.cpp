@@ -158,6 +158,7 @@ std::vector<PairedComparison> CompareSweptValues(const SweepGrid& grid,
         if (it != by_scenario.end()) out.push_back(it->second.Result(key, values[0], values[v], s));
       }
       out.push_back(all.Result(key, values[0], values[v], "all"));
+      out.back().overall = true;
     }
   }
   return out;
@@ -189,14 +190,14 @@ std::string ComparisonText(const std::vector<PairedComparison>& comparisons) {
   // "all" is last of each value's group in the vector; print it first, the scenarios after.
   std::size_t group_start = 0;
   for (std::size_t i = 0; i < comparisons.size(); ++i) {
-    if (comparisons[i].scenario != "all") continue;
+    if (!comparisons[i].overall) continue;
     std::vector<const PairedComparison*> group = {&comparisons[i]};
     for (std::size_t j = group_start; j < i; ++j) group.push_back(&comparisons[j]);
     group_start = i + 1;
     const PairedComparison& a = *group[0];
     text += a.key + "=" + a.value + " against " + a.baseline +
-            " (paired by scenario and seed; ATE mean m, lower on, geometric mean of the "
-            "per-run ratios with 2 SE):\n";
+            " (paired by scenario, seed and the other swept values; ATE mean m, lower on, "
+            "geometric mean of the per-run ratios with 2 SE):\n";
     for (const PairedComparison* c : group) {
       text += "  " + c->scenario + ": ";
       if (c->pairs == 0) {

@@ -25,6 +25,7 @@ struct PairedComparison {
   std::string baseline;  ///< its first value in the spec
   std::string value;     ///< the value compared (never the baseline)
   std::string scenario;  ///< as written in the spec; "all" for every scenario's pairs together
+  bool overall = false;  ///< the "all" row (a scenario may itself be written "all")
   /// Pairs of runs (the value's run and the baseline's on the same scenario, seed and other swept
   /// values) that both finished (passed or an expectation failed) with a finite ate_rmse_m > 0.
   int pairs = 0;
@@ -55,7 +56,8 @@ std::vector<PairedComparison> CompareSweptValues(const SweepGrid& grid,
 /// comparison.csv (RFC 4180; the range's columns empty without a range).
 std::string ComparisonCsv(const std::vector<PairedComparison>& comparisons);
 
-/// One line per comparison for a terminal, "all" first for each value, scenarios indented.
+/// For a terminal: per value a heading line, then its "all" line and its scenarios' lines, each
+/// indented.
 std::string ComparisonText(const std::vector<PairedComparison>& comparisons);
 
 }  // namespace testbed::cli

@@ -93,7 +93,10 @@ TEST(SweepCompare, PairsEachValueWithTheFirstOnTheSameScenarioAndSeed) {
   EXPECT_NEAR(c[1].ratio_geomean, 1.0, 1e-12);
   EXPECT_FALSE(c[1].ratio_range_valid);  // one pair has no spread to measure
 
+  EXPECT_FALSE(c[0].overall);
+  EXPECT_FALSE(c[1].overall);
   EXPECT_EQ(c[2].scenario, "all");
+  EXPECT_TRUE(c[2].overall);
   EXPECT_EQ(c[2].pairs, 3);
   EXPECT_EQ(c[2].unpaired, 1);
   // Logs -ln 2, ln 2, 0: mean 0, sample sd ln 2, SE ln 2 / sqrt(3).
@@ -154,8 +157,8 @@ TEST(SweepCompare, CsvAndText) {
       << csv;
   const std::string text = ComparisonText(c);
   EXPECT_EQ(text,
-            "k=new against base (paired by scenario and seed; ATE mean m, lower on, geometric "
-            "mean of the per-run ratios with 2 SE):\n"
+            "k=new against base (paired by scenario, seed and the other swept values; ATE "
+            "mean m, lower on, geometric mean of the per-run ratios with 2 SE):\n"
             "  all: 0.133 -> 0.183, 1 / 3, 1.000 (0.449-2.226), passed 3 -> 2, 1 unpaired\n"
             "  a.yaml: 0.150 -> 0.225, 1 / 2, 1.000 (0.250-4.000), passed 2 -> 1\n"
             "  b.yaml: 0.100 -> 0.100, 0 / 1, 1.000, passed 1 -> 1, 1 unpaired\n");

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "tools/testbed/sweep_compare.hpp"
+
 namespace testbed::cli {
 namespace {
 
@@ -125,7 +127,8 @@ std::string FailedCell(const RunOutcome& o) {
   return cell;
 }
 
-// The paired comparison of the swept values (sweep_compare.hpp), "all" first in each group.
+// The paired comparison of the swept values (sweep_compare.hpp), in comparison.csv's order:
+// each value's scenarios, then its "all" row in bold.
 std::string ComparisonTable(const std::vector<PairedComparison>& comparisons) {
   if (comparisons.empty()) return "";
   std::string h =
@@ -143,10 +146,9 @@ std::string ComparisonTable(const std::vector<PairedComparison>& comparisons) {
   };
   for (const PairedComparison& c : comparisons) {
     const bool any = c.pairs > 0;
-    h += std::string(c.scenario == "all" ? "<tr class=\"all\">" : "<tr>") +
-         Td(HtmlEscape(c.key), true) + Td(HtmlEscape(c.value), true) +
-         Td(HtmlEscape(c.baseline), true) + Td(HtmlEscape(c.scenario), true) +
-         Td(std::to_string(c.pairs)) +
+    h += std::string(c.overall ? "<tr class=\"all\">" : "<tr>") + Td(HtmlEscape(c.key), true) +
+         Td(HtmlEscape(c.value), true) + Td(HtmlEscape(c.baseline), true) +
+         Td(HtmlEscape(c.scenario), true) + Td(std::to_string(c.pairs)) +
          Td(any ? fixed(c.ate_baseline_mean_m, 3) + " &rarr; " + fixed(c.ate_mean_m, 3) : "") +
          Td(std::to_string(c.lower)) + Td(any ? fixed(c.ratio_geomean, 3) : "") +
          Td(c.ratio_range_valid ? fixed(c.ratio_low, 3) + "-" + fixed(c.ratio_high, 3) : "") +

@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "tools/testbed/sweep_compare.hpp"
 #include "tools/testbed/sweep_spec.hpp"
 #include "tools/testbed/sweep_summary.hpp"
 

@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
 
+#include "hal/robot_config.hpp"
 #include "tools/testbed/sweep_grid.hpp"
 
 namespace testbed::cli {
@@ -196,11 +198,16 @@ TEST(SweepGridFile, RoundTrips) {
   EXPECT_NE(error.find("not a sweep folder"), std::string::npos) << error;
 }
 
-// Every spec shipped in scenarios/sweeps/ loads (its `set` keys are --set keys) and names
-// scenarios that exist. Tests run in the source tree (CMake's WORKING_DIRECTORY).
+// Every spec shipped in scenarios/sweeps/ loads, names scenarios that exist, and each of its
+// `set` values is accepted by hal::LoadRobotConfig on the robot file the runs use (its own, else
+// robots/sim-restaurant.yaml, which every shipped scenario names): an unknown or ill-typed `slam.`
+// key fails here; the `sim.` section's keys are checked only when a run reads them. The tree is
+// TESTBED_SOURCE_DIR (CTest sets it), else the working directory.
 TEST(SweepSpec, EveryShippedSpecLoads) {
+  const char* source = std::getenv("TESTBED_SOURCE_DIR");  // set by CTest; else the cwd
+  const std::string root = source ? source : ".";
   int specs = 0;
-  for (const auto& entry : std::filesystem::directory_iterator("scenarios/sweeps")) {
+  for (const auto& entry : std::filesystem::directory_iterator(root + "/scenarios/sweeps")) {
     if (entry.path().extension() != ".yaml") continue;
     ++specs;
     SweepSpec spec;
@@ -209,6 +216,15 @@ TEST(SweepSpec, EveryShippedSpecLoads) {
     for (const std::string& path : spec.scenario_paths)
       EXPECT_TRUE(std::filesystem::exists(path)) << entry.path() << ": " << path;
     EXPECT_FALSE(ExpandSweep(spec).runs.empty()) << entry.path();
+    const std::string robot =
+        spec.robot.empty() ? root + "/robots/sim-restaurant.yaml" : spec.robot;
+    for (const SweepOption& option : spec.set) {
+      for (const std::string& value : option.values) {
+        hal::RobotConfig config;
+        EXPECT_TRUE(hal::LoadRobotConfig(robot, {option.key + "=" + value}, &config, &error))
+            << entry.path() << ": " << error;
+      }
+    }
   }
   EXPECT_GE(specs, 2);
 }

@@ -240,8 +240,13 @@ bool WriteSweepSummary(const std::string& dir, const SweepGrid& grid,
     return false;
   // A sweep over option values: each value against the first, run by run (sweep_compare.hpp).
   const std::vector<PairedComparison> comparisons = CompareSweptValues(grid, outcomes);
-  return comparisons.empty() ||
-         hal::WriteFileAtomically(dir + "/comparison.csv", ComparisonCsv(comparisons), error);
+  if (comparisons.empty()) {
+    // A folder re-used by a spec that no longer sweeps values keeps no stale comparison.
+    std::error_code ignored;
+    std::filesystem::remove(dir + "/comparison.csv", ignored);
+    return true;
+  }
+  return hal::WriteFileAtomically(dir + "/comparison.csv", ComparisonCsv(comparisons), error);
 }
 
 }  // namespace testbed::cli
