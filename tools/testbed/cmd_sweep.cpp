@@ -94,15 +94,15 @@ std::string Absolute(const std::string& path) {
 // Collects DIR and prints where the summary went and the tally; returns the sweep's exit code.
 int Collect(const std::string& dir, const SweepGrid& grid) {
   const std::vector<RunOutcome> outcomes = CollectRuns(dir, grid);
+  const std::vector<PairedComparison> comparisons = CompareSweptValues(grid, outcomes);
   std::string error;
-  if (!WriteSweepSummary(dir, grid, outcomes, &error)) {
+  if (!WriteSweepSummary(dir, grid, outcomes, comparisons, &error)) {
     std::fprintf(stderr, "testbed sweep: %s\n", error.c_str());
     return 1;
   }
   const SweepTally tally = Tally(outcomes);
   std::printf("testbed sweep: wrote %s/summary.csv (and timing.csv, index.html)\n", dir.c_str());
   std::printf("testbed sweep: %s: %s\n", grid.name.c_str(), TallyText(tally).c_str());
-  const std::vector<PairedComparison> comparisons = CompareSweptValues(grid, outcomes);
   if (!comparisons.empty()) {
     std::printf("testbed sweep: wrote %s/comparison.csv\n%s", dir.c_str(),
                 ComparisonText(comparisons).c_str());

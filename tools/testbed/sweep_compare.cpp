@@ -1,10 +1,8 @@
 #include "tools/testbed/sweep_compare.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <utility>
 
@@ -13,14 +11,7 @@ namespace {
 
 // The metric as a finite number, or false when absent or not one.
 bool Number(const RunOutcome& o, const char* key, double* value) {
-  const auto it = o.metrics.find(key);
-  if (it == o.metrics.end() || it->second.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (*end != '\0' || errno != 0 || !std::isfinite(v)) return false;
-  *value = v;
-  return true;
+  return FiniteNumber(Metric(o, key), value);
 }
 
 // A run that finished with an ATE a ratio can be taken of.
@@ -29,17 +20,11 @@ bool UsableAte(const RunOutcome& o, double* ate) {
   return finished && Number(o, "ate_rmse_m", ate) && *ate > 0.0;
 }
 
-std::string ValueOf(const SweepRun& run, const std::string& key) {
-  for (const auto& [k, v] : run.set)
-    if (k == key) return v;
-  return std::string();
-}
-
 // What pairs a run with its baseline for `key`: scenario, seed and every other swept value.
 std::string PairingKey(const SweepGrid& grid, const SweepRun& run, const std::string& key) {
   std::string id = run.scenario_path + '\n' + std::to_string(run.seed);
   for (const std::string& k : grid.swept_keys)
-    if (k != key) id += '\n' + k + '=' + ValueOf(run, k);
+    if (k != key) id += '\n' + k + '=' + SetValue(run, k);
   return id;
 }
 
@@ -125,7 +110,7 @@ std::vector<PairedComparison> CompareSweptValues(const SweepGrid& grid,
     // Values in spec order: the grid is the spec's product, so first appearance is file order.
     std::vector<std::string> values;
     for (const SweepRun& run : grid.runs) {
-      const std::string v = ValueOf(run, key);
+      const std::string v = SetValue(run, key);
       bool seen = false;
       for (const std::string& s : values) seen = seen || s == v;
       if (!seen) values.push_back(v);
@@ -133,14 +118,14 @@ std::vector<PairedComparison> CompareSweptValues(const SweepGrid& grid,
     if (values.size() < 2) continue;
     std::map<std::string, std::size_t> baseline_run;  // pairing key -> run index
     for (std::size_t i = 0; i < grid.runs.size(); ++i)
-      if (ValueOf(grid.runs[i], key) == values[0])
+      if (SetValue(grid.runs[i], key) == values[0])
         baseline_run[PairingKey(grid, grid.runs[i], key)] = i;
     for (std::size_t v = 1; v < values.size(); ++v) {
       std::map<std::string, Accumulator> by_scenario;
       Accumulator all;
       for (std::size_t i = 0; i < grid.runs.size(); ++i) {
         const SweepRun& run = grid.runs[i];
-        if (ValueOf(run, key) != values[v]) continue;
+        if (SetValue(run, key) != values[v]) continue;
         Accumulator& cell = by_scenario[run.scenario];
         const auto base = baseline_run.find(PairingKey(grid, run, key));
         double ate_base = 0.0, ate_run = 0.0;

@@ -166,7 +166,8 @@ TEST(SweepCompare, CsvAndText) {
 
 TEST(SweepCompare, IndexHtmlShowsTheComparisonOnlyWhenValuesAreSwept) {
   const TwoScenarios t;
-  const std::string html = SweepIndexHtml(t.grid, t.outcomes);
+  const std::string html =
+      SweepIndexHtml(t.grid, t.outcomes, CompareSweptValues(t.grid, t.outcomes));
   EXPECT_NE(html.find("<h2>Each swept value against the first, run by run</h2>"),
             std::string::npos);
   EXPECT_NE(html.find("<tr class=\"all\"><td class=\"t\">k</td><td class=\"t\">new</td>"
@@ -176,7 +177,9 @@ TEST(SweepCompare, IndexHtmlShowsTheComparisonOnlyWhenValuesAreSwept) {
       << html;
   SweepGrid single;
   single.runs.push_back(GridRun("a.yaml", 1, {}));
-  EXPECT_EQ(SweepIndexHtml(single, {Finished(0.1)}).find("<h2>"), std::string::npos);
+  const std::vector<RunOutcome> one = {Finished(0.1)};
+  EXPECT_EQ(SweepIndexHtml(single, one, CompareSweptValues(single, one)).find("<h2>"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -1,9 +1,6 @@
 #include "tools/testbed/sweep_html.hpp"
 
-#include <cerrno>
-#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 
 #include "tools/testbed/sweep_compare.hpp"
 
@@ -52,19 +49,11 @@ constexpr Column kTimingColumns[] = {{"wall s", "wall_seconds"}, {"RTF", "real_t
 
 // A number shown with 4 significant digits; other text as it is.
 std::string Shown(const std::string& text) {
-  if (text.empty()) return "";
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (*end != '\0' || errno != 0 || !std::isfinite(v)) return HtmlEscape(text);
+  double v = 0.0;
+  if (!FiniteNumber(text, &v)) return HtmlEscape(text);
   char out[32];
   std::snprintf(out, sizeof out, "%.4g", v);
   return out;
-}
-
-std::string Get(const RunOutcome& o, const char* key) {
-  const auto it = o.metrics.find(key);
-  return it == o.metrics.end() ? std::string() : it->second;
 }
 
 const char* RowClass(RunStatus s) {
@@ -189,11 +178,12 @@ std::string HtmlEscape(const std::string& text) {
   return out;
 }
 
-std::string SweepIndexHtml(const SweepGrid& grid, const std::vector<RunOutcome>& outcomes) {
+std::string SweepIndexHtml(const SweepGrid& grid, const std::vector<RunOutcome>& outcomes,
+                           const std::vector<PairedComparison>& comparisons) {
   std::string html =
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>sweep " +
       HtmlEscape(grid.name) + "</title>\n<style>\n" + kStyle + "</style>\n</head>\n<body>\n" +
-      Header(grid, outcomes) + ComparisonTable(CompareSweptValues(grid, outcomes));
+      Header(grid, outcomes) + ComparisonTable(comparisons);
   html += "<table>\n<thead><tr><th>#</th><th>report</th><th>run</th><th>scenario</th><th>seed</th>";
   for (const std::string& k : grid.swept_keys) html += "<th>" + HtmlEscape(k) + "</th>";
   html += "<th>status</th><th>exit</th>";
@@ -214,16 +204,11 @@ std::string SweepIndexHtml(const SweepGrid& grid, const std::vector<RunOutcome>&
                true);
     html += Td("<a href=\"" + folder + "/\">" + HtmlEscape(run.name) + "</a>", true);
     html += Td(HtmlEscape(run.scenario), true) + Td(std::to_string(run.seed));
-    for (const std::string& k : grid.swept_keys) {
-      std::string value;
-      for (const auto& [key, v] : run.set)
-        if (key == k) value = v;
-      html += Td(HtmlEscape(value), true);
-    }
+    for (const std::string& k : grid.swept_keys) html += Td(HtmlEscape(SetValue(run, k)), true);
     html += Td(StatusText(o.status), true) + Td(HtmlEscape(o.exit_code));
-    for (const Column& c : kColumns) html += Td(Shown(Get(o, c.key)), c.text);
+    for (const Column& c : kColumns) html += Td(Shown(Metric(o, c.key)), c.text);
     html += "<td class=\"x\">" + FailedCell(o) + "</td>";
-    for (const Column& c : kTimingColumns) html += Td(Shown(Get(o, c.key)));
+    for (const Column& c : kTimingColumns) html += Td(Shown(Metric(o, c.key)));
     html += Td(o.status == RunStatus::kMissing ? "" : "<a href=\"" + folder + "/log.txt\">log</a>");
     html += "</tr>\n";
   }

@@ -13,8 +13,10 @@
 
 namespace testbed::cli {
 
-/// The page; links are relative to DIR (runs/NAME/report.png, runs/NAME/log.txt).
-std::string SweepIndexHtml(const SweepGrid& grid, const std::vector<RunOutcome>& outcomes);
+/// The page; links are relative to DIR (runs/NAME/report.png, runs/NAME/log.txt). `comparisons`:
+/// CompareSweptValues of the same grid and outcomes (no comparison table when empty).
+std::string SweepIndexHtml(const SweepGrid& grid, const std::vector<RunOutcome>& outcomes,
+                           const std::vector<PairedComparison>& comparisons);
 
 /// `text` with &, <, >, " and ' escaped for HTML text and attribute values.
 std::string HtmlEscape(const std::string& text);

@@ -2,6 +2,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -63,9 +66,21 @@ bool ReadMetrics(const std::string& path, RunOutcome* outcome) {
   return true;
 }
 
+}  // namespace
+
 std::string Metric(const RunOutcome& o, const std::string& key) {
   const auto it = o.metrics.find(key);
   return it == o.metrics.end() ? std::string() : it->second;
+}
+
+bool FiniteNumber(const std::string& text, double* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (*end != '\0' || errno != 0 || !std::isfinite(v)) return false;
+  *value = v;
+  return true;
 }
 
 std::string SetValue(const SweepRun& run, const std::string& key) {
@@ -73,8 +88,6 @@ std::string SetValue(const SweepRun& run, const std::string& key) {
     if (k == key) return v;
   return "";
 }
-
-}  // namespace
 
 std::string CsvField(const std::string& text) {
   if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
@@ -233,13 +246,13 @@ std::string TimingCsv(const SweepGrid& grid, const std::vector<RunOutcome>& outc
 }
 
 bool WriteSweepSummary(const std::string& dir, const SweepGrid& grid,
-                       const std::vector<RunOutcome>& outcomes, std::string* error) {
+                       const std::vector<RunOutcome>& outcomes,
+                       const std::vector<PairedComparison>& comparisons, std::string* error) {
   if (!hal::WriteFileAtomically(dir + "/summary.csv", SummaryCsv(grid, outcomes), error) ||
       !hal::WriteFileAtomically(dir + "/timing.csv", TimingCsv(grid, outcomes), error) ||
-      !hal::WriteFileAtomically(dir + "/index.html", SweepIndexHtml(grid, outcomes), error))
+      !hal::WriteFileAtomically(dir + "/index.html", SweepIndexHtml(grid, outcomes, comparisons),
+                                error))
     return false;
-  // A sweep over option values: each value against the first, run by run (sweep_compare.hpp).
-  const std::vector<PairedComparison> comparisons = CompareSweptValues(grid, outcomes);
   if (comparisons.empty()) {
     // A folder re-used by a spec that no longer sweeps values keeps no stale comparison.
     std::error_code ignored;

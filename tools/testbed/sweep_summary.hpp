@@ -11,6 +11,8 @@
 
 namespace testbed::cli {
 
+struct PairedComparison;  // sweep_compare.hpp
+
 enum class RunStatus { kPassed, kExpectationFailed, kError, kMissing };
 
 /// "passed", "expectation failed", "error", "missing".
@@ -61,6 +63,13 @@ int SweepExitCode(const SweepTally& tally);
 /// The names of the failed expectations, space-separated, file order.
 std::string FailedExpectations(const RunOutcome& outcome);
 
+/// metrics.json's top-level scalar `key` as written; "" when absent.
+std::string Metric(const RunOutcome& o, const std::string& key);
+/// `text` as a finite number (the whole of it); false for "", other text, overflow, inf or NaN.
+bool FiniteNumber(const std::string& text, double* value);
+/// The run's value of `set:` key `key` as written; "" when it has none.
+std::string SetValue(const SweepRun& run, const std::string& key);
+
 /// One RFC 4180 field: quoted (inner quotes doubled) when it holds a comma, a quote or a newline.
 std::string CsvField(const std::string& text);
 /// The fields as one CSV line, "\n"-terminated.
@@ -71,9 +80,12 @@ std::string SummaryCsv(const SweepGrid& grid, const std::vector<RunOutcome>& out
 /// timing.csv: name, status, then TimingFields().
 std::string TimingCsv(const SweepGrid& grid, const std::vector<RunOutcome>& outcomes);
 
-/// Writes DIR/summary.csv, DIR/timing.csv, DIR/index.html and, when option values are swept,
-/// DIR/comparison.csv (sweep_compare.hpp) atomically. False with *error.
+/// Writes DIR/summary.csv, DIR/timing.csv, DIR/index.html and, when `comparisons`
+/// (CompareSweptValues of the same grid and outcomes, sweep_compare.hpp) is not empty,
+/// DIR/comparison.csv, atomically; an empty one removes a comparison.csv left by an earlier sweep
+/// into DIR. False with *error.
 bool WriteSweepSummary(const std::string& dir, const SweepGrid& grid,
-                       const std::vector<RunOutcome>& outcomes, std::string* error);
+                       const std::vector<RunOutcome>& outcomes,
+                       const std::vector<PairedComparison>& comparisons, std::string* error);
 
 }  // namespace testbed::cli

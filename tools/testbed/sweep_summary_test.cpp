@@ -9,6 +9,7 @@
 #include <iterator>
 #include <string>
 
+#include "tools/testbed/sweep_compare.hpp"
 #include "tools/testbed/sweep_html.hpp"
 #include "tools/testbed/sweep_jobs.hpp"
 
@@ -147,9 +148,10 @@ TEST(SweepSummary, HtmlTableLinksReportsAndLogsAndMarksFailures) {
   const FakeSweep f = MakeFakeSweep("html");
   const std::vector<RunOutcome> o = CollectRuns(f.dir, f.grid);
   std::string error;
-  ASSERT_TRUE(WriteSweepSummary(f.dir, f.grid, o, &error)) << error;
+  const std::vector<PairedComparison> comparisons = CompareSweptValues(f.grid, o);
+  ASSERT_TRUE(WriteSweepSummary(f.dir, f.grid, o, comparisons, &error)) << error;
   const std::string html = Read(f.dir + "/index.html");
-  EXPECT_EQ(html, SweepIndexHtml(f.grid, o));
+  EXPECT_EQ(html, SweepIndexHtml(f.grid, o, comparisons));
   EXPECT_EQ(Read(f.dir + "/summary.csv"), SummaryCsv(f.grid, o));
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(html.find("<title>sweep fake &lt;sweep&gt;</title>"), std::string::npos);
